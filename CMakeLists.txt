@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(geoloc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GEOLOC_WERROR "Treat compiler warnings as errors" OFF)
+option(GEOLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GEOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GEOLOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Warnings for our targets only (third-party headers are SYSTEM includes).
+add_library(geoloc_warnings INTERFACE)
+target_compile_options(geoloc_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${GEOLOC_WERROR}>:-Werror>)
+if(GEOLOC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(estimator)
+add_subdirectory(scenes)
+add_subdirectory(renderer)
+add_subdirectory(harness)
+add_subdirectory(app)
+
+if(GEOLOC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GEOLOC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,36 @@
+# Every third-party dependency, each through its own CMake config or
+# pkg-config (names checked on Debian 12: ../shared/notes/debian-dependencies.md).
+# All are found here, once, so that modules only link targets.
+find_package(PkgConfig REQUIRED)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)                       # Eigen3::Eigen
+find_package(embree 3 REQUIRED)                                   # embree
+find_package(TBB REQUIRED)                                        # TBB::tbb
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)         # PkgConfig::OSMESA
+find_package(OpenImageIO REQUIRED)                                # OpenImageIO::OpenImageIO
+find_package(apriltag REQUIRED)                                   # apriltag::apriltag
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)   # ${OpenCV_LIBS}
+find_package(TinyGLTF REQUIRED)                                   # TinyGLTF::TinyGLTF
+find_package(nlohmann_json 3 REQUIRED)                            # nlohmann_json::nlohmann_json
+find_package(yaml-cpp REQUIRED)                                   # yaml-cpp
+find_package(CLI11 REQUIRED)                                      # CLI11::CLI11
+find_package(Ceres REQUIRED)                                      # Ceres::ceres
+find_package(Threads REQUIRED)
+
+# GeographicLib ships a Find module but no config on Debian.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)                              # ${GeographicLib_LIBRARIES}
+add_library(geoloc_geographiclib INTERFACE)
+target_include_directories(geoloc_geographiclib SYSTEM INTERFACE ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(geoloc_geographiclib INTERFACE ${GeographicLib_LIBRARIES})
+
+add_library(geoloc_opencv INTERFACE)
+target_include_directories(geoloc_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(geoloc_opencv INTERFACE ${OpenCV_LIBS})
+
+if(GEOLOC_BUILD_TESTS)
+  find_package(GTest REQUIRED)                                    # GTest::gtest_main, GTest::gmock
+endif()
+if(GEOLOC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)                                # benchmark::benchmark
+endif()

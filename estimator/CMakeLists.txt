@@ -1,0 +1,13 @@
+# The paper's method and better ones: pure math on Eigen, nothing of ours.
+add_library(geoloc_estimator
+  src/status.cpp
+  src/rotation.cpp
+  src/geolocation_equation.cpp
+  src/yaw_bias_wls.cpp
+  src/overflight_altitude.cpp
+  src/loiter_altitude.cpp
+  src/calibration.cpp
+  src/target_geolocation.cpp
+)
+target_include_directories(geoloc_estimator PUBLIC include)
+target_link_libraries(geoloc_estimator PUBLIC Eigen3::Eigen PRIVATE geoloc_warnings)

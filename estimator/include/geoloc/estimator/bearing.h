@@ -1,0 +1,53 @@
+#pragma once
+// Measurements as the estimator sees them: the measured navigation state and
+// the GOI's (or target's) undistorted normalised image coordinates. The
+// paper's (x_f, y_f, f) is f * (x, y, 1) here; the scale cancels in eq (1).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "geoloc/estimator/rotation.h"
+
+namespace geoloc::estimator {
+
+// z_1 and z_2 of eqs (4)-(5): what GPS, baro and AHRS report.
+struct NavMeasurement {
+  double time_s = 0.0;                                 // seconds
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres (GPS north/east, baro down)
+  Attitude attitude;                                   // AHRS; yaw carries the bias delta psi
+};
+
+struct Bearing {
+  NavMeasurement nav;
+  // Undistorted normalised image coordinates (x/z, y/z) in the camera frame.
+  Eigen::Vector2d xy_image = Eigen::Vector2d::Zero();
+};
+
+// Q_1 and Q_2 of eqs (4)-(5), as independent standard deviations.
+struct MeasurementNoise {
+  double sigma_north_m = 0.6;      // GPS north, metres
+  double sigma_east_m = 0.6;       // GPS east, metres
+  double sigma_down_m = 1.5;       // baro, metres
+  double sigma_image_x = 1e-3;     // normalised image x (sigma_px / fx), unitless
+  double sigma_image_y = 1e-3;     // normalised image y (sigma_px / fy), unitless
+  double sigma_pitch_rad = 0.087;  // AHRS pitch, radians
+  double sigma_roll_rad = 0.087;   // AHRS roll, radians
+  double sigma_yaw_rad = 0.087;    // AHRS yaw white noise (Q_2), radians
+
+  std::string Check() const;  // empty when valid
+  // Q_1 = diag over y_1 = [x_v, y_v, z_v, x_f, y_f, theta, phi].
+  Eigen::Matrix<double, 7, 7> Q1() const;
+  double Q2() const { return sigma_yaw_rad * sigma_yaw_rad; }
+};
+
+// What every calibration (overflight or loiter) hands to target geolocation.
+struct GoiCalibration {
+  double yaw_bias_rad = 0.0;      // delta psi hat
+  double h_m = 0.0;               // h hat = z_p - z_v, paper sign (negative below the UAV)
+  double reference_down_m = 0.0;  // the UAV down coordinate h is measured from
+  Eigen::Vector2d goi_ne_m = Eigen::Vector2d::Zero();  // gamma_1 hat: GOI north, east
+  // GOI down coordinate implied by h: z_p = z_v + h in the paper's up axis.
+  double goi_down_m() const { return reference_down_m - h_m; }
+};
+
+}  // namespace geoloc::estimator

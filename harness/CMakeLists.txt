@@ -1,0 +1,15 @@
+# The pipeline: fly, simulate sensors, (render, detect,) estimate, score.
+add_library(geoloc_harness
+  src/atomic_file.cpp
+  src/estimator_config.cpp
+  src/geodetic.cpp
+  src/monte_carlo.cpp
+  src/report.cpp
+  src/sensor_simulator.cpp
+  src/statistics.cpp
+  src/synthetic_run.cpp
+)
+target_include_directories(geoloc_harness PUBLIC include)
+target_link_libraries(geoloc_harness
+  PUBLIC geoloc_estimator geoloc_scenes geoloc_renderer nlohmann_json::nlohmann_json
+  PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings)

@@ -1,0 +1,56 @@
+#pragma once
+// Monte Carlo over synthetic runs, in parallel, deterministic: run i always
+// uses generator (seed, i) and results are gathered by index, so the figures
+// are the same for any thread count.
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "geoloc/harness/statistics.h"
+#include "geoloc/harness/synthetic_run.h"
+#include "geoloc/scenes/scenario.h"
+
+namespace geoloc::harness {
+
+struct MonteCarloOptions {
+  int runs = 100;             // Monte Carlo runs (the paper: 100)
+  std::uint64_t seed = 1;     // base seed; run i draws from (seed, i)
+  int threads = 0;            // worker threads; 0 = all cores
+  std::string Check() const;  // empty when valid
+};
+
+struct MethodStats {
+  ErrorStats north_m, east_m, up_m;  // target error, metres
+  ErrorStats h_m;                    // h hat - h, metres (paper's method only)
+  ErrorStats yaw_bias_deg;           // delta psi hat - delta psi, degrees (paper's method only)
+  int succeeded = 0;
+  std::map<std::string, int> failures;  // reason -> count
+};
+
+struct MonteCarloResult {
+  std::string scenario_name;
+  scenes::Maneuver maneuver = scenes::Maneuver::kOverflight;
+  MonteCarloOptions options;
+  MethodStats usual;
+  MethodStats paper;
+  double mean_goi_bearings = 0.0;
+  // Table III: the fixed-point trace of the first successful run (degrees).
+  std::uint64_t trace_run = 0;
+  std::vector<double> yaw_bias_trace_deg;
+  std::vector<double> h_trace_m;
+  double seconds = 0.0;                  // wall time of the runs
+  std::vector<SyntheticRunResult> runs;  // every run, in run order
+};
+
+MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options);
+
+// The JSON report: usual and paper blocks (north_m, east_m, up_m, h_m,
+// yaw_bias_deg, each with rms, std, max, mean, count), failures, trace.
+nlohmann::json ToJson(const MonteCarloResult& result, const scenes::Scenario& scenario);
+
+// One line per run: run, bearings, outcome and every error (CSV with a header).
+std::string RunsCsv(const MonteCarloResult& result);
+
+}  // namespace geoloc::harness

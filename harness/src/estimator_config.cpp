@@ -1,0 +1,70 @@
+#include "geoloc/harness/estimator_config.h"
+
+#include "geoloc/estimator/rotation.h"
+
+namespace geoloc::harness {
+
+using estimator::DegToRad;
+
+estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
+  estimator::MeasurementNoise n;
+  n.sigma_north_m = s.sensors.sigma_horizontal_m;
+  n.sigma_east_m = s.sensors.sigma_horizontal_m;
+  n.sigma_down_m = s.sensors.sigma_baro_m;
+  n.sigma_image_x = s.sensors.sigma_px / s.camera.intrinsics.fx_px;
+  n.sigma_image_y = s.sensors.sigma_px / s.camera.intrinsics.fy_px;
+  n.sigma_pitch_rad = DegToRad(s.sensors.sigma_pitch_deg);
+  n.sigma_roll_rad = DegToRad(s.sensors.sigma_roll_deg);
+  n.sigma_yaw_rad = DegToRad(s.sensors.sigma_yaw_deg);
+  return n;
+}
+
+Eigen::Matrix3d BodyFromCameraFor(const scenes::Scenario& s) {
+  const auto mount = s.camera.mount == scenes::CameraMountKind::kForward
+                         ? estimator::CameraMount::kForward
+                         : estimator::CameraMount::kSide;
+  return estimator::RotationBodyFromCamera(mount, DegToRad(s.camera.depression_deg));
+}
+
+namespace {
+estimator::YawBiasWlsOptions WlsOptionsFor(const scenes::Scenario& s) {
+  estimator::YawBiasWlsOptions w;
+  w.linearization = s.estimator.linearization == scenes::WlsLinearization::kPaperSingle
+                        ? estimator::WlsLinearization::kPaperSingle
+                        : estimator::WlsLinearization::kIterated;
+  w.max_iterations = s.estimator.max_wls_iterations;
+  w.step_tolerance_rad = DegToRad(s.estimator.wls_step_tolerance_deg);
+  return w;
+}
+}  // namespace
+
+estimator::OverflightCalibrationOptions OverflightOptionsFor(const scenes::Scenario& s) {
+  estimator::OverflightCalibrationOptions o;
+  o.altitude.speed_mps = s.flight.speed_mps;
+  o.altitude.gps_rate_hz = s.sensors.gps_rate_hz;
+  o.altitude.l1 = s.estimator.l1;
+  o.altitude.rectification =
+      s.estimator.rectification == scenes::OverflightRectification::kMountOnly
+          ? estimator::OverflightRectification::kMountOnly
+          : estimator::OverflightRectification::kMeasuredAttitude;
+  o.wls = WlsOptionsFor(s);
+  return o;
+}
+
+estimator::LoiterCalibrationOptions LoiterOptionsFor(const scenes::Scenario& s) {
+  estimator::LoiterCalibrationOptions o;
+  o.altitude.speed_mps = s.flight.speed_mps;
+  o.altitude.gps_rate_hz = s.sensors.gps_rate_hz;
+  o.altitude.l2 = s.estimator.l2;
+  o.wls = WlsOptionsFor(s);
+  o.initial_yaw_bias_rad = DegToRad(s.estimator.initial_yaw_bias_deg);
+  o.tolerance_rad = DegToRad(s.estimator.fixed_point_tolerance_deg);
+  o.max_iterations = s.estimator.fixed_point_max_iterations;
+  return o;
+}
+
+estimator::Attitude AttitudeOf(const scenes::TruthPose& pose) {
+  return {pose.yaw_rad, pose.pitch_rad, pose.roll_rad};
+}
+
+}  // namespace geoloc::harness

@@ -1,0 +1,11 @@
+# Scenario description: YAML files, the camera model, truth trajectories.
+add_library(geoloc_scenes
+  src/camera_model.cpp
+  src/scenario.cpp
+  src/scenario_loader.cpp
+  src/trajectory.cpp
+)
+target_include_directories(geoloc_scenes PUBLIC include)
+target_link_libraries(geoloc_scenes
+  PUBLIC Eigen3::Eigen
+  PRIVATE geoloc_opencv yaml-cpp geoloc_warnings)

@@ -1,0 +1,107 @@
+#pragma once
+// A scenario: everything a run needs to know about the world, the flight, the
+// sensors, the camera and the estimator. Loaded from YAML (scenario_loader.h);
+// the file format is documented in docs/scenario-format.md. Frames and units
+// follow docs/conventions.md: positions in the local NED navigation frame
+// whose origin is `geodetic_origin`, angles in degrees in the file.
+#include <Eigen/Core>
+#include <string>
+
+#include "geoloc/scenes/camera_model.h"
+
+namespace geoloc::scenes {
+
+enum class Maneuver { kOverflight, kLoiter };
+enum class CameraMountKind { kForward, kSide };  // side = starboard (right)
+enum class PathKind { kLine, kArc };
+enum class ArcDirection { kClockwise, kCounterClockwise };  // seen from above
+enum class WlsLinearization { kPaperSingle, kIterated };
+enum class OverflightRectification { kMountOnly, kMeasuredAttitude };
+
+struct GeodeticOrigin {
+  double latitude_deg = 0.0;   // WGS84 latitude of the NED origin, degrees
+  double longitude_deg = 0.0;  // WGS84 longitude of the NED origin, degrees
+  double height_m = 0.0;       // WGS84 ellipsoidal height of the NED origin, metres
+};
+
+struct CameraSpec {
+  CameraMountKind mount = CameraMountKind::kForward;
+  double depression_deg = 45.0;  // optical axis below the body x-y plane, degrees (beta)
+  double frame_rate_hz = 4.0;    // camera frames per second
+  CameraIntrinsics intrinsics;   // from fov_deg or from explicit fx/fy/cx/cy
+};
+
+struct LinePath {
+  double start_north_m = 0.0;  // start position, NED metres
+  double start_east_m = 0.0;
+  double heading_deg = 0.0;  // track direction, degrees clockwise from north
+  double length_m = 100.0;   // path length, metres
+};
+
+struct ArcPath {
+  double center_north_m = 0.0;  // orbit centre, NED metres
+  double center_east_m = 0.0;
+  double radius_m = 73.0;        // orbit radius, metres
+  double start_angle_deg = 0.0;  // bearing of the UAV from the centre at t = 0, deg from north
+  double sweep_deg = 270.0;      // arc flown, degrees (> 0)
+  ArcDirection direction = ArcDirection::kClockwise;
+};
+
+struct FlightSpec {
+  PathKind path = PathKind::kLine;
+  double altitude_m = 45.0;  // height above the NED origin (down = -altitude_m), metres
+  double speed_mps = 3.44;   // ground speed, metres per second
+  LinePath line;
+  ArcPath arc;
+};
+
+struct SensorSpec {
+  double gps_rate_hz = 4.0;         // GPS samples per second (f_GPS)
+  double sigma_horizontal_m = 0.6;  // GPS north and east white noise, 1 sigma, metres
+  double sigma_baro_m = 1.5;        // barometric altitude white noise, 1 sigma, metres
+  double yaw_bias_deg = 30.0;       // constant AHRS yaw bias (delta psi), degrees
+  double sigma_yaw_deg = 5.0;       // AHRS yaw white noise, 1 sigma, degrees
+  double sigma_pitch_deg = 5.0;     // AHRS pitch white noise, 1 sigma, degrees
+  double sigma_roll_deg = 5.0;      // AHRS roll white noise, 1 sigma, degrees
+  double sigma_px = 1.0;            // detected pixel white noise per axis, 1 sigma, pixels
+};
+
+struct PointSpec {
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres
+};
+
+struct TargetSpec {
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres
+  double shot_time_s = 0.0;  // time of the single-shot frame, seconds from the start
+};
+
+struct EstimatorSpec {
+  WlsLinearization linearization =
+      WlsLinearization::kPaperSingle;    // eq (9) as the paper, or iterated
+  int max_wls_iterations = 50;           // cap for the iterated linearisation
+  double wls_step_tolerance_deg = 1e-9;  // iterated WLS stops below this yaw step, degrees
+  int l1 = 0;                            // eq (10) D_pt = l1 V / f_GPS; 0 = int(N/2) (paper)
+  int l2 = 0;                            // eq (12) S_pt = l2 V / f_GPS; 0 = int(N/2)
+  OverflightRectification rectification = OverflightRectification::kMountOnly;
+  double fixed_point_tolerance_deg = 1e-3;  // eq (16) stops when |step| is below, degrees
+  int fixed_point_max_iterations = 30;      // eq (16) iteration cap
+  double initial_yaw_bias_deg = 0.0;        // eq (16) delta psi_0, degrees
+};
+
+struct Scenario {
+  std::string source_path;  // file it was loaded from ("" when built in code)
+  std::string name;
+  Maneuver maneuver = Maneuver::kOverflight;
+  GeodeticOrigin geodetic_origin;
+  CameraSpec camera;
+  FlightSpec flight;
+  SensorSpec sensors;
+  PointSpec goi;
+  TargetSpec target;
+  EstimatorSpec estimator;
+
+  // Empty when valid; otherwise which field is wrong and how to fix it.
+  std::string Check() const;
+};
+
+}  // namespace geoloc::scenes

@@ -1,0 +1,159 @@
+#include "geoloc/scenes/camera_model.h"
+
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace geoloc::scenes {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string Num(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+cv::Matx33d CameraMatrix(const CameraIntrinsics& k) {
+  return cv::Matx33d(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
+}
+
+// OpenCV order: k1, k2, p1, p2, k3.
+cv::Matx<double, 5, 1> DistortionCoefficients(const Distortion& d) {
+  return cv::Matx<double, 5, 1>(d.k1, d.k2, d.p1, d.p2, d.k3);
+}
+
+// Enough iterations that the fixed point converges to machine precision for
+// any distortion a real lens has; the EPS test (reprojection error in pixels)
+// stops it early once it has.
+const cv::TermCriteria kUndistortCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100,
+                                          1e-14);
+
+}  // namespace
+
+std::string CameraIntrinsics::Check() const {
+  if (width_px <= 0) {
+    return "width_px must be > 0 (got " + std::to_string(width_px) +
+           "); use the image width in pixels";
+  }
+  if (height_px <= 0) {
+    return "height_px must be > 0 (got " + std::to_string(height_px) +
+           "); use the image height in pixels";
+  }
+  if (!std::isfinite(fx_px) || !(fx_px > 0.0)) {
+    return "fx_px must be finite and > 0 (got " + Num(fx_px) +
+           "); use the focal length in pixels, (width_px / 2) / tan(horizontal fov / 2)";
+  }
+  if (!std::isfinite(fy_px) || !(fy_px > 0.0)) {
+    return "fy_px must be finite and > 0 (got " + Num(fy_px) +
+           "); use the focal length in pixels, (height_px / 2) / tan(vertical fov / 2)";
+  }
+  if (!std::isfinite(cx_px)) {
+    return "cx_px must be finite (got " + Num(cx_px) +
+           "); use the principal point, (width_px - 1) / 2 for the image centre";
+  }
+  if (!std::isfinite(cy_px)) {
+    return "cy_px must be finite (got " + Num(cy_px) +
+           "); use the principal point, (height_px - 1) / 2 for the image centre";
+  }
+  const struct {
+    const char* name;
+    double value;
+  } coefficients[] = {{"k1", distortion.k1},
+                      {"k2", distortion.k2},
+                      {"p1", distortion.p1},
+                      {"p2", distortion.p2},
+                      {"k3", distortion.k3}};
+  for (const auto& c : coefficients) {
+    if (!std::isfinite(c.value)) {
+      return std::string("distortion.") + c.name + " must be finite (got " + Num(c.value) +
+             "); use 0 for no distortion";
+    }
+  }
+  return "";
+}
+
+CameraIntrinsics CameraIntrinsics::FromFieldOfView(int width_px, int height_px, double fov_deg,
+                                                   bool fov_is_horizontal) {
+  CameraIntrinsics k;
+  k.width_px = width_px;
+  k.height_px = height_px;
+  const double span_px = fov_is_horizontal ? width_px : height_px;
+  const double half_fov_rad = 0.5 * fov_deg * kPi / 180.0;
+  const double f = 0.5 * span_px / std::tan(half_fov_rad);
+  k.fx_px = f;
+  k.fy_px = f;
+  k.cx_px = 0.5 * (width_px - 1);
+  k.cy_px = 0.5 * (height_px - 1);
+  return k;
+}
+
+CameraModel::CameraModel(const CameraIntrinsics& intrinsics) : intrinsics_(intrinsics) {
+  const std::string problem = intrinsics_.Check();
+  if (!problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+}
+
+std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_in_camera) const {
+  if (!(p_in_camera.z() > 0.0)) {
+    return std::nullopt;
+  }
+  const std::vector<cv::Point3d> object = {
+      cv::Point3d(p_in_camera.x(), p_in_camera.y(), p_in_camera.z())};
+  std::vector<cv::Point2d> image;
+  const cv::Vec3d zero(0.0, 0.0, 0.0);
+  cv::projectPoints(object, zero, zero, CameraMatrix(intrinsics_),
+                    DistortionCoefficients(intrinsics_.distortion), image);
+  return Eigen::Vector2d(image[0].x, image[0].y);
+}
+
+Eigen::Vector2d CameraModel::PixelFromNormalized(const Eigen::Vector2d& xy_normalized) const {
+  const std::optional<Eigen::Vector2d> pixel =
+      Project(Eigen::Vector3d(xy_normalized.x(), xy_normalized.y(), 1.0));
+  return *pixel;  // z = 1 is always in front of the camera
+}
+
+Eigen::Vector2d CameraModel::NormalizedFromPixel(const Eigen::Vector2d& pixel) const {
+  return NormalizedFromPixels({pixel})[0];
+}
+
+std::vector<Eigen::Vector2d> CameraModel::NormalizedFromPixels(
+    const std::vector<Eigen::Vector2d>& pixels) const {
+  std::vector<Eigen::Vector2d> normalized;
+  if (pixels.empty()) {
+    return normalized;
+  }
+  std::vector<cv::Point2d> src;
+  src.reserve(pixels.size());
+  for (const Eigen::Vector2d& p : pixels) {
+    src.emplace_back(p.x(), p.y());
+  }
+  std::vector<cv::Point2d> dst;
+  cv::undistortPoints(src, dst, CameraMatrix(intrinsics_),
+                      DistortionCoefficients(intrinsics_.distortion), cv::noArray(), cv::noArray(),
+                      kUndistortCriteria);
+  normalized.reserve(dst.size());
+  for (const cv::Point2d& q : dst) {
+    normalized.emplace_back(q.x, q.y);
+  }
+  return normalized;
+}
+
+Eigen::Vector3d CameraModel::RayFromPixel(const Eigen::Vector2d& pixel) const {
+  const Eigen::Vector2d xy = NormalizedFromPixel(pixel);
+  return Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+}
+
+bool CameraModel::InImage(const Eigen::Vector2d& pixel, double margin_px) const {
+  const double u = pixel.x();
+  const double v = pixel.y();
+  return u >= -0.5 + margin_px && u <= intrinsics_.width_px - 0.5 - margin_px &&
+         v >= -0.5 + margin_px && v <= intrinsics_.height_px - 0.5 - margin_px;
+}
+
+}  // namespace geoloc::scenes

@@ -1,0 +1,139 @@
+#include "geoloc/scenes/scenario.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace geoloc::scenes {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string Num(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// Each returns "" when the value is fine, else the message. NaN fails all.
+std::string Positive(const std::string& field, double value) {
+  if (std::isfinite(value) && value > 0.0) return "";
+  return field + " must be > 0 (got " + Num(value) + ")";
+}
+
+std::string NonNegative(const std::string& field, double value) {
+  if (std::isfinite(value) && value >= 0.0) return "";
+  return field + " must be >= 0 (got " + Num(value) + ")";
+}
+
+std::string Finite(const std::string& field, double value) {
+  if (std::isfinite(value)) return "";
+  return field + " must be a finite number (got " + Num(value) + ")";
+}
+
+std::string InRange(const std::string& field, double value, double lo, double hi) {
+  if (value >= lo && value <= hi) return "";
+  return field + " must be in [" + Num(lo) + ", " + Num(hi) + "] (got " + Num(value) + ")";
+}
+
+std::string AtLeast(const std::string& field, int value, int lo) {
+  if (value >= lo) return "";
+  return field + " must be >= " + std::to_string(lo) + " (got " + std::to_string(value) + ")";
+}
+
+std::string FirstProblem(std::initializer_list<std::string> problems) {
+  for (const std::string& p : problems) {
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
+std::string CheckFlight(const FlightSpec& f, double* duration_s) {
+  std::string p = FirstProblem(
+      {Positive("flight.altitude_m", f.altitude_m), Positive("flight.speed_mps", f.speed_mps)});
+  if (!p.empty()) return p;
+  if (f.path == PathKind::kLine) {
+    p = FirstProblem({Finite("flight.line.start_north_m", f.line.start_north_m),
+                      Finite("flight.line.start_east_m", f.line.start_east_m),
+                      Finite("flight.line.heading_deg", f.line.heading_deg),
+                      Positive("flight.line.length_m", f.line.length_m)});
+    if (!p.empty()) return p;
+    *duration_s = f.line.length_m / f.speed_mps;
+  } else {
+    p = FirstProblem({Finite("flight.arc.center_north_m", f.arc.center_north_m),
+                      Finite("flight.arc.center_east_m", f.arc.center_east_m),
+                      Positive("flight.arc.radius_m", f.arc.radius_m),
+                      Finite("flight.arc.start_angle_deg", f.arc.start_angle_deg)});
+    if (!p.empty()) return p;
+    if (!(f.arc.sweep_deg > 0.0 && f.arc.sweep_deg <= 4 * 360.0)) {
+      return "flight.arc.sweep_deg must be in (0, 1440] degrees (got " + Num(f.arc.sweep_deg) + ")";
+    }
+    *duration_s = f.arc.radius_m * (f.arc.sweep_deg * kPi / 180.0) / f.speed_mps;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string Scenario::Check() const {
+  std::string p = FirstProblem({
+      InRange("geodetic_origin.latitude_deg", geodetic_origin.latitude_deg, -90.0, 90.0),
+      InRange("geodetic_origin.longitude_deg", geodetic_origin.longitude_deg, -180.0, 180.0),
+      Finite("geodetic_origin.height_m", geodetic_origin.height_m),
+  });
+  if (!p.empty()) return p;
+
+  if (!(camera.depression_deg >= 0.0 && camera.depression_deg < 90.0)) {
+    return "camera.depression_deg must be in [0, 90) degrees (got " + Num(camera.depression_deg) +
+           ")";
+  }
+  p = Positive("camera.frame_rate_hz", camera.frame_rate_hz);
+  if (!p.empty()) return p;
+  p = camera.intrinsics.Check();
+  if (!p.empty()) return "camera." + p;
+
+  double duration_s = 0.0;
+  p = CheckFlight(flight, &duration_s);
+  if (!p.empty()) return p;
+
+  p = FirstProblem({
+      Positive("sensors.gps_rate_hz", sensors.gps_rate_hz),
+      NonNegative("sensors.sigma_horizontal_m", sensors.sigma_horizontal_m),
+      NonNegative("sensors.sigma_baro_m", sensors.sigma_baro_m),
+      Finite("sensors.yaw_bias_deg", sensors.yaw_bias_deg),
+      NonNegative("sensors.sigma_yaw_deg", sensors.sigma_yaw_deg),
+      NonNegative("sensors.sigma_pitch_deg", sensors.sigma_pitch_deg),
+      NonNegative("sensors.sigma_roll_deg", sensors.sigma_roll_deg),
+      NonNegative("sensors.sigma_px", sensors.sigma_px),
+  });
+  if (!p.empty()) return p;
+
+  p = FirstProblem({
+      Finite("goi.north_m", goi.p_in_nav.x()),
+      Finite("goi.east_m", goi.p_in_nav.y()),
+      Finite("goi.down_m", goi.p_in_nav.z()),
+      Finite("target.north_m", target.p_in_nav.x()),
+      Finite("target.east_m", target.p_in_nav.y()),
+      Finite("target.down_m", target.p_in_nav.z()),
+  });
+  if (!p.empty()) return p;
+  if (!(target.shot_time_s >= 0.0 && target.shot_time_s <= duration_s)) {
+    const std::string lasts = flight.path == PathKind::kLine
+                                  ? "flight.line.length_m / flight.speed_mps"
+                                  : "flight.arc.radius_m * sweep / flight.speed_mps";
+    return "target.shot_time_s must be within the flight, [0, " + Num(duration_s) + "] s (got " +
+           Num(target.shot_time_s) + "); the flight lasts " + lasts;
+  }
+
+  return FirstProblem({
+      AtLeast("estimator.max_wls_iterations", estimator.max_wls_iterations, 1),
+      Positive("estimator.wls_step_tolerance_deg", estimator.wls_step_tolerance_deg),
+      AtLeast("estimator.l1", estimator.l1, 0),
+      AtLeast("estimator.l2", estimator.l2, 0),
+      Positive("estimator.fixed_point_tolerance_deg", estimator.fixed_point_tolerance_deg),
+      AtLeast("estimator.fixed_point_max_iterations", estimator.fixed_point_max_iterations, 1),
+      Finite("estimator.initial_yaw_bias_deg", estimator.initial_yaw_bias_deg),
+  });
+}
+
+}  // namespace geoloc::scenes

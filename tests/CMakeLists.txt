@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+add_library(geoloc_test_support INTERFACE)
+target_include_directories(geoloc_test_support INTERFACE support)
+target_link_libraries(geoloc_test_support INTERFACE GTest::gmock GTest::gtest_main Eigen3::Eigen)
+target_compile_definitions(geoloc_test_support INTERFACE
+  GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One test program per module, named for it.
+function(geoloc_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(sources)
+    add_executable(geoloc_${module}_tests ${sources})
+    target_link_libraries(geoloc_${module}_tests PRIVATE geoloc_test_support geoloc_warnings ${ARGN})
+    gtest_discover_tests(geoloc_${module}_tests DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+geoloc_module_tests(estimator geoloc_estimator)
+geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
+geoloc_module_tests(renderer geoloc_renderer)
+geoloc_module_tests(harness geoloc_harness)

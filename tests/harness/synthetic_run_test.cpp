@@ -1,0 +1,135 @@
+// End-to-end synthetic mode against analytic truth: noise-free recovery,
+// failure counting, determinism across thread counts.
+#include "geoloc/harness/synthetic_run.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/scenes/scenario_loader.h"
+
+namespace geoloc::harness {
+namespace {
+
+std::string PaperFile(const std::string& name) {
+  return std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/" + name + ".yaml";
+}
+
+std::vector<std::string> NoiseFree() {
+  return {"sensors.sigma_horizontal_m=0", "sensors.sigma_baro_m=0",   "sensors.sigma_yaw_deg=0",
+          "sensors.sigma_pitch_deg=0",    "sensors.sigma_roll_deg=0", "sensors.sigma_px=0"};
+}
+
+class NoiseFreeRecovery : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NoiseFreeRecovery, IteratedRecoversBiasAltitudeAndTarget) {
+  auto sets = NoiseFree();
+  sets.push_back("estimator.linearization=iterated");
+  sets.push_back("estimator.fixed_point_tolerance_deg=1e-10");
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), sets);
+  const SyntheticRunResult r = RunSynthetic(s, 7, 0);
+  ASSERT_TRUE(r.paper.ok) << r.paper.reason << ": " << r.paper.message;
+  EXPECT_GT(r.goi_bearings, 20);
+  EXPECT_LT(std::abs(r.yaw_bias_error_deg), 1e-6 * s.sensors.yaw_bias_deg);
+  EXPECT_LT(std::abs(r.h_error_m), 1e-6 * s.flight.altitude_m);
+  EXPECT_LT(r.paper_error_ned_m.norm(), 1e-6 * (s.target.p_in_nav.norm() + 1.0));
+}
+
+TEST_P(NoiseFreeRecovery, PaperSingleLinearisationLeavesItsResidualBias) {
+  // Expected behaviour, not error: eq (7) is linearised 30 deg from the
+  // truth; noise-free it leaves the truncation bias the estimator tests pin.
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), NoiseFree());
+  const SyntheticRunResult r = RunSynthetic(s, 7, 0);
+  ASSERT_TRUE(r.paper.ok) << r.paper.message;
+  std::printf(
+      "[ residual ] %s: paper single linearisation, noise-free: delta psi error %.4f deg, "
+      "h error %.4f m\n",
+      GetParam().c_str(), r.yaw_bias_error_deg, r.h_error_m);
+  EXPECT_GT(std::abs(r.yaw_bias_error_deg), 0.5);
+  EXPECT_LT(std::abs(r.yaw_bias_error_deg), 3.0);
+  // With no noise the usual approach's error is the pure yaw-bias rotation.
+  ASSERT_TRUE(r.usual.ok);
+  EXPECT_GT(r.usual_error_ned_m.head<2>().norm(), 10.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, NoiseFreeRecovery, ::testing::Values("overflight", "loiter"));
+
+TEST(SyntheticRun, TargetOutOfViewIsACountedFailure) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"target.east_m=500"});
+  MonteCarloOptions o;
+  o.runs = 3;
+  const MonteCarloResult r = RunMonteCarlo(s, o);
+  EXPECT_EQ(r.paper.succeeded, 0);
+  EXPECT_EQ(r.paper.failures.at("target_not_in_view"), 3);
+  EXPECT_EQ(r.usual.failures.at("target_not_in_view"), 3);
+}
+
+TEST(SyntheticRun, GoiNeverInViewIsACountedFailure) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"goi.east_m=400"});
+  const SyntheticRunResult r = RunSynthetic(s, 1, 0);
+  EXPECT_FALSE(r.paper.ok);
+  EXPECT_EQ(r.paper.reason, "goi_never_in_view");
+  EXPECT_TRUE(r.usual.ok);  // the usual approach needs no GOI
+}
+
+TEST(SyntheticRun, NoStereoPairIsACountedFailure) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"estimator.l1=1000"});
+  const SyntheticRunResult r = RunSynthetic(s, 1, 0);
+  EXPECT_FALSE(r.paper.ok);
+  EXPECT_EQ(r.paper.reason, "no_stereo_pair");
+  EXPECT_NE(r.paper.message.find("D_pt"), std::string::npos);
+}
+
+TEST(MonteCarlo, SameFiguresForAnyThreadCount) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("loiter"));
+  MonteCarloOptions o;
+  o.runs = 6;
+  o.seed = 42;
+  o.threads = 1;
+  const std::string one = ToJson(RunMonteCarlo(s, o), s).dump();
+  o.threads = 2;
+  const std::string two = ToJson(RunMonteCarlo(s, o), s).dump();
+  o.threads = 5;
+  const std::string five = ToJson(RunMonteCarlo(s, o), s).dump();
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, five);
+  o.seed = 43;
+  EXPECT_NE(one, ToJson(RunMonteCarlo(s, o), s).dump());
+}
+
+TEST(MonteCarlo, JsonCarriesThePaperTables) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"));
+  MonteCarloOptions o;
+  o.runs = 4;
+  const nlohmann::json j = ToJson(RunMonteCarlo(s, o), s);
+  for (const char* k : {"north_m", "east_m"}) {
+    for (const char* stat : {"rms", "std", "max"}) {
+      EXPECT_TRUE(j["usual"][k].contains(stat)) << k << "." << stat;
+    }
+  }
+  for (const char* k : {"north_m", "east_m", "up_m", "h_m", "yaw_bias_deg"}) {
+    EXPECT_EQ(j["paper"][k]["count"], 4) << k;
+  }
+  EXPECT_EQ(j["paper"]["failed"]["count"], 0);
+  EXPECT_EQ(j["runs"], 4);
+}
+
+TEST(MonteCarlo, LoiterFixedPointHasTheShapeOfTableIII) {
+  // At the paper's settings the iterate is within 0.05 deg of its limit after
+  // at most 6 steps of eq (16), in every run.
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("loiter"));
+  for (std::uint64_t run = 0; run < 5; ++run) {
+    const SyntheticRunResult r = RunSynthetic(s, 3, run);
+    ASSERT_TRUE(r.paper.ok) << r.paper.message;
+    const auto& trace = r.calibration.yaw_bias_trace_rad;
+    const double limit = trace.back();
+    const double at6 = trace[std::min<size_t>(6, trace.size() - 1)];
+    EXPECT_LT(std::abs(at6 - limit) * 180 / M_PI, 0.05) << "run " << run;
+    EXPECT_LE(r.calibration.iterations, 10) << "run " << run;
+  }
+}
+
+}  // namespace
+}  // namespace geoloc::harness

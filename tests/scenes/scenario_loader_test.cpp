@@ -1,0 +1,417 @@
+#include "geoloc/scenes/scenario_loader.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace geoloc::scenes {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::testing::StartsWith;
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string PaperFile(const std::string& name) {
+  return std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/" + name;
+}
+
+// A small valid scenario; the tests below break one line of it at a time.
+const char* const kMinimal =
+    "maneuver: overflight\n"          // 1
+    "camera:\n"                       // 2
+    "  mount: forward\n"              // 3
+    "  width_px: 640\n"               // 4
+    "  height_px: 480\n"              // 5
+    "  fov_deg: 60\n"                 // 6
+    "flight:\n"                       // 7
+    "  path: line\n"                  // 8
+    "  line:\n"                       // 9
+    "    length_m: 100\n"             // 10
+    "goi: {north_m: 0, east_m: 0}\n"  // 11
+    "target:\n"                       // 12
+    "  north_m: 10\n"                 // 13
+    "  shot_time_s: 5\n";             // 14
+
+// kMinimal with `from` replaced by `to` (which may be several lines or none).
+std::string Edited(const std::string& from, const std::string& to) {
+  std::string text = kMinimal;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The ScenarioError message of loading `text`, or "" when it loads.
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    LoadScenarioFromString(text, "x.yaml", overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string ErrorOfFile(const std::string& path, const std::vector<std::string>& overrides) {
+  try {
+    LoadScenario(path, overrides);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioLoader, LoadsThePaperOverflight) {
+  const std::string path = PaperFile("overflight.yaml");
+  const Scenario s = LoadScenario(path);
+  EXPECT_EQ(s.source_path, path);
+  EXPECT_EQ(s.name, "paper-overflight");
+  EXPECT_EQ(s.maneuver, Maneuver::kOverflight);
+  EXPECT_DOUBLE_EQ(s.geodetic_origin.latitude_deg, 1.2966);
+  EXPECT_DOUBLE_EQ(s.geodetic_origin.longitude_deg, 103.7764);
+  EXPECT_DOUBLE_EQ(s.geodetic_origin.height_m, 10.0);
+  EXPECT_EQ(s.camera.mount, CameraMountKind::kForward);
+  EXPECT_DOUBLE_EQ(s.camera.depression_deg, 45.0);
+  EXPECT_DOUBLE_EQ(s.camera.frame_rate_hz, 4.0);
+  const CameraIntrinsics& k = s.camera.intrinsics;
+  EXPECT_EQ(k.width_px, 1024);
+  EXPECT_EQ(k.height_px, 1024);
+  EXPECT_DOUBLE_EQ(k.fx_px, 512.0 / std::tan(15.0 * kPi / 180.0));
+  EXPECT_DOUBLE_EQ(k.fy_px, k.fx_px);
+  EXPECT_DOUBLE_EQ(k.cx_px, 511.5);
+  EXPECT_DOUBLE_EQ(k.cy_px, 511.5);
+  EXPECT_TRUE(k.distortion.IsZero());
+  EXPECT_EQ(s.flight.path, PathKind::kLine);
+  EXPECT_DOUBLE_EQ(s.flight.altitude_m, 45.0);
+  EXPECT_DOUBLE_EQ(s.flight.speed_mps, 3.44);
+  EXPECT_DOUBLE_EQ(s.flight.line.start_north_m, -100.0);
+  EXPECT_DOUBLE_EQ(s.flight.line.start_east_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.flight.line.heading_deg, 0.0);
+  EXPECT_DOUBLE_EQ(s.flight.line.length_m, 115.0);
+  EXPECT_DOUBLE_EQ(s.sensors.gps_rate_hz, 4.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_horizontal_m, 0.6);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_baro_m, 1.5);
+  EXPECT_DOUBLE_EQ(s.sensors.yaw_bias_deg, 30.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_yaw_deg, 5.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_pitch_deg, 5.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_roll_deg, 5.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_px, 1.0);
+  EXPECT_EQ(s.goi.p_in_nav, Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(s.target.p_in_nav, Eigen::Vector3d(58, 5, 0));
+  EXPECT_DOUBLE_EQ(s.target.shot_time_s, 31.98);
+  EXPECT_EQ(s.estimator.linearization, WlsLinearization::kPaperSingle);
+  EXPECT_EQ(s.estimator.l1, 0);
+  EXPECT_EQ(s.estimator.rectification, OverflightRectification::kMountOnly);
+  EXPECT_EQ(s.estimator.max_wls_iterations, 50);  // the default
+  EXPECT_EQ(s.Check(), "");
+}
+
+TEST(ScenarioLoader, LoadsThePaperLoiter) {
+  const Scenario s = LoadScenario(PaperFile("loiter.yaml"));
+  EXPECT_EQ(s.name, "paper-loiter");
+  EXPECT_EQ(s.maneuver, Maneuver::kLoiter);
+  EXPECT_EQ(s.camera.mount, CameraMountKind::kSide);
+  EXPECT_DOUBLE_EQ(s.camera.depression_deg, 45.0);
+  EXPECT_EQ(s.camera.intrinsics.width_px, 1024);
+  EXPECT_EQ(s.flight.path, PathKind::kArc);
+  EXPECT_DOUBLE_EQ(s.flight.arc.center_north_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.flight.arc.center_east_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.flight.arc.radius_m, 73.0);
+  EXPECT_DOUBLE_EQ(s.flight.arc.start_angle_deg, 270.0);
+  EXPECT_DOUBLE_EQ(s.flight.arc.sweep_deg, 270.0);
+  EXPECT_EQ(s.flight.arc.direction, ArcDirection::kClockwise);
+  EXPECT_EQ(s.target.p_in_nav, Eigen::Vector3d(-26, 3, 0));
+  EXPECT_DOUBLE_EQ(s.target.shot_time_s, 100.0);
+  EXPECT_EQ(s.estimator.l2, 0);
+  EXPECT_DOUBLE_EQ(s.estimator.fixed_point_tolerance_deg, 0.001);
+  EXPECT_EQ(s.estimator.fixed_point_max_iterations, 30);
+  EXPECT_DOUBLE_EQ(s.estimator.initial_yaw_bias_deg, 0.0);
+}
+
+TEST(ScenarioLoader, MinimalFileTakesTheDefaults) {
+  const Scenario s = LoadScenarioFromString(kMinimal, "x.yaml");
+  EXPECT_EQ(s.source_path, "");
+  EXPECT_EQ(s.name, "");
+  EXPECT_DOUBLE_EQ(s.camera.depression_deg, CameraSpec().depression_deg);
+  EXPECT_DOUBLE_EQ(s.flight.altitude_m, FlightSpec().altitude_m);
+  EXPECT_DOUBLE_EQ(s.flight.line.length_m, 100.0);
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_px, SensorSpec().sigma_px);
+  EXPECT_EQ(s.target.p_in_nav, Eigen::Vector3d(10, 0, 0));
+  EXPECT_EQ(s.estimator.fixed_point_max_iterations, EstimatorSpec().fixed_point_max_iterations);
+}
+
+TEST(ScenarioLoader, TheExampleOfTheFormatDocLoads) {
+  const Scenario s = LoadScenarioFromString(
+      "maneuver: loiter\n"
+      "camera: {mount: side, width_px: 1024, height_px: 1024, fov_deg: 30}\n"
+      "flight:\n"
+      "  path: arc\n"
+      "  arc: {radius_m: 73, start_angle_deg: 270, sweep_deg: 270, direction: clockwise}\n"
+      "goi: {}\n"
+      "target: {north_m: -26, east_m: 3, shot_time_s: 100}\n",
+      "doc.yaml");
+  EXPECT_EQ(s.maneuver, Maneuver::kLoiter);
+  EXPECT_EQ(s.goi.p_in_nav, Eigen::Vector3d::Zero());
+  EXPECT_DOUBLE_EQ(s.flight.arc.radius_m, 73.0);
+}
+
+TEST(ScenarioLoader, ExplicitIntrinsicsAndDistortion) {
+  const Scenario s =
+      LoadScenarioFromString(Edited("  fov_deg: 60\n",
+                                    "  fx_px: 500\n  fy_px: 505.5\n  cx_px: 320\n  cy_px: 241\n"
+                                    "  distortion: {k1: -0.2, p2: 0.001}\n"),
+                             "x.yaml");
+  const CameraIntrinsics& k = s.camera.intrinsics;
+  EXPECT_EQ(k.width_px, 640);
+  EXPECT_EQ(k.height_px, 480);
+  EXPECT_DOUBLE_EQ(k.fx_px, 500.0);
+  EXPECT_DOUBLE_EQ(k.fy_px, 505.5);
+  EXPECT_DOUBLE_EQ(k.cx_px, 320.0);
+  EXPECT_DOUBLE_EQ(k.cy_px, 241.0);
+  EXPECT_DOUBLE_EQ(k.distortion.k1, -0.2);
+  EXPECT_DOUBLE_EQ(k.distortion.k2, 0.0);
+  EXPECT_DOUBLE_EQ(k.distortion.p2, 0.001);
+}
+
+TEST(ScenarioLoader, VerticalFieldOfView) {
+  const Scenario s = LoadScenarioFromString(
+      Edited("  fov_deg: 60\n", "  fov_deg: 60\n  fov_axis: vertical\n"), "x.yaml");
+  EXPECT_DOUBLE_EQ(s.camera.intrinsics.fy_px, 240.0 / std::tan(30.0 * kPi / 180.0));
+}
+
+TEST(ScenarioLoader, UnknownKeyNamesFileLineAndKey) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "geoloc_scenes_unknown_key_test.yaml").string();
+  {
+    std::ofstream out(path);
+    out << Edited("  height_px: 480\n", "  height_px: 480\n  widht_px: 640\n");
+  }
+  const std::string error = ErrorOfFile(path, {});
+  std::remove(path.c_str());
+  EXPECT_EQ(error, path +
+                       ":6: unknown key 'widht_px' in 'camera' (known: mount, depression_deg, "
+                       "frame_rate_hz, width_px, height_px, fov_deg, fov_axis, fx_px, fy_px, "
+                       "cx_px, cy_px, distortion) (did you mean 'width_px'?)");
+}
+
+TEST(ScenarioLoader, UnknownKeysAnywhere) {
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "sensors:\n  sigma_pxx: 1\n"),
+              AllOf(StartsWith("x.yaml:16: unknown key 'sigma_pxx' in 'sensors' (known: "),
+                    HasSubstr("did you mean 'sigma_px'?")));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "sensor:\n  sigma_px: 1\n"),
+              AllOf(StartsWith("x.yaml:15: unknown key 'sensor' at top level"),
+                    HasSubstr("did you mean 'sensors'?")));
+  EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "  fov_deg: 60\n  distortion: {k4: 0}\n")),
+              StartsWith("x.yaml:7: unknown key 'k4' in 'camera.distortion' (known: k1, k2, p1, "
+                         "p2, k3)"));
+  // Nothing like a known key: no suggestion.
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "zzzzzzzzzzzz: 1\n"),
+              AllOf(HasSubstr("unknown key 'zzzzzzzzzzzz'"), Not(HasSubstr("did you mean"))));
+}
+
+TEST(ScenarioLoader, DuplicateKey) {
+  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: 640\n  width_px: 320\n")),
+            "x.yaml:5: duplicate key 'width_px' in 'camera' (first at line 4)");
+}
+
+TEST(ScenarioLoader, WrongType) {
+  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: abc\n")),
+            "x.yaml:4: camera.width_px: expected an integer, got 'abc'");
+  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: 640.5\n")),
+            "x.yaml:4: camera.width_px: expected an integer, got '640.5'");
+  EXPECT_EQ(ErrorOf(Edited("    length_m: 100\n", "    length_m: [1, 2]\n")),
+            "x.yaml:10: flight.line.length_m: expected a number, got a list");
+  EXPECT_EQ(ErrorOf(Edited("  shot_time_s: 5\n", "  shot_time_s: soon\n")),
+            "x.yaml:14: target.shot_time_s: expected a number, got 'soon'");
+  EXPECT_EQ(ErrorOf(Edited("goi: {north_m: 0, east_m: 0}\n", "goi: 3\n")),
+            "x.yaml:11: goi: expected a map of keys, got '3'");
+  EXPECT_EQ(ErrorOf("- 1\n- 2\n"),
+            "x.yaml:1: expected a map of scenario keys at top level, got a list");
+}
+
+TEST(ScenarioLoader, BadEnumListsTheAllowedValues) {
+  EXPECT_EQ(ErrorOf(Edited("  mount: forward\n", "  mount: front\n")),
+            "x.yaml:3: camera.mount: unknown value 'front' (allowed: forward, side)");
+  EXPECT_EQ(ErrorOf(Edited("maneuver: overflight\n", "maneuver: loitre\n")),
+            "x.yaml:1: maneuver: unknown value 'loitre' (allowed: overflight, loiter) (did you "
+            "mean 'loiter'?)");
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "estimator: {linearization: newton}\n"),
+              HasSubstr("estimator.linearization: unknown value 'newton' (allowed: paper_single, "
+                        "iterated)"));
+}
+
+TEST(ScenarioLoader, MissingRequiredKeyNamesTheParentLine) {
+  EXPECT_EQ(ErrorOf(Edited("  mount: forward\n", "")),
+            "x.yaml:2: missing required key 'mount' in 'camera'");
+  EXPECT_EQ(ErrorOf(Edited("  shot_time_s: 5\n", "")),
+            "x.yaml:12: missing required key 'shot_time_s' in 'target'");
+  EXPECT_EQ(ErrorOf(Edited("  line:\n    length_m: 100\n", "")),
+            "x.yaml:7: missing required key 'line' in 'flight' (flight.path is line)");
+  EXPECT_EQ(ErrorOf(Edited("maneuver: overflight\n", "")),
+            "x.yaml:1: missing required key 'maneuver' at top level");
+  EXPECT_THAT(ErrorOf(Edited("goi: {north_m: 0, east_m: 0}\n", "")),
+              HasSubstr("missing required key 'goi' at top level"));
+}
+
+TEST(ScenarioLoader, FocalLengthFormsAreExclusive) {
+  EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "  fov_deg: 60\n  fx_px: 500\n")),
+              AllOf(StartsWith("x.yaml:7: camera: give either fov_deg"),
+                    HasSubstr("not both (found fov_deg and fx_px)")));
+  EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "  fx_px: 500\n  fy_px: 500\n")),
+              StartsWith("x.yaml:6: camera: missing cx_px, cy_px; the explicit form needs all of"));
+  EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "")),
+              StartsWith("x.yaml:2: camera: no focal length; give fov_deg"));
+  EXPECT_THAT(
+      ErrorOf(Edited("  fov_deg: 60\n",
+                     "  fx_px: 5\n  fy_px: 5\n  cx_px: 5\n  cy_px: 5\n  fov_axis: vertical\n")),
+      StartsWith("x.yaml:10: camera.fov_axis is only used with fov_deg"));
+  EXPECT_EQ(ErrorOf(Edited("  fov_deg: 60\n", "  fov_deg: 180\n")),
+            "x.yaml:6: camera.fov_deg must be in (0, 180) degrees (got 180)");
+}
+
+TEST(ScenarioLoader, PathBlockMustMatchThePath) {
+  EXPECT_THAT(ErrorOf(Edited("  path: line\n", "  path: line\n  arc: {radius_m: 5}\n")),
+              StartsWith("x.yaml:9: flight.arc is only allowed when flight.path is arc"));
+  EXPECT_THAT(ErrorOf(Edited("  path: line\n", "  path: arc\n")),
+              StartsWith("x.yaml:9: flight.line is only allowed when flight.path is line"));
+  EXPECT_EQ(ErrorOf(Edited("  path: line\n  line:\n    length_m: 100\n", "  path: arc\n")),
+            "x.yaml:7: missing required key 'arc' in 'flight' (flight.path is arc)");
+  const Scenario arc = LoadScenarioFromString(
+      Edited("  path: line\n  line:\n    length_m: 100\n",
+             "  path: arc\n  arc: {radius_m: 50, sweep_deg: 90, direction: counterclockwise}\n"),
+      "x.yaml");
+  EXPECT_EQ(arc.flight.path, PathKind::kArc);
+  EXPECT_DOUBLE_EQ(arc.flight.arc.radius_m, 50.0);
+  EXPECT_EQ(arc.flight.arc.direction, ArcDirection::kCounterClockwise);
+}
+
+TEST(ScenarioLoader, CheckFailuresNameTheFile) {
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "  \n", {"flight.speed_mps=-1"}),
+            "x.yaml: flight.speed_mps must be > 0 (got -1)");
+  EXPECT_EQ(ErrorOf(Edited("  path: line\n", "  path: line\n  speed_mps: -1\n")),
+            "x.yaml: flight.speed_mps must be > 0 (got -1)");
+  EXPECT_THAT(ErrorOf(Edited("  shot_time_s: 5\n", "  shot_time_s: 40\n")),
+              StartsWith("x.yaml: target.shot_time_s must be within the flight, [0, 29.06976744] "
+                         "s (got 40)"));
+  EXPECT_EQ(ErrorOf(std::string(kMinimal) + "sensors: {sigma_px: -0.5}\n"),
+            "x.yaml: sensors.sigma_px must be >= 0 (got -0.5)");
+  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: 0\n")).substr(0, 40),
+            "x.yaml: camera.width_px must be > 0 (got");
+}
+
+TEST(ScenarioLoader, FileAndSyntaxErrors) {
+  const std::string missing = "/nonexistent/geoloc/none.yaml";
+  EXPECT_THAT(ErrorOfFile(missing, {}), StartsWith(missing + ": cannot read the scenario file"));
+  EXPECT_THAT(ErrorOf(Edited("  width_px: 640\n", "  width_px: [640\n")),
+              StartsWith("x.yaml:5: YAML syntax error: "));
+  EXPECT_EQ(ErrorOf(""),
+            "x.yaml: expected a map of scenario keys at top level, got an empty value");
+}
+
+TEST(ScenarioLoader, OverridesApplyBeforeReading) {
+  const Scenario s =
+      LoadScenario(PaperFile("overflight.yaml"),
+                   {"camera.fov_deg=40", "sensors.sigma_px=0.5", "estimator.linearization=iterated",
+                    "estimator.max_wls_iterations = 7", "camera.distortion.k1=-0.1"});
+  EXPECT_DOUBLE_EQ(s.camera.intrinsics.fx_px, 512.0 / std::tan(20.0 * kPi / 180.0));
+  EXPECT_DOUBLE_EQ(s.sensors.sigma_px, 0.5);
+  EXPECT_EQ(s.estimator.linearization, WlsLinearization::kIterated);
+  EXPECT_EQ(s.estimator.max_wls_iterations, 7);
+  EXPECT_DOUBLE_EQ(s.camera.intrinsics.distortion.k1, -0.1);
+
+  // Blocks the file lacks are made; later overrides win.
+  const Scenario t = LoadScenarioFromString(
+      kMinimal, "x.yaml",
+      {"estimator.rectification=measured_attitude", "sensors.yaw_bias_deg=10",
+       "sensors.yaw_bias_deg=12", "name=from-cli"});
+  EXPECT_EQ(t.estimator.rectification, OverflightRectification::kMeasuredAttitude);
+  EXPECT_DOUBLE_EQ(t.sensors.yaw_bias_deg, 12.0);
+  EXPECT_EQ(t.name, "from-cli");
+
+  const Scenario loiter =
+      LoadScenario(PaperFile("loiter.yaml"), {"flight.arc.direction=counterclockwise"});
+  EXPECT_EQ(loiter.flight.arc.direction, ArcDirection::kCounterClockwise);
+}
+
+TEST(ScenarioLoader, OverrideErrorsNameTheOverride) {
+  EXPECT_THAT(ErrorOfFile(PaperFile("overflight.yaml"), {"sensors.sigma_pxx=0.5"}),
+              AllOf(StartsWith("--set sensors.sigma_pxx=0.5: unknown key 'sigma_pxx' in "
+                               "'sensors' (known: gps_rate_hz, "),
+                    HasSubstr("did you mean 'sigma_px'?")));
+  EXPECT_THAT(ErrorOf(kMinimal, {"foo.bar=1"}),
+              StartsWith("--set foo.bar=1: unknown key 'foo' at top level"));
+  EXPECT_EQ(ErrorOf(kMinimal, {"camera.width_px=abc"}),
+            "--set camera.width_px=abc: camera.width_px: expected an integer, got 'abc'");
+  EXPECT_THAT(ErrorOfFile(PaperFile("overflight.yaml"), {"camera.fx_px=500"}),
+              StartsWith("--set camera.fx_px=500: camera: give either fov_deg"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"camera.mount.side=1"}),
+              StartsWith("--set camera.mount.side=1: 'camera.mount' holds 'forward', not a map"));
+  EXPECT_EQ(ErrorOf(kMinimal, {"sensors.sigma_px"}),
+            "--set sensors.sigma_px: malformed override; expected path.to.key=value");
+  EXPECT_EQ(ErrorOf(kMinimal, {"=3"}),
+            "--set =3: malformed override; the key path before '=' is empty");
+  EXPECT_EQ(ErrorOf(kMinimal, {"sensors..sigma_px=3"}),
+            "--set sensors..sigma_px=3: malformed override; empty key in the path "
+            "'sensors..sigma_px'");
+  EXPECT_THAT(ErrorOf(kMinimal, {"sensors.sigma_px=[1"}),
+              StartsWith("--set sensors.sigma_px=[1: cannot read the value as YAML"));
+}
+
+TEST(ScenarioCheck, CodeBuiltScenario) {
+  Scenario s;
+  s.camera.intrinsics = CameraIntrinsics::FromFieldOfView(640, 480, 60.0, true);
+  s.target.shot_time_s = 1.0;
+  ASSERT_EQ(s.Check(), "");
+
+  Scenario bad = s;
+  bad.camera.depression_deg = 90.0;
+  EXPECT_EQ(bad.Check(), "camera.depression_deg must be in [0, 90) degrees (got 90)");
+  bad = s;
+  bad.camera.frame_rate_hz = 0.0;
+  EXPECT_EQ(bad.Check(), "camera.frame_rate_hz must be > 0 (got 0)");
+  bad = s;
+  bad.sensors.gps_rate_hz = std::nan("");
+  EXPECT_EQ(bad.Check(), "sensors.gps_rate_hz must be > 0 (got nan)");
+  bad = s;
+  bad.flight.line.length_m = 0.0;
+  EXPECT_EQ(bad.Check(), "flight.line.length_m must be > 0 (got 0)");
+  bad = s;
+  bad.estimator.l1 = -1;
+  EXPECT_EQ(bad.Check(), "estimator.l1 must be >= 0 (got -1)");
+  bad = s;
+  bad.estimator.fixed_point_max_iterations = 0;
+  EXPECT_EQ(bad.Check(), "estimator.fixed_point_max_iterations must be >= 1 (got 0)");
+  bad = s;
+  bad.estimator.wls_step_tolerance_deg = 0.0;
+  EXPECT_EQ(bad.Check(), "estimator.wls_step_tolerance_deg must be > 0 (got 0)");
+  bad = s;
+  bad.target.shot_time_s = -0.1;
+  EXPECT_THAT(bad.Check(), StartsWith("target.shot_time_s must be within the flight"));
+
+  Scenario arc = s;
+  arc.flight.path = PathKind::kArc;
+  arc.flight.line.length_m = -1.0;  // the unused path is not checked
+  EXPECT_EQ(arc.Check(), "");
+  arc.flight.arc.sweep_deg = 1441.0;
+  EXPECT_EQ(arc.Check(), "flight.arc.sweep_deg must be in (0, 1440] degrees (got 1441)");
+  arc.flight.arc.sweep_deg = 0.0;
+  EXPECT_EQ(arc.Check(), "flight.arc.sweep_deg must be in (0, 1440] degrees (got 0)");
+  arc.flight.arc.sweep_deg = 90.0;
+  arc.flight.arc.radius_m = 0.0;
+  EXPECT_EQ(arc.Check(), "flight.arc.radius_m must be > 0 (got 0)");
+  arc.flight.arc.radius_m = 10.0;  // 15.7 m of arc at 3.44 m/s: 4.57 s
+  arc.target.shot_time_s = 4.5;
+  EXPECT_EQ(arc.Check(), "");
+  arc.target.shot_time_s = 4.6;
+  EXPECT_THAT(arc.Check(), StartsWith("target.shot_time_s must be within the flight"));
+}
+
+}  // namespace
+}  // namespace geoloc::scenes
