@@ -1,4 +1,5 @@
-# The paper's method and better ones: pure math on Eigen, nothing of ours.
+# The paper's method and better ones: pure math on Eigen (Ceres Solver, private,
+# for the joint estimator and the target fusion), nothing of ours.
 add_library(geoloc_estimator
   src/status.cpp
   src/rotation.cpp
@@ -8,6 +9,12 @@ add_library(geoloc_estimator
   src/loiter_altitude.cpp
   src/calibration.cpp
   src/target_geolocation.cpp
+  src/ray_model.cpp
+  src/consistency.cpp
+  src/cramer_rao.cpp
+  src/joint_estimator.cpp
+  src/target_fusion.cpp
+  src/terrain_geolocation.cpp
 )
 target_include_directories(geoloc_estimator PUBLIC include)
-target_link_libraries(geoloc_estimator PUBLIC Eigen3::Eigen PRIVATE geoloc_warnings)
+target_link_libraries(geoloc_estimator PUBLIC Eigen3::Eigen PRIVATE geoloc_warnings Ceres::ceres)

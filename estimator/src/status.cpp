@@ -20,6 +20,8 @@ const char* StatusName(Status status) {
       return "singular_normal_matrix";
     case Status::kNoConvergence:
       return "no_convergence";
+    case Status::kNoIntersection:
+      return "no_intersection";
   }
   return "unknown";
 }

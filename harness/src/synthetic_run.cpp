@@ -32,26 +32,30 @@ SyntheticObservations ObserveSynthetic(const scenes::Scenario& scenario, std::ui
   const scenes::Trajectory trajectory(scenario.flight);
   const scenes::CameraModel camera(scenario.camera.intrinsics);
   const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
-  SensorSimulator sensors(scenario.sensors, seed, run_index);
+  const NavTimeline nav = SimulateNavigation(trajectory, scenario.sensors, seed, run_index);
+  PixelNoise pixel_noise(scenario.sensors.sigma_px, seed, run_index);
 
   const double period = 1.0 / scenario.camera.frame_rate_hz;
   obs.frames = static_cast<int>(std::floor(trajectory.duration_s() / period + 1e-9)) + 1;
   const int shot_frame = static_cast<int>(std::lround(scenario.target.shot_time_s / period));
   for (int k = 0; k < obs.frames; ++k) {
     const scenes::TruthPose truth = trajectory.At(k * period);
-    const FrameNoise noise = sensors.Measure(truth);
+    const estimator::NavMeasurement measured = nav.At(truth.time_s);
+    // Both draws happen every frame, in view or not (determinism contract).
+    const Eigen::Vector2d goi_noise = pixel_noise.Draw();
+    const Eigen::Vector2d target_noise = pixel_noise.Draw();
     if (auto px = ProjectAtTruth(camera, R_body_from_camera, truth, scenario.goi.p_in_nav)) {
       estimator::Bearing b;
-      b.nav = noise.nav;
-      b.xy_image = camera.NormalizedFromPixel(*px + noise.goi_pixel_noise);
+      b.nav = measured;
+      b.xy_image = camera.NormalizedFromPixel(*px + goi_noise);
       obs.goi_bearings.push_back(b);
     }
     if (k == shot_frame) {
       obs.target_shot_time_s = truth.time_s;
       if (auto px = ProjectAtTruth(camera, R_body_from_camera, truth, scenario.target.p_in_nav)) {
         obs.target_in_view = true;
-        obs.target_bearing.nav = noise.nav;
-        obs.target_bearing.xy_image = camera.NormalizedFromPixel(*px + noise.target_pixel_noise);
+        obs.target_bearing.nav = measured;
+        obs.target_bearing.xy_image = camera.NormalizedFromPixel(*px + target_noise);
       }
     }
   }

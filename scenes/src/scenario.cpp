@@ -73,6 +73,95 @@ std::string CheckFlight(const FlightSpec& f, double* duration_s) {
   return "";
 }
 
+std::string Unit(const std::string& field, double value) {
+  if (value >= 0.0 && value <= 1.0) return "";
+  return field + " must be in [0, 1] (got " + Num(value) + ")";
+}
+
+std::string CheckWorld(const Scenario& s) {
+  const WorldSpec& w = s.world;
+  const GroundSpec& g = w.ground;
+  std::string p;
+  if (g.kind == GroundKind::kPlane) {
+    p = FirstProblem({Positive("world.ground.texture_size_m", g.texture_size_m),
+                      Finite("world.ground.down_m", g.down_m),
+                      Unit("world.ground.albedo", g.albedo)});
+    if (!p.empty()) return p;
+    if (!g.gltf.empty()) {
+      return "world.ground.gltf is only used with world.ground.kind: gltf; remove it or set kind: "
+             "gltf";
+    }
+  } else if (g.gltf.empty()) {
+    return "world.ground.gltf must name a glTF 2.0 file when world.ground.kind is gltf";
+  }
+  for (size_t i = 0; i < w.tags.size(); ++i) {
+    const TagSpec& t = w.tags[i];
+    const std::string at = "world.tags[" + std::to_string(i) + "]";
+    if (t.family.empty()) return at + ".family must name an AprilTag family (e.g. tag36h11)";
+    if (t.id < 0) return at + ".id must be >= 0 (got " + std::to_string(t.id) + ")";
+    p = FirstProblem({Positive(at + ".size_m", t.size_m), Finite(at + ".north_m", t.p_in_nav.x()),
+                      Finite(at + ".east_m", t.p_in_nav.y()), Finite(at + ".down_m", t.p_in_nav.z()),
+                      Finite(at + ".yaw_deg", t.yaw_deg), Unit(at + ".black_albedo", t.black_albedo),
+                      Unit(at + ".white_albedo", t.white_albedo)});
+    if (!p.empty()) return p;
+    if (t.role != TagRole::kClutter) {
+      const bool goi = t.role == TagRole::kGoi;
+      const Eigen::Vector3d& point = goi ? s.goi.p_in_nav : s.target.p_in_nav;
+      if ((t.p_in_nav - point).norm() > 1e-3) {
+        const std::string name = goi ? "goi" : "target";
+        return at + " has role " + name + " but its centre (" + Num(t.p_in_nav.x()) + ", " +
+               Num(t.p_in_nav.y()) + ", " + Num(t.p_in_nav.z()) + ") is not " + name + " (" +
+               Num(point.x()) + ", " + Num(point.y()) + ", " + Num(point.z()) +
+               "); give both the same north_m, east_m, down_m";
+      }
+    }
+  }
+  for (size_t i = 0; i < w.models.size(); ++i) {
+    const ModelSpec& m = w.models[i];
+    const std::string at = "world.models[" + std::to_string(i) + "]";
+    if (m.gltf.empty()) return at + ".gltf must name a glTF 2.0 file";
+    p = FirstProblem({Finite(at + ".north_m", m.p_in_nav.x()), Finite(at + ".east_m", m.p_in_nav.y()),
+                      Finite(at + ".down_m", m.p_in_nav.z()), Finite(at + ".yaw_deg", m.yaw_deg),
+                      Positive(at + ".scale", m.scale)});
+    if (!p.empty()) return p;
+  }
+  return "";
+}
+
+std::string CheckRender(const RenderSpec& r) {
+  const int n = static_cast<int>(std::lround(std::sqrt(static_cast<double>(r.spp))));
+  if (r.spp < 1 || r.spp > 256 || n * n != r.spp) {
+    return "render.spp must be a square number in [1, 256] (1, 4, 9, 16, ...) (got " +
+           std::to_string(r.spp) + ")";
+  }
+  std::string p = FirstProblem({
+      Positive("render.exposure", r.exposure),
+      Positive("render.gamma", r.gamma),
+      Finite("render.sun_azimuth_deg", r.sun_azimuth_deg),
+      NonNegative("render.sun_irradiance", r.sun_irradiance),
+      NonNegative("render.sky_ambient", r.sky_ambient),
+      NonNegative("render.noise.electrons_at_white", r.noise.electrons_at_white),
+      NonNegative("render.noise.read_noise_e", r.noise.read_noise_e),
+      NonNegative("render.exposure_time_s", r.exposure_time_s),
+  });
+  if (!p.empty()) return p;
+  if (!(r.sun_elevation_deg > 0.0 && r.sun_elevation_deg <= 90.0)) {
+    return "render.sun_elevation_deg must be in (0, 90] degrees (got " + Num(r.sun_elevation_deg) +
+           ")";
+  }
+  if (r.noise.read_noise_e > 0.0 && r.noise.electrons_at_white == 0.0) {
+    return "render.noise.read_noise_e needs render.noise.electrons_at_white > 0 (the electrons "
+           "that make full scale)";
+  }
+  if (r.motion_blur && r.spp == 1) {
+    return "render.motion_blur needs render.spp > 1 (the samples are spread over the exposure)";
+  }
+  if (r.motion_blur && !(r.exposure_time_s > 0.0)) {
+    return "render.motion_blur needs render.exposure_time_s > 0";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string Scenario::Check() const {
@@ -125,7 +214,7 @@ std::string Scenario::Check() const {
            Num(target.shot_time_s) + "); the flight lasts " + lasts;
   }
 
-  return FirstProblem({
+  p = FirstProblem({
       AtLeast("estimator.max_wls_iterations", estimator.max_wls_iterations, 1),
       Positive("estimator.wls_step_tolerance_deg", estimator.wls_step_tolerance_deg),
       AtLeast("estimator.l1", estimator.l1, 0),
@@ -134,6 +223,10 @@ std::string Scenario::Check() const {
       AtLeast("estimator.fixed_point_max_iterations", estimator.fixed_point_max_iterations, 1),
       Finite("estimator.initial_yaw_bias_deg", estimator.initial_yaw_bias_deg),
   });
+  if (!p.empty()) return p;
+  p = CheckWorld(*this);
+  if (!p.empty()) return p;
+  return CheckRender(render);
 }
 
 }  // namespace geoloc::scenes

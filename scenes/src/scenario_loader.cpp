@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -206,6 +207,52 @@ class Block {
     Fail(key, PathOf(key) + ": expected an integer, got " + Describe(*value));
   }
 
+  void Bool(const std::string& key, bool* out) const {
+    const YAML::Node* value = Find(key);
+    if (!value) return;
+    if (value->IsScalar()) {
+      const std::string& text = value->Scalar();
+      if (text == "true" || text == "false") {
+        *out = text == "true";
+        return;
+      }
+    }
+    Fail(key, PathOf(key) + ": expected true or false, got " + Describe(*value));
+  }
+
+  void UInt64(const std::string& key, std::uint64_t* out) const {
+    const YAML::Node* value = Find(key);
+    if (!value) return;
+    if (value->IsScalar()) {
+      const std::string& text = value->Scalar();
+      std::uint64_t parsed = 0;
+      const char* end = text.data() + text.size();
+      const auto result = std::from_chars(text.data(), end, parsed, 10);
+      if (!text.empty() && result.ec == std::errc() && result.ptr == end) {
+        *out = parsed;
+        return;
+      }
+    }
+    Fail(key, PathOf(key) + ": expected a non-negative integer, got " + Describe(*value));
+  }
+
+  // The maps of a list value, each checked against `known`; paths key[i].
+  std::vector<Block> Items(const std::string& key, const std::vector<std::string>& known) const {
+    std::vector<Block> items;
+    const auto it = entries_.find(key);
+    if (it == entries_.end()) return items;
+    const YAML::Node& list = it->second.value;
+    if (!list.IsSequence()) {
+      Fail(key, PathOf(key) + ": expected a list of maps, got " + Describe(list));
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node item = list[i];
+      const YAML::Mark mark = item.Mark().line < 0 ? it->second.mark : item.Mark();
+      items.emplace_back(ctx_, item, PathOf(key) + "[" + std::to_string(i) + "]", mark, known);
+    }
+    return items;
+  }
+
   template <typename E>
   void Enum(const std::string& key, const EnumValues<E>& values, E* out) const {
     const YAML::Node* value = Find(key);
@@ -363,6 +410,82 @@ void ReadPoint(const Block& b, Eigen::Vector3d* p) {
   b.Double("down_m", &p->z());
 }
 
+void ReadWorld(const Block& w, WorldSpec* world) {
+  if (w.Has("ground")) {
+    const Block g =
+        w.Child("ground", {"kind", "texture", "texture_size_m", "down_m", "gltf", "albedo"});
+    GroundSpec& out = world->ground;
+    g.Enum<GroundKind>("kind", {{"plane", GroundKind::kPlane}, {"gltf", GroundKind::kGltf}},
+                       &out.kind);
+    g.String("texture", &out.texture);
+    g.Double("texture_size_m", &out.texture_size_m);
+    g.Double("down_m", &out.down_m);
+    g.String("gltf", &out.gltf);
+    g.Double("albedo", &out.albedo);
+    if (out.kind == GroundKind::kGltf) {
+      for (const char* key : {"texture", "texture_size_m", "down_m", "albedo"}) {
+        if (g.Has(key)) {
+          g.Fail(key, std::string("world.ground.") + key +
+                          " is only used with kind: plane (a glTF terrain carries its own "
+                          "material); remove it");
+        }
+      }
+      g.Require("gltf", " (world.ground.kind is gltf)");
+    }
+  }
+  for (const Block& t : w.Items("tags", {"family", "id", "size_m", "north_m", "east_m", "down_m",
+                                         "yaw_deg", "role", "black_albedo", "white_albedo"})) {
+    TagSpec tag;
+    t.String("family", &tag.family);
+    t.Require("id");
+    t.Int("id", &tag.id);
+    t.Require("size_m");
+    t.Double("size_m", &tag.size_m);
+    ReadPoint(t, &tag.p_in_nav);
+    t.Double("yaw_deg", &tag.yaw_deg);
+    t.Enum<TagRole>(
+        "role",
+        {{"goi", TagRole::kGoi}, {"target", TagRole::kTarget}, {"clutter", TagRole::kClutter}},
+        &tag.role);
+    t.Double("black_albedo", &tag.black_albedo);
+    t.Double("white_albedo", &tag.white_albedo);
+    world->tags.push_back(tag);
+  }
+  for (const Block& m :
+       w.Items("models", {"gltf", "north_m", "east_m", "down_m", "yaw_deg", "scale"})) {
+    ModelSpec model;
+    m.Require("gltf");
+    m.String("gltf", &model.gltf);
+    ReadPoint(m, &model.p_in_nav);
+    m.Double("yaw_deg", &model.yaw_deg);
+    m.Double("scale", &model.scale);
+    world->models.push_back(model);
+  }
+}
+
+void ReadRender(const Block& r, RenderSpec* render) {
+  r.Int("spp", &render->spp);
+  r.UInt64("seed", &render->seed);
+  r.Double("exposure", &render->exposure);
+  r.Double("gamma", &render->gamma);
+  r.Double("sun_azimuth_deg", &render->sun_azimuth_deg);
+  r.Double("sun_elevation_deg", &render->sun_elevation_deg);
+  r.Double("sun_irradiance", &render->sun_irradiance);
+  r.Double("sky_ambient", &render->sky_ambient);
+  r.Bool("shadows", &render->shadows);
+  if (r.Has("noise")) {
+    const Block n = r.Child("noise", {"electrons_at_white", "read_noise_e"});
+    n.Double("electrons_at_white", &render->noise.electrons_at_white);
+    n.Double("read_noise_e", &render->noise.read_noise_e);
+  }
+  r.Double("exposure_time_s", &render->exposure_time_s);
+  r.Bool("motion_blur", &render->motion_blur);
+  r.Enum<RenderOutput>("output", {{"grey", RenderOutput::kGrey}, {"rgb", RenderOutput::kRgb}},
+                       &render->output);
+  r.Bool("depth_exr", &render->depth_exr);
+  r.Bool("id_mask", &render->id_mask);
+}
+
 Scenario Read(const Context& ctx, const YAML::Node& root) {
   if (!root.IsMap()) {
     ctx.Fail("", root.Mark(),
@@ -370,7 +493,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   }
   const Block top(ctx, root, "", root.Mark(),
                   {"name", "maneuver", "geodetic_origin", "camera", "flight", "sensors", "goi",
-                   "target", "estimator"});
+                   "target", "estimator", "world", "render"});
   Scenario s;
   top.String("name", &s.name);
   top.Require("maneuver");
@@ -439,6 +562,19 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     b.Double("fixed_point_tolerance_deg", &e.fixed_point_tolerance_deg);
     b.Int("fixed_point_max_iterations", &e.fixed_point_max_iterations);
     b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
+  }
+
+  if (top.Has("world")) {
+    s.has_world = true;
+    ReadWorld(top.Child("world", {"ground", "tags", "models"}), &s.world);
+  }
+  if (top.Has("render")) {
+    s.has_render = true;
+    ReadRender(top.Child("render", {"spp", "seed", "exposure", "gamma", "sun_azimuth_deg",
+                                    "sun_elevation_deg", "sun_irradiance", "sky_ambient",
+                                    "shadows", "noise", "exposure_time_s", "motion_blur",
+                                    "output", "depth_exr", "id_mask"}),
+               &s.render);
   }
   return s;
 }

@@ -14,6 +14,7 @@ enum class Status {
   kRayAboveHorizon,       // a bearing does not meet the ground plane, eq (1)
   kSingularNormalMatrix,  // the normal matrix of eq (9) cannot be inverted
   kNoConvergence,         // an iteration hit its cap, eqs (9) iterated, (16)
+  kNoIntersection,        // a terrain ray cast met no terrain within its range
 };
 
 // Stable snake_case name, used in reports and JSON ("too_few_bearings").

@@ -1,15 +1,18 @@
 #pragma once
-// Sensor simulation for one run: GPS, baro and an AHRS whose yaw carries a
-// constant bias plus white noise (eqs (4)-(5)), and pixel noise on the
-// detections. Truth stays in TruthPose; only this class makes measurements.
+// Sensor simulation for one run. GPS, baro and AHRS are sampled at
+// sensors.gps_rate_hz (eqs (4)-(5): white noise, the AHRS yaw with a constant
+// bias); the navigation state of a camera frame is interpolated from those
+// samples to the frame's time, so camera and GPS rates are independent.
+// Pixel noise is drawn per frame from its own stream. Truth stays in
+// scenes::TruthPose; only this file makes measurements.
 //
-// Determinism: every frame draws the same fixed sequence of numbers (nav,
-// then GOI pixel, then target pixel) whether or not anything is in view, so
-// run i of seed S sees the same noise whatever else changes or whichever
-// thread runs it.
+// Determinism: the run's generators are seeded from (seed, run index,
+// stream), never from a thread, and each draws in a fixed order, so run i of
+// seed S sees the same noise whatever the thread count.
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "geoloc/estimator/bearing.h"
 #include "geoloc/scenes/scenario.h"
@@ -17,25 +20,36 @@
 
 namespace geoloc::harness {
 
-struct FrameNoise {
-  estimator::NavMeasurement nav;                                 // measured state at the frame
-  Eigen::Vector2d goi_pixel_noise = Eigen::Vector2d::Zero();     // pixels
-  Eigen::Vector2d target_pixel_noise = Eigen::Vector2d::Zero();  // pixels
-};
-
-class SensorSimulator {
+// Measured navigation samples in time order, interpolated linearly (yaw along
+// the shorter arc); clamped to the first and last sample outside their span.
+class NavTimeline {
  public:
-  // The generator of run `run_index` of seed `seed`.
-  SensorSimulator(const scenes::SensorSpec& sensors, std::uint64_t seed, std::uint64_t run_index);
-
-  // Measurements at one frame, given its truth pose.
-  FrameNoise Measure(const scenes::TruthPose& truth);
+  explicit NavTimeline(std::vector<estimator::NavMeasurement> samples);
+  estimator::NavMeasurement At(double time_s) const;
+  const std::vector<estimator::NavMeasurement>& samples() const { return samples_; }
 
  private:
-  double Gauss(double sigma);
-  scenes::SensorSpec sensors_;
+  std::vector<estimator::NavMeasurement> samples_;
+};
+
+// GPS/baro/AHRS samples at sensors.gps_rate_hz over the whole trajectory.
+NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
+                               const scenes::SensorSpec& sensors, std::uint64_t seed,
+                               std::uint64_t run_index);
+
+// Per-frame detection noise, N(0, sigma_px^2) on each pixel axis.
+class PixelNoise {
+ public:
+  PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index);
+  Eigen::Vector2d Draw();
+
+ private:
+  double sigma_px_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
+
+// The generator of stream `stream` of run `run_index` of seed `seed`.
+std::mt19937_64 MakeRunRng(std::uint64_t seed, std::uint64_t run_index, std::uint32_t stream);
 
 }  // namespace geoloc::harness

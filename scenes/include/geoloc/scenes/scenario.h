@@ -5,7 +5,9 @@
 // follow docs/conventions.md: positions in the local NED navigation frame
 // whose origin is `geodetic_origin`, angles in degrees in the file.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "geoloc/scenes/camera_model.h"
 
@@ -88,6 +90,71 @@ struct EstimatorSpec {
   double initial_yaw_bias_deg = 0.0;        // eq (16) delta psi_0, degrees
 };
 
+// ---- The rendered world (`world:`) and image formation (`render:`). -------
+// Both are optional: a scenario without them is the synthetic (projection
+// only) scenario of the paper. docs/scenario-format.md documents the keys;
+// docs/renderer.md what the renderer does with them.
+
+enum class GroundKind { kPlane, kGltf };
+enum class TagRole { kGoi, kTarget, kClutter };
+enum class RenderOutput { kGrey, kRgb };
+
+struct GroundSpec {
+  GroundKind kind = GroundKind::kPlane;
+  std::string texture;           // plane: tiled image file, relative to the scenario file ("" = none)
+  double texture_size_m = 8.0;   // plane: ground metres covered by one texture tile, metres
+  double down_m = 0.0;           // plane: height of the plane, NED down, metres
+  std::string gltf;              // gltf: terrain mesh file (glTF 2.0), relative to the scenario file
+  double albedo = 0.3;           // plane: reflectance multiplying the texture (or alone), unitless [0, 1]
+};
+
+struct TagSpec {
+  std::string family = "tag36h11";  // AprilTag family name (any the AprilTag library ships)
+  int id = 0;                       // code index within the family, [0, family size)
+  double size_m = 1.0;              // edge of the black border square (the detected quad), metres
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // tag centre, NED metres; lies flat, face up
+  double yaw_deg = 0.0;  // rotation about down, degrees; 0 = the printed top edge faces north
+  TagRole role = TagRole::kClutter;  // goi / target tags must sit at goi / target
+  double black_albedo = 0.03;        // reflectance of the black print, unitless [0, 1]
+  double white_albedo = 0.8;         // reflectance of the white print, unitless [0, 1]
+};
+
+struct ModelSpec {
+  std::string gltf;  // glTF 2.0 file, relative to the scenario file
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // where the model origin goes, NED metres
+  double yaw_deg = 0.0;  // rotation about down, degrees clockwise from north
+  double scale = 1.0;    // uniform scale of the model's metres, unitless
+};
+
+struct WorldSpec {
+  GroundSpec ground;
+  std::vector<TagSpec> tags;
+  std::vector<ModelSpec> models;
+};
+
+struct SensorNoiseSpec {
+  double electrons_at_white = 0.0;  // photo-electrons at linear value 1 (Poisson); 0 = no shot noise
+  double read_noise_e = 0.0;        // Gaussian read noise, electrons rms (needs electrons_at_white > 0)
+};
+
+struct RenderSpec {
+  int spp = 4;                 // samples per pixel, a square number (1, 4, 9, ...): n x n strata
+  std::uint64_t seed = 1;      // sensor noise seed; frame k draws from (seed, k)
+  double exposure = 1.0;       // linear gain from radiance to sensor value (1 = full scale), unitless
+  double gamma = 2.2;          // encoded = linear^(1/gamma), unitless (1 = linear)
+  double sun_azimuth_deg = 135.0;   // direction to the sun, degrees clockwise from north
+  double sun_elevation_deg = 50.0;  // sun above the horizon, degrees (0, 90]
+  double sun_irradiance = 0.8;      // sun irradiance on a surface facing it, unitless (full scale = 1)
+  double sky_ambient = 0.35;        // sky irradiance on any surface, unitless
+  bool shadows = true;              // sun shadows by occlusion rays
+  SensorNoiseSpec noise;
+  double exposure_time_s = 0.0;  // shutter open time, seconds (for motion blur)
+  bool motion_blur = false;      // spread the samples over the exposure (needs spp > 1)
+  RenderOutput output = RenderOutput::kGrey;
+  bool depth_exr = false;  // also write camera-z depth, float EXR, metres
+  bool id_mask = false;    // also write a 16-bit PNG of 1 + tag index (0 = no tag)
+};
+
 struct Scenario {
   std::string source_path;  // file it was loaded from ("" when built in code)
   std::string name;
@@ -99,6 +166,10 @@ struct Scenario {
   PointSpec goi;
   TargetSpec target;
   EstimatorSpec estimator;
+  bool has_world = false;   // the file has a `world:` block
+  WorldSpec world;
+  bool has_render = false;  // the file has a `render:` block
+  RenderSpec render;
 
   // Empty when valid; otherwise which field is wrong and how to fix it.
   std::string Check() const;

@@ -1,0 +1,263 @@
+#include "geoloc/estimator/joint_estimator.h"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "ray_model.h"
+
+namespace geoloc::estimator {
+
+std::string JointEstimatorOptions::Check() const {
+  if (weight_updates < 1) return "JointEstimatorOptions.weight_updates must be >= 1";
+  if (max_solver_iterations < 1) return "JointEstimatorOptions.max_solver_iterations must be >= 1";
+  if (!(function_tolerance > 0.0) || !(gradient_tolerance > 0.0) ||
+      !(parameter_tolerance > 0.0)) {
+    return "JointEstimatorOptions tolerances must be > 0";
+  }
+  if (!(robust_loss_scale >= 0.0) || !std::isfinite(robust_loss_scale)) {
+    return "JointEstimatorOptions.robust_loss_scale must be finite and >= 0";
+  }
+  if (!(min_depth_m > 0.0)) return "JointEstimatorOptions.min_depth_m must be > 0";
+  if (!(covariance_floor > 0.0)) return "JointEstimatorOptions.covariance_floor must be > 0";
+  return "";
+}
+
+double JointEstimate::yaw_bias_sigma_rad() const { return std::sqrt(std::max(0.0, covariance(3, 3))); }
+double JointEstimate::h_sigma_m() const { return std::sqrt(std::max(0.0, covariance(4, 4))); }
+
+namespace {
+
+// The whitened reprojection residual W_k r_k(g, dpsi) of one bearing.
+struct GoiReprojection {
+  Eigen::Vector2d z;
+  internal::Pose6 pose;  // measured, yaw uncorrected
+  Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
+  Eigen::Matrix3d R_camera_from_body;
+
+  template <typename T>
+  bool operator()(const T* g, const T* yaw_bias, T* r) const {
+    T q[6];
+    for (int i = 0; i < 6; ++i) q[i] = T(pose(i));
+    q[3] -= yaw_bias[0];
+    T xy[2];
+    if (!internal::ProjectPoint(g, q, R_camera_from_body, 1e-6, xy)) return false;
+    const T e0 = T(z(0)) - xy[0], e1 = T(z(1)) - xy[1];
+    r[0] = W(0, 0) * e0;
+    r[1] = W(1, 0) * e0 + W(1, 1) * e1;
+    return true;
+  }
+};
+
+JointEstimate Fail(JointEstimate r, Status status, const std::string& message) {
+  r.status = status;
+  r.message = "joint estimator: " + message;
+  return r;
+}
+
+}  // namespace
+
+JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
+                            const Eigen::Matrix3d& R_body_from_camera,
+                            const MeasurementNoise& noise, const GoiCalibration& initial,
+                            const JointEstimatorOptions& options) {
+  JointEstimate out;
+  out.initial = initial;
+  std::string bad = options.Check();
+  if (bad.empty()) bad = noise.Check();
+  if (!bad.empty()) return Fail(out, Status::kInvalidInput, bad);
+  if (!std::isfinite(initial.yaw_bias_rad) || !std::isfinite(initial.goi_down_m()) ||
+      !initial.goi_ne_m.allFinite()) {
+    return Fail(out, Status::kInvalidInput, "the initial calibration must be finite");
+  }
+  const Eigen::Matrix3d R_cb = R_body_from_camera.transpose();
+  // A zero sigma would make D_k singular in the h covariance; floor it.
+  const internal::Pose6 pose_var =
+      internal::PoseVariances(noise).cwiseMax(internal::Pose6::Constant(1e-20));
+  const Eigen::Vector2d image_var = internal::ImageVariances(noise);
+
+  double g[3] = {initial.goi_ne_m.x(), initial.goi_ne_m.y(), initial.goi_down_m()};
+  double yaw_bias = initial.yaw_bias_rad;
+
+  ceres::Problem::Options problem_options;
+  problem_options.enable_fast_removal = false;
+  ceres::Problem problem(problem_options);
+  std::vector<GoiReprojection*> functors;
+  std::vector<const Bearing*> used;
+  functors.reserve(bearings.size());
+  for (const Bearing& b : bearings) {
+    const internal::Pose6 pose = internal::PoseOf(b.nav, 0.0);
+    internal::Pose6 corrected = pose;
+    corrected(internal::kYawIndex) -= yaw_bias;
+    if (!b.xy_image.allFinite() || !pose.allFinite() ||
+        !internal::LinearizeProjection(Eigen::Vector3d(g[0], g[1], g[2]), corrected, R_cb,
+                                       options.min_depth_m)
+             .ok) {
+      ++out.bearings_rejected;
+      continue;
+    }
+    auto* f = new GoiReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_cb};
+    functors.push_back(f);
+    used.push_back(&b);
+    ceres::LossFunction* loss = options.robust_loss_scale > 0.0
+                                    ? new ceres::CauchyLoss(options.robust_loss_scale)
+                                    : nullptr;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GoiReprojection, 2, 3, 1>(f), loss,
+                             g, &yaw_bias);
+  }
+  out.bearings_used = static_cast<int>(used.size());
+  if (out.bearings_used < 2) {
+    std::ostringstream m;
+    m << "needs at least 2 bearings with the GOI in front of the camera; got "
+      << out.bearings_used << " of " << bearings.size();
+    return Fail(out, Status::kTooFewBearings, m.str());
+  }
+  if (!options.estimate_goi_down) {
+    problem.SetManifold(g, new ceres::SubsetManifold(3, {2}));
+  }
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = options.max_solver_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = options.gradient_tolerance;
+  so.parameter_tolerance = options.parameter_tolerance;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+
+  for (int pass = 0; pass < options.weight_updates; ++pass) {
+    // S_k at the current estimate (eq (8)'s A Q1 A^T + B Q2 B^T, in the image).
+    const Eigen::Vector3d gv(g[0], g[1], g[2]);
+    for (GoiReprojection* f : functors) {
+      internal::Pose6 q = f->pose;
+      q(internal::kYawIndex) -= yaw_bias;
+      const internal::ProjectionJacobian jac = internal::LinearizeProjection(gv, q, R_cb, 1e-6);
+      if (jac.ok) {
+        f->W = internal::SqrtInformation(
+            internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
+      }
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (pass == 0) out.initial_cost = summary.initial_cost;
+    out.final_cost = summary.final_cost;
+    out.solver_iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable() || !std::isfinite(yaw_bias) || !std::isfinite(g[0]) ||
+        !std::isfinite(g[1]) || !std::isfinite(g[2])) {
+      return Fail(out, Status::kNoConvergence, "Ceres found no usable solution: " +
+                                                   summary.message);
+    }
+  }
+
+  // The solver's covariance of [g, dpsi] at the optimum.
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.apply_loss_function = true;
+  co.num_threads = 1;
+  ceres::Covariance covariance(co);
+  const std::vector<std::pair<const double*, const double*>> blocks = {
+      {g, g}, {g, &yaw_bias}, {&yaw_bias, &yaw_bias}};
+  if (!covariance.Compute(blocks, &problem)) {
+    return Fail(out, Status::kSingularNormalMatrix,
+                "the information matrix of [g, delta psi] is rank deficient: the bearings do "
+                "not separate the GOI position from the yaw bias");
+  }
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  {
+    double gg[9], gy[3], yy[1];
+    covariance.GetCovarianceBlock(g, g, gg);
+    covariance.GetCovarianceBlock(g, &yaw_bias, gy);
+    covariance.GetCovarianceBlock(&yaw_bias, &yaw_bias, yy);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) P(i, j) = gg[3 * i + j];
+      P(i, 3) = P(3, i) = gy[i];
+    }
+    P(3, 3) = yy[0];
+  }
+
+  // h from the ML-smoothed UAV altitudes, and the functional covariance.
+  const Eigen::Vector3d gv(g[0], g[1], g[2]);
+  const int n = out.bearings_used;
+  std::vector<internal::FrameLinearization> frames;
+  frames.reserve(n);
+  double sum_down = 0.0;
+  for (const GoiReprojection* f : functors) {
+    internal::Pose6 q = f->pose;
+    q(internal::kYawIndex) -= yaw_bias;
+    const internal::ProjectionJacobian jac = internal::LinearizeProjection(gv, q, R_cb, 1e-9);
+    if (!jac.ok) {
+      return Fail(out, Status::kNoConvergence,
+                  "the GOI estimate ended behind a camera; check the initialisation");
+    }
+    const Eigen::Matrix2d S =
+        internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
+    const Eigen::Vector2d r = f->z - jac.xy;
+    const internal::Pose6 smoothed =
+        q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(r));
+    sum_down += smoothed(internal::kDownIndex);
+    internal::FrameLinearization fl;
+    fl.d_theta.resize(2, 4);
+    fl.d_theta << jac.d_point, -jac.d_pose.col(internal::kYawIndex);
+    fl.d_pose = jac.d_pose;
+    fl.image_var = image_var + Eigen::Vector2d::Constant(options.covariance_floor);
+    frames.push_back(std::move(fl));
+  }
+  const internal::FullModel model = internal::BuildFullModel(frames, pose_var, 3);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(4, 5);
+  C.leftCols<4>().setIdentity();
+  C(2, 4) = -1.0;
+  std::vector<Eigen::MatrixXd> E(n, Eigen::MatrixXd::Zero(6, 5));
+  for (Eigen::MatrixXd& e : E) e(internal::kDownIndex, 4) = 1.0 / n;
+  out.covariance = internal::FunctionalCovariance(model, P, C, E);
+
+  out.goi_in_nav = gv;
+  out.calibration.yaw_bias_rad = yaw_bias;
+  out.calibration.goi_ne_m = gv.head<2>();
+  out.calibration.reference_down_m = sum_down / n;
+  out.calibration.h_m = out.calibration.reference_down_m - gv.z();
+  return out;
+}
+
+JointEstimate CalibrateJointOverflight(const std::vector<Bearing>& bearings,
+                                       const Eigen::Matrix3d& R_body_from_camera,
+                                       const MeasurementNoise& noise,
+                                       const OverflightCalibrationOptions& paper_options,
+                                       const JointEstimatorOptions& options) {
+  CalibrationResult paper =
+      CalibrateOverflight(bearings, R_body_from_camera, noise, paper_options);
+  if (paper.status != Status::kOk) {
+    JointEstimate out;
+    out.status = paper.status;
+    out.message = "joint estimator, overflight initialisation: " + paper.message;
+    out.paper = std::move(paper);
+    return out;
+  }
+  JointEstimate out =
+      EstimateJoint(bearings, R_body_from_camera, noise, paper.calibration, options);
+  out.paper = std::move(paper);
+  return out;
+}
+
+JointEstimate CalibrateJointLoiter(const std::vector<Bearing>& bearings,
+                                   const Eigen::Matrix3d& R_body_from_camera,
+                                   const MeasurementNoise& noise,
+                                   const LoiterCalibrationOptions& paper_options,
+                                   const JointEstimatorOptions& options) {
+  CalibrationResult paper = CalibrateLoiter(bearings, R_body_from_camera, noise, paper_options);
+  if (paper.status != Status::kOk) {
+    JointEstimate out;
+    out.status = paper.status;
+    out.message = "joint estimator, loiter initialisation: " + paper.message;
+    out.paper = std::move(paper);
+    return out;
+  }
+  JointEstimate out =
+      EstimateJoint(bearings, R_body_from_camera, noise, paper.calibration, options);
+  out.paper = std::move(paper);
+  return out;
+}
+
+}  // namespace geoloc::estimator
