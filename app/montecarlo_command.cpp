@@ -35,7 +35,9 @@ int Run(const MonteCarloArgs& a) {
     harness::WriteFileAtomically(a.csv_path, harness::RunsCsv(result));
     std::cout << "wrote " << a.csv_path << "\n";
   }
-  if (result.paper.succeeded == 0 && result.usual.succeeded == 0) {
+  bool any = false;
+  for (const auto& m : result.methods) any = any || m.succeeded > 0;
+  if (!any) {
     std::cerr << "geoloc montecarlo: every run failed (see the failure counts above)\n";
     return 3;
   }

@@ -23,24 +23,16 @@ struct Samples {
   std::vector<double> north, east, up, h, yaw;
 };
 
-void Finish(const Samples& s, MethodStats& m) {
-  m.north_m = Summarize(s.north);
-  m.east_m = Summarize(s.east);
-  m.up_m = Summarize(s.up);
-  m.h_m = Summarize(s.h);
-  m.yaw_bias_deg = Summarize(s.yaw);
-}
-
 nlohmann::json StatsJson(const ErrorStats& e) {
   return {{"rms", e.rms}, {"std", e.std}, {"max", e.max}, {"mean", e.mean}, {"count", e.count}};
 }
 
-nlohmann::json MethodJson(const MethodStats& m, bool with_calibration) {
+nlohmann::json MethodJson(const MethodStats& m) {
   nlohmann::json j = {{"north_m", StatsJson(m.north_m)},
                       {"east_m", StatsJson(m.east_m)},
                       {"succeeded", m.succeeded},
                       {"failed", {{"count", 0}, {"reasons", nlohmann::json::object()}}}};
-  if (with_calibration) {
+  if (m.calibrates) {
     j["up_m"] = StatsJson(m.up_m);
     j["h_m"] = StatsJson(m.h_m);
     j["yaw_bias_deg"] = StatsJson(m.yaw_bias_deg);
@@ -55,6 +47,13 @@ nlohmann::json MethodJson(const MethodStats& m, bool with_calibration) {
 }
 
 }  // namespace
+
+const MethodStats* MonteCarloResult::Find(const std::string& name) const {
+  for (const MethodStats& m : methods) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
 
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options) {
   MonteCarloResult out;
@@ -80,40 +79,55 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   for (auto& t : pool) t.join();
 
   // Gather in run order, so the statistics do not depend on scheduling.
-  Samples usual, paper;
-  double bearings = 0.0;
+  std::vector<Samples> samples;
+  double goi_bearings = 0.0, target_bearings = 0.0;
   bool have_trace = false;
   for (const SyntheticRunResult& r : runs) {
-    bearings += r.goi_bearings;
-    if (r.usual.ok) {
-      ++out.usual.succeeded;
-      usual.north.push_back(r.usual_error_ned_m.x());
-      usual.east.push_back(r.usual_error_ned_m.y());
-    } else {
-      ++out.usual.failures[r.usual.reason];
-    }
-    if (r.paper.ok) {
-      ++out.paper.succeeded;
-      paper.north.push_back(r.paper_error_ned_m.x());
-      paper.east.push_back(r.paper_error_ned_m.y());
-      paper.up.push_back(-r.paper_error_ned_m.z());
-      paper.h.push_back(r.h_error_m);
-      paper.yaw.push_back(r.yaw_bias_error_deg);
-      if (!have_trace) {
-        have_trace = true;
-        out.trace_run = r.run_index;
-        for (double y : r.calibration.yaw_bias_trace_rad) {
-          out.yaw_bias_trace_deg.push_back(estimator::RadToDeg(y));
-        }
-        out.h_trace_m = r.calibration.h_trace_m;
+    goi_bearings += r.goi_bearings;
+    target_bearings += r.target_bearings;
+    for (size_t k = 0; k < r.methods.size(); ++k) {
+      const MethodResult& m = r.methods[k];
+      if (k == out.methods.size()) {
+        out.methods.push_back({});
+        out.methods.back().name = m.name;
+        out.methods.back().calibrates = m.calibrates;
+        samples.emplace_back();
       }
-    } else {
-      ++out.paper.failures[r.paper.reason];
+      MethodStats& stats = out.methods[k];
+      if (!m.ok) {
+        ++stats.failures[m.reason];
+        continue;
+      }
+      ++stats.succeeded;
+      Samples& s = samples[k];
+      s.north.push_back(m.target_error_ned_m.x());
+      s.east.push_back(m.target_error_ned_m.y());
+      s.up.push_back(-m.target_error_ned_m.z());
+      if (m.calibrates) {
+        s.h.push_back(m.h_error_m);
+        s.yaw.push_back(m.yaw_bias_error_deg);
+      }
+    }
+    const MethodResult* paper = r.Find("paper");
+    if (!have_trace && paper && paper->ok) {
+      have_trace = true;
+      out.trace_run = r.run_index;
+      for (double y : r.calibration.yaw_bias_trace_rad) {
+        out.yaw_bias_trace_deg.push_back(estimator::RadToDeg(y));
+      }
+      out.h_trace_m = r.calibration.h_trace_m;
     }
   }
-  Finish(usual, out.usual);
-  Finish(paper, out.paper);
-  out.mean_goi_bearings = bearings / options.runs;
+  for (size_t k = 0; k < out.methods.size(); ++k) {
+    MethodStats& m = out.methods[k];
+    m.north_m = Summarize(samples[k].north);
+    m.east_m = Summarize(samples[k].east);
+    m.up_m = Summarize(samples[k].up);
+    m.h_m = Summarize(samples[k].h);
+    m.yaw_bias_deg = Summarize(samples[k].yaw);
+  }
+  out.mean_goi_bearings = goi_bearings / options.runs;
+  out.mean_target_bearings = target_bearings / options.runs;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.runs = std::move(runs);
   return out;
@@ -139,8 +153,12 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
       {"l1", scenario.estimator.l1},
       {"l2", scenario.estimator.l2},
       {"sigma_px", scenario.sensors.sigma_px}};
-  j["usual"] = MethodJson(r.usual, false);
-  j["paper"] = MethodJson(r.paper, true);
+  j["mean_target_bearings"] = r.mean_target_bearings;
+  j["methods"] = nlohmann::json::array();
+  for (const MethodStats& m : r.methods) {
+    j["methods"].push_back(m.name);
+    j[m.name] = MethodJson(m);
+  }
   j["iteration_trace"] = {
       {"run", r.trace_run}, {"yaw_bias_deg", r.yaw_bias_trace_deg}, {"h_m", r.h_trace_m}};
   // Thread count and wall time are deliberately absent: the JSON of a
@@ -151,14 +169,23 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
 std::string RunsCsv(const MonteCarloResult& r) {
   std::ostringstream os;
   os.precision(10);
-  os << "run,goi_bearings,usual_ok,usual_reason,usual_north_m,usual_east_m,paper_ok,paper_reason,"
-        "paper_north_m,paper_east_m,paper_up_m,h_error_m,yaw_bias_error_deg,fixed_point_steps\n";
+  os << "run,goi_bearings,target_bearings,fixed_point_steps";
+  for (const MethodStats& m : r.methods) {
+    for (const char* col : {"ok", "reason", "north_m", "east_m", "up_m"}) {
+      os << ',' << m.name << '_' << col;
+    }
+    if (m.calibrates) os << ',' << m.name << "_h_error_m," << m.name << "_yaw_bias_error_deg";
+  }
+  os << '\n';
   for (const SyntheticRunResult& x : r.runs) {
-    os << x.run_index << ',' << x.goi_bearings << ',' << x.usual.ok << ',' << x.usual.reason << ','
-       << x.usual_error_ned_m.x() << ',' << x.usual_error_ned_m.y() << ',' << x.paper.ok << ','
-       << x.paper.reason << ',' << x.paper_error_ned_m.x() << ',' << x.paper_error_ned_m.y() << ','
-       << -x.paper_error_ned_m.z() << ',' << x.h_error_m << ',' << x.yaw_bias_error_deg << ','
-       << x.calibration.iterations << '\n';
+    os << x.run_index << ',' << x.goi_bearings << ',' << x.target_bearings << ','
+       << x.calibration.iterations;
+    for (const MethodResult& m : x.methods) {
+      os << ',' << m.ok << ',' << m.reason << ',' << m.target_error_ned_m.x() << ','
+         << m.target_error_ned_m.y() << ',' << -m.target_error_ned_m.z();
+      if (m.calibrates) os << ',' << m.h_error_m << ',' << m.yaw_bias_error_deg;
+    }
+    os << '\n';
   }
   return os.str();
 }

@@ -24,9 +24,16 @@ const char* kHeader =
     "  | error          |      rms |        σ |      max |     mean |\n"
     "  |----------------|----------|----------|----------|----------|\n";
 
-void Failures(std::ostream& os, const char* method, const MethodStats& m, int runs) {
+// Human names of the methods, for table titles.
+std::string Title(const MethodStats& m) {
+  if (m.name == "usual") return "usual approach (raw yaw, true target altitude)";
+  if (m.name == "paper") return "paper's method";
+  return m.name;
+}
+
+void Failures(std::ostream& os, const MethodStats& m, int runs) {
   if (m.failures.empty()) return;
-  os << "  " << method << ": " << (runs - m.succeeded) << " of " << runs << " runs failed:";
+  os << "  " << Title(m) << ": " << (runs - m.succeeded) << " of " << runs << " runs failed:";
   for (const auto& [reason, count] : m.failures) os << " " << reason << " x" << count;
   os << "\n";
 }
@@ -40,12 +47,15 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
      << " Monte Carlo runs, seed " << r.options.seed << ", mean " << r.mean_goi_bearings
      << " GOI bearings per run\n\n";
 
-  os << "Table II  single shot, usual approach (raw yaw, true target altitude), "
-     << r.usual.succeeded << " runs\n"
-     << kHeader << Row("north, m", r.usual.north_m) << Row("east, m", r.usual.east_m) << "\n";
+  for (const MethodStats& m : r.methods) {
+    if (m.calibrates) continue;
+    os << "Table II  single shot, " << Title(m) << ", " << m.succeeded << " runs\n"
+       << kHeader << Row("north, m", m.north_m) << Row("east, m", m.east_m) << "\n";
+  }
 
-  if (r.maneuver == scenes::Maneuver::kLoiter) {
-    os << "Table III iteration of eq (16), run " << r.trace_run << "\n  | k       |";
+  if (r.maneuver == scenes::Maneuver::kLoiter && !r.yaw_bias_trace_deg.empty()) {
+    os << "Table III iteration of eq (16), paper's method, run " << r.trace_run
+       << "\n  | k       |";
     for (size_t k = 0; k < r.yaw_bias_trace_deg.size(); ++k) {
       char buf[32];
       std::snprintf(buf, sizeof buf, " %7zu |", k);
@@ -60,15 +70,17 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
     os << "\n\n";
   }
 
-  os << "Table IV  relative altitude and yaw bias, " << r.paper.succeeded << " runs\n"
-     << kHeader << Row("h, m", r.paper.h_m) << Row("δψ, deg", r.paper.yaw_bias_deg) << "\n";
+  for (const MethodStats& m : r.methods) {
+    if (!m.calibrates) continue;
+    os << "Table IV  relative altitude and yaw bias, " << Title(m) << ", " << m.succeeded
+       << " runs\n"
+       << kHeader << Row("h, m", m.h_m) << Row("δψ, deg", m.yaw_bias_deg) << "\n";
+    os << "Table V   single shot, " << Title(m) << ", " << m.succeeded << " runs\n"
+       << kHeader << Row("north, m", m.north_m) << Row("east, m", m.east_m) << Row("up, m", m.up_m)
+       << "\n";
+  }
 
-  os << "Table V   single shot, paper's method, " << r.paper.succeeded << " runs\n"
-     << kHeader << Row("north, m", r.paper.north_m) << Row("east, m", r.paper.east_m)
-     << Row("up, m", r.paper.up_m) << "\n";
-
-  Failures(os, "usual approach", r.usual, n);
-  Failures(os, "paper's method", r.paper, n);
+  for (const MethodStats& m : r.methods) Failures(os, m, n);
 }
 
 }  // namespace geoloc::harness

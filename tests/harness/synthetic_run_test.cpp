@@ -30,11 +30,12 @@ TEST_P(NoiseFreeRecovery, IteratedRecoversBiasAltitudeAndTarget) {
   sets.push_back("estimator.fixed_point_tolerance_deg=1e-10");
   const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), sets);
   const SyntheticRunResult r = RunSynthetic(s, 7, 0);
-  ASSERT_TRUE(r.paper.ok) << r.paper.reason << ": " << r.paper.message;
+  const MethodResult& paper = *r.Find("paper");
+  ASSERT_TRUE(paper.ok) << paper.reason << ": " << paper.message;
   EXPECT_GT(r.goi_bearings, 20);
-  EXPECT_LT(std::abs(r.yaw_bias_error_deg), 1e-6 * s.sensors.yaw_bias_deg);
-  EXPECT_LT(std::abs(r.h_error_m), 1e-6 * s.flight.altitude_m);
-  EXPECT_LT(r.paper_error_ned_m.norm(), 1e-6 * (s.target.p_in_nav.norm() + 1.0));
+  EXPECT_LT(std::abs(paper.yaw_bias_error_deg), 1e-6 * s.sensors.yaw_bias_deg);
+  EXPECT_LT(std::abs(paper.h_error_m), 1e-6 * s.flight.altitude_m);
+  EXPECT_LT(paper.target_error_ned_m.norm(), 1e-6 * (s.target.p_in_nav.norm() + 1.0));
 }
 
 TEST_P(NoiseFreeRecovery, PaperSingleLinearisationLeavesItsResidualBias) {
@@ -42,16 +43,18 @@ TEST_P(NoiseFreeRecovery, PaperSingleLinearisationLeavesItsResidualBias) {
   // truth; noise-free it leaves the truncation bias the estimator tests pin.
   const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), NoiseFree());
   const SyntheticRunResult r = RunSynthetic(s, 7, 0);
-  ASSERT_TRUE(r.paper.ok) << r.paper.message;
+  const MethodResult& paper = *r.Find("paper");
+  ASSERT_TRUE(paper.ok) << paper.message;
   std::printf(
       "[ residual ] %s: paper single linearisation, noise-free: delta psi error %.4f deg, "
       "h error %.4f m\n",
-      GetParam().c_str(), r.yaw_bias_error_deg, r.h_error_m);
-  EXPECT_GT(std::abs(r.yaw_bias_error_deg), 0.5);
-  EXPECT_LT(std::abs(r.yaw_bias_error_deg), 3.0);
+      GetParam().c_str(), paper.yaw_bias_error_deg, paper.h_error_m);
+  EXPECT_GT(std::abs(paper.yaw_bias_error_deg), 0.5);
+  EXPECT_LT(std::abs(paper.yaw_bias_error_deg), 3.0);
   // With no noise the usual approach's error is the pure yaw-bias rotation.
-  ASSERT_TRUE(r.usual.ok);
-  EXPECT_GT(r.usual_error_ned_m.head<2>().norm(), 10.0);
+  const MethodResult& usual = *r.Find("usual");
+  ASSERT_TRUE(usual.ok);
+  EXPECT_GT(usual.target_error_ned_m.head<2>().norm(), 10.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, NoiseFreeRecovery, ::testing::Values("overflight", "loiter"));
@@ -61,25 +64,25 @@ TEST(SyntheticRun, TargetOutOfViewIsACountedFailure) {
   MonteCarloOptions o;
   o.runs = 3;
   const MonteCarloResult r = RunMonteCarlo(s, o);
-  EXPECT_EQ(r.paper.succeeded, 0);
-  EXPECT_EQ(r.paper.failures.at("target_not_in_view"), 3);
-  EXPECT_EQ(r.usual.failures.at("target_not_in_view"), 3);
+  EXPECT_EQ(r.Find("paper")->succeeded, 0);
+  EXPECT_EQ(r.Find("paper")->failures.at("target_not_in_view"), 3);
+  EXPECT_EQ(r.Find("usual")->failures.at("target_not_in_view"), 3);
 }
 
 TEST(SyntheticRun, GoiNeverInViewIsACountedFailure) {
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"goi.east_m=400"});
   const SyntheticRunResult r = RunSynthetic(s, 1, 0);
-  EXPECT_FALSE(r.paper.ok);
-  EXPECT_EQ(r.paper.reason, "goi_never_in_view");
-  EXPECT_TRUE(r.usual.ok);  // the usual approach needs no GOI
+  EXPECT_FALSE(r.Find("paper")->ok);
+  EXPECT_EQ(r.Find("paper")->reason, "goi_never_in_view");
+  EXPECT_TRUE(r.Find("usual")->ok);  // the usual approach needs no GOI
 }
 
 TEST(SyntheticRun, NoStereoPairIsACountedFailure) {
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"estimator.l1=1000"});
   const SyntheticRunResult r = RunSynthetic(s, 1, 0);
-  EXPECT_FALSE(r.paper.ok);
-  EXPECT_EQ(r.paper.reason, "no_stereo_pair");
-  EXPECT_NE(r.paper.message.find("D_pt"), std::string::npos);
+  EXPECT_FALSE(r.Find("paper")->ok);
+  EXPECT_EQ(r.Find("paper")->reason, "no_stereo_pair");
+  EXPECT_NE(r.Find("paper")->message.find("D_pt"), std::string::npos);
 }
 
 TEST(MonteCarlo, SameFiguresForAnyThreadCount) {
@@ -122,7 +125,7 @@ TEST(MonteCarlo, LoiterFixedPointHasTheShapeOfTableIII) {
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("loiter"));
   for (std::uint64_t run = 0; run < 5; ++run) {
     const SyntheticRunResult r = RunSynthetic(s, 3, run);
-    ASSERT_TRUE(r.paper.ok) << r.paper.message;
+    ASSERT_TRUE(r.Find("paper")->ok) << r.Find("paper")->message;
     const auto& trace = r.calibration.yaw_bias_trace_rad;
     const double limit = trace.back();
     const double at6 = trace[std::min<size_t>(6, trace.size() - 1)];

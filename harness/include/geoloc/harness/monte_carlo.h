@@ -22,9 +22,11 @@ struct MonteCarloOptions {
 };
 
 struct MethodStats {
+  std::string name;                  // "usual", "paper", ...
+  bool calibrates = false;           // has h and delta psi (Tables IV-V)
   ErrorStats north_m, east_m, up_m;  // target error, metres
-  ErrorStats h_m;                    // h hat - h, metres (paper's method only)
-  ErrorStats yaw_bias_deg;           // delta psi hat - delta psi, degrees (paper's method only)
+  ErrorStats h_m;                    // h hat - h, metres (calibrating methods)
+  ErrorStats yaw_bias_deg;           // delta psi hat - delta psi, degrees (calibrating methods)
   int succeeded = 0;
   std::map<std::string, int> failures;  // reason -> count
 };
@@ -33,21 +35,24 @@ struct MonteCarloResult {
   std::string scenario_name;
   scenes::Maneuver maneuver = scenes::Maneuver::kOverflight;
   MonteCarloOptions options;
-  MethodStats usual;
-  MethodStats paper;
+  std::vector<MethodStats> methods;  // in the runs' method order
   double mean_goi_bearings = 0.0;
-  // Table III: the fixed-point trace of the first successful run (degrees).
+  double mean_target_bearings = 0.0;
+  // Table III: the fixed-point trace of the first run the paper's method solved.
   std::uint64_t trace_run = 0;
   std::vector<double> yaw_bias_trace_deg;
   std::vector<double> h_trace_m;
   double seconds = 0.0;                  // wall time of the runs
   std::vector<SyntheticRunResult> runs;  // every run, in run order
+
+  const MethodStats* Find(const std::string& name) const;
 };
 
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options);
 
-// The JSON report: usual and paper blocks (north_m, east_m, up_m, h_m,
-// yaw_bias_deg, each with rms, std, max, mean, count), failures, trace.
+// The JSON report: a block per method ("usual", "paper", ...) with north_m,
+// east_m and, for calibrating methods, up_m, h_m, yaw_bias_deg, each with rms,
+// std, max, mean, count; its failures by reason; the eq (16) trace.
 nlohmann::json ToJson(const MonteCarloResult& result, const scenes::Scenario& scenario);
 
 // One line per run: run, bearings, outcome and every error (CSV with a header).
