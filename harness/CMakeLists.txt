@@ -7,7 +7,8 @@ add_library(geoloc_harness
   src/report.cpp
   src/sensor_simulator.cpp
   src/statistics.cpp
-  src/synthetic_run.cpp
+  src/evaluation.cpp
+  src/synthetic_source.cpp
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness

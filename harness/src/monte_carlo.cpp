@@ -62,7 +62,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   out.options = options;
   const auto start = std::chrono::steady_clock::now();
 
-  std::vector<SyntheticRunResult> runs(options.runs);
+  std::vector<RunResult> runs(options.runs);
   const int threads = std::max(
       1, std::min(options.runs, options.threads > 0
                                     ? options.threads
@@ -82,7 +82,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   std::vector<Samples> samples;
   double goi_bearings = 0.0, target_bearings = 0.0;
   bool have_trace = false;
-  for (const SyntheticRunResult& r : runs) {
+  for (const RunResult& r : runs) {
     goi_bearings += r.goi_bearings;
     target_bearings += r.target_bearings;
     for (size_t k = 0; k < r.methods.size(); ++k) {
@@ -177,7 +177,7 @@ std::string RunsCsv(const MonteCarloResult& r) {
     if (m.calibrates) os << ',' << m.name << "_h_error_m," << m.name << "_yaw_bias_error_deg";
   }
   os << '\n';
-  for (const SyntheticRunResult& x : r.runs) {
+  for (const RunResult& x : r.runs) {
     os << x.run_index << ',' << x.goi_bearings << ',' << x.target_bearings << ','
        << x.calibration.iterations;
     for (const MethodResult& m : x.methods) {

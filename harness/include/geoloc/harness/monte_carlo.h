@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/statistics.h"
-#include "geoloc/harness/synthetic_run.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::harness {
@@ -42,8 +42,8 @@ struct MonteCarloResult {
   std::uint64_t trace_run = 0;
   std::vector<double> yaw_bias_trace_deg;
   std::vector<double> h_trace_m;
-  double seconds = 0.0;                  // wall time of the runs
-  std::vector<SyntheticRunResult> runs;  // every run, in run order
+  double seconds = 0.0;         // wall time of the runs
+  std::vector<RunResult> runs;  // every run, in run order
 
   const MethodStats* Find(const std::string& name) const;
 };

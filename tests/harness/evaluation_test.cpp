@@ -1,6 +1,6 @@
 // End-to-end synthetic mode against analytic truth: noise-free recovery,
 // failure counting, determinism across thread counts.
-#include "geoloc/harness/synthetic_run.h"
+#include "geoloc/harness/evaluation.h"
 
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ TEST_P(NoiseFreeRecovery, IteratedRecoversBiasAltitudeAndTarget) {
   sets.push_back("estimator.linearization=iterated");
   sets.push_back("estimator.fixed_point_tolerance_deg=1e-10");
   const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), sets);
-  const SyntheticRunResult r = RunSynthetic(s, 7, 0);
+  const RunResult r = RunSynthetic(s, 7, 0);
   const MethodResult& paper = *r.Find("paper");
   ASSERT_TRUE(paper.ok) << paper.reason << ": " << paper.message;
   EXPECT_GT(r.goi_bearings, 20);
@@ -42,7 +42,7 @@ TEST_P(NoiseFreeRecovery, PaperSingleLinearisationLeavesItsResidualBias) {
   // Expected behaviour, not error: eq (7) is linearised 30 deg from the
   // truth; noise-free it leaves the truncation bias the estimator tests pin.
   const scenes::Scenario s = scenes::LoadScenario(PaperFile(GetParam()), NoiseFree());
-  const SyntheticRunResult r = RunSynthetic(s, 7, 0);
+  const RunResult r = RunSynthetic(s, 7, 0);
   const MethodResult& paper = *r.Find("paper");
   ASSERT_TRUE(paper.ok) << paper.message;
   std::printf(
@@ -71,7 +71,7 @@ TEST(SyntheticRun, TargetOutOfViewIsACountedFailure) {
 
 TEST(SyntheticRun, GoiNeverInViewIsACountedFailure) {
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"goi.east_m=400"});
-  const SyntheticRunResult r = RunSynthetic(s, 1, 0);
+  const RunResult r = RunSynthetic(s, 1, 0);
   EXPECT_FALSE(r.Find("paper")->ok);
   EXPECT_EQ(r.Find("paper")->reason, "goi_never_in_view");
   EXPECT_TRUE(r.Find("usual")->ok);  // the usual approach needs no GOI
@@ -79,7 +79,7 @@ TEST(SyntheticRun, GoiNeverInViewIsACountedFailure) {
 
 TEST(SyntheticRun, NoStereoPairIsACountedFailure) {
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"), {"estimator.l1=1000"});
-  const SyntheticRunResult r = RunSynthetic(s, 1, 0);
+  const RunResult r = RunSynthetic(s, 1, 0);
   EXPECT_FALSE(r.Find("paper")->ok);
   EXPECT_EQ(r.Find("paper")->reason, "no_stereo_pair");
   EXPECT_NE(r.Find("paper")->message.find("D_pt"), std::string::npos);
@@ -124,7 +124,7 @@ TEST(MonteCarlo, LoiterFixedPointHasTheShapeOfTableIII) {
   // at most 6 steps of eq (16), in every run.
   const scenes::Scenario s = scenes::LoadScenario(PaperFile("loiter"));
   for (std::uint64_t run = 0; run < 5; ++run) {
-    const SyntheticRunResult r = RunSynthetic(s, 3, run);
+    const RunResult r = RunSynthetic(s, 3, run);
     ASSERT_TRUE(r.Find("paper")->ok) << r.Find("paper")->message;
     const auto& trace = r.calibration.yaw_bias_trace_rad;
     const double limit = trace.back();

@@ -1,72 +1,43 @@
-#include "geoloc/harness/synthetic_run.h"
+#include "geoloc/harness/evaluation.h"
 
 #include <cmath>
 
 #include "geoloc/estimator/rotation.h"
 #include "geoloc/estimator/target_geolocation.h"
 #include "geoloc/harness/estimator_config.h"
-#include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
-namespace {
-
-// Projects a world point at the truth pose; empty when out of view.
-std::optional<Eigen::Vector2d> ProjectAtTruth(const scenes::CameraModel& camera,
-                                              const Eigen::Matrix3d& R_body_from_camera,
-                                              const scenes::TruthPose& pose,
-                                              const Eigen::Vector3d& p_in_nav) {
-  const Eigen::Matrix3d R_nav_from_camera =
-      estimator::RotationNavFromBody(AttitudeOf(pose)) * R_body_from_camera;
-  const Eigen::Vector3d p_in_camera = R_nav_from_camera.transpose() * (p_in_nav - pose.p_in_nav);
-  auto pixel = camera.Project(p_in_camera);
-  if (!pixel || !camera.InImage(*pixel)) return std::nullopt;
-  return pixel;
-}
-
-}  // namespace
-
-SyntheticObservations ObserveSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                                       std::uint64_t run_index) {
-  SyntheticObservations obs;
-  const scenes::Trajectory trajectory(scenario.flight);
+Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source) {
+  Observations obs;
   const scenes::CameraModel camera(scenario.camera.intrinsics);
-  const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
-  const NavTimeline nav = SimulateNavigation(trajectory, scenario.sensors, seed, run_index);
-  PixelNoise pixel_noise(scenario.sensors.sigma_px, seed, run_index);
-
-  const double period = 1.0 / scenario.camera.frame_rate_hz;
-  obs.frames = static_cast<int>(std::floor(trajectory.duration_s() / period + 1e-9)) + 1;
-  const int shot_frame = static_cast<int>(std::lround(scenario.target.shot_time_s / period));
-  for (int k = 0; k < obs.frames; ++k) {
-    const scenes::TruthPose truth = trajectory.At(k * period);
-    const estimator::NavMeasurement measured = nav.At(truth.time_s);
-    // Both draws happen every frame, in view or not (determinism contract).
-    const Eigen::Vector2d goi_noise = pixel_noise.Draw();
-    const Eigen::Vector2d target_noise = pixel_noise.Draw();
-    if (auto px = ProjectAtTruth(camera, R_body_from_camera, truth, scenario.goi.p_in_nav)) {
+  obs.frames.reserve(source.frame_count());
+  const int shot_frame =
+      static_cast<int>(std::lround(scenario.target.shot_time_s * scenario.camera.frame_rate_hz));
+  for (int k = 0; k < source.frame_count(); ++k) {
+    const FrameObservation f = source.Observe(k);
+    auto bearing = [&](const PointSighting& s) {
       estimator::Bearing b;
-      b.nav = measured;
-      b.xy_image = camera.NormalizedFromPixel(*px + goi_noise);
-      obs.goi_bearings.push_back(b);
+      b.nav = f.nav;
+      b.xy_image = camera.NormalizedFromPixel(s.measured_px);
+      return b;
+    };
+    if (f.goi.detected) obs.goi_bearings.push_back(bearing(f.goi));
+    if (f.target.detected) obs.target_bearings.push_back(bearing(f.target));
+    if (k == shot_frame) {
+      obs.target_shot_time_s = f.time_s;
+      obs.target_in_view = f.target.detected;
+      if (f.target.detected) obs.target_bearing = obs.target_bearings.back();
     }
-    if (k == shot_frame) obs.target_shot_time_s = truth.time_s;
-    if (auto px = ProjectAtTruth(camera, R_body_from_camera, truth, scenario.target.p_in_nav)) {
-      estimator::Bearing b;
-      b.nav = measured;
-      b.xy_image = camera.NormalizedFromPixel(*px + target_noise);
-      obs.target_bearings.push_back(b);
-      if (k == shot_frame) {
-        obs.target_in_view = true;
-        obs.target_bearing = b;
-      }
-    }
+    obs.frames.push_back(f);
   }
+  obs.frames_flown = source.frame_count();
   return obs;
 }
 
-const MethodResult* SyntheticRunResult::Find(const std::string& name) const {
+const MethodResult* RunResult::Find(const std::string& name) const {
   for (const MethodResult& m : methods) {
     if (m.name == name) return &m;
   }
@@ -82,8 +53,7 @@ void Fail(MethodResult& m, const std::string& reason, const std::string& message
 }
 
 // The usual approach: raw yaw, true target altitude (Table II).
-MethodResult UsualApproach(const SyntheticObservations& obs,
-                           const Eigen::Matrix3d& R_body_from_camera,
+MethodResult UsualApproach(const Observations& obs, const Eigen::Matrix3d& R_body_from_camera,
                            const Eigen::Vector3d& target) {
   MethodResult m;
   m.name = "usual";
@@ -99,7 +69,7 @@ MethodResult UsualApproach(const SyntheticObservations& obs,
 }
 
 // The paper's method: calibrate on the GOI (Sec. III), then eqs (17)-(18).
-MethodResult PaperMethod(const scenes::Scenario& scenario, const SyntheticObservations& obs,
+MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& obs,
                          const Eigen::Matrix3d& R_body_from_camera,
                          estimator::CalibrationResult* calibration) {
   MethodResult m;
@@ -139,11 +109,16 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const SyntheticObserv
 
 }  // namespace
 
-SyntheticRunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                                std::uint64_t run_index) {
-  SyntheticRunResult r;
+RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
+                       std::uint64_t run_index) {
+  SyntheticObservationSource source(scenario, seed, run_index);
+  return EstimateAndScore(scenario, CollectObservations(scenario, source), run_index);
+}
+
+RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& obs,
+                           std::uint64_t run_index) {
+  RunResult r;
   r.run_index = run_index;
-  const SyntheticObservations obs = ObserveSynthetic(scenario, seed, run_index);
   r.goi_bearings = static_cast<int>(obs.goi_bearings.size());
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
   const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);

@@ -1,8 +1,8 @@
 #pragma once
-// One synthetic run (no rendering): fly the scenario's trajectory, project
-// the GOI and the target through the camera model at the truth poses, add
-// sensor and pixel noise, then let every estimator locate the target and
-// score each against the truth.
+// One run of the pipeline after the frames: gather the bearings of the GOI
+// and the target from any ObservationSource, let every estimator locate the
+// target, and score each against the truth. RunSynthetic does it with the
+// synthetic source (analytic projection and noise, no rendering).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -10,22 +10,24 @@
 
 #include "geoloc/estimator/bearing.h"
 #include "geoloc/estimator/calibration.h"
+#include "geoloc/harness/observation.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::harness {
 
 // The bearings and truth of one run, before any estimation.
-struct SyntheticObservations {
+struct Observations {
+  std::vector<FrameObservation> frames;             // every frame, in order
   std::vector<estimator::Bearing> goi_bearings;     // every frame with the GOI in view
   std::vector<estimator::Bearing> target_bearings;  // every frame with the target in view
-  int frames = 0;                                   // camera frames flown
+  int frames_flown = 0;                             // camera frames flown
   bool target_in_view = false;                      // at the shot frame
   estimator::Bearing target_bearing;                // at the shot frame
   double target_shot_time_s = 0.0;                  // frame time nearest to target.shot_time_s
 };
 
-SyntheticObservations ObserveSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                                       std::uint64_t run_index);
+// Observes every frame of `source` and undistorts the sightings into bearings.
+Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source);
 
 // What one estimator made of one run, scored against the truth.
 struct MethodResult {
@@ -39,7 +41,7 @@ struct MethodResult {
   double yaw_bias_error_deg = 0.0;  // delta psi hat - delta psi (calibrating methods)
 };
 
-struct SyntheticRunResult {
+struct RunResult {
   std::uint64_t run_index = 0;
   int goi_bearings = 0;
   int target_bearings = 0;
@@ -48,7 +50,11 @@ struct SyntheticRunResult {
   const MethodResult* Find(const std::string& name) const;
 };
 
-SyntheticRunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                                std::uint64_t run_index);
+RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& observations,
+                           std::uint64_t run_index);
+
+// CollectObservations over a SyntheticObservationSource, then EstimateAndScore.
+RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
+                       std::uint64_t run_index);
 
 }  // namespace geoloc::harness

@@ -1,0 +1,47 @@
+#pragma once
+// What the pipeline sees of one camera frame, wherever the frame came from:
+// the truth (kept for scoring only), the measured navigation state, and the
+// GOI's and the target's image positions. Sources: synthetic (analytic
+// projection plus pixel noise) or rendered (render, then detect). The
+// estimation stage does not know which.
+#include <Eigen/Core>
+#include <string>
+
+#include "geoloc/estimator/bearing.h"
+#include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/trajectory.h"
+
+namespace geoloc::harness {
+
+struct PointSighting {
+  bool in_view = false;                                // truth: the point projects inside the image
+  Eigen::Vector2d truth_px = Eigen::Vector2d::Zero();  // analytic pixel (OpenCV), if in view
+  bool detected = false;                               // a measurement exists
+  Eigen::Vector2d measured_px = Eigen::Vector2d::Zero();  // detected pixel (distorted, OpenCV)
+  // Why there is no measurement: "out_of_view", "not_detected",
+  // "partly_out_of_view", "wrong_id", "high_hamming", ... ("" when detected).
+  std::string failure;
+};
+
+struct FrameObservation {
+  int frame_index = 0;
+  double time_s = 0.0;
+  scenes::TruthPose truth;        // scoring only; never reaches an estimator
+  estimator::NavMeasurement nav;  // measured, interpolated to time_s
+  PointSighting goi;
+  PointSighting target;
+};
+
+class ObservationSource {
+ public:
+  virtual ~ObservationSource() = default;
+  virtual int frame_count() const = 0;
+  // Frames are observed in increasing index order, each once.
+  virtual FrameObservation Observe(int frame_index) = 0;
+};
+
+// Camera frames flown by a scenario: k / frame_rate_hz for k = 0 .. count-1.
+int FrameCount(const scenes::Scenario& scenario);
+double FrameTime(const scenes::Scenario& scenario, int frame_index);
+
+}  // namespace geoloc::harness

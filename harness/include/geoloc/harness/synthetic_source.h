@@ -1,0 +1,37 @@
+#pragma once
+// Synthetic observations: the GOI and the target projected through the
+// camera model at the truth pose, plus N(0, sigma_px^2) pixel noise; the
+// navigation state from the sensor simulator. No rendering, no detector.
+#include <cstdint>
+
+#include "geoloc/harness/observation.h"
+#include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/scenes/camera_model.h"
+
+namespace geoloc::harness {
+
+class SyntheticObservationSource : public ObservationSource {
+ public:
+  SyntheticObservationSource(const scenes::Scenario& scenario, std::uint64_t seed,
+                             std::uint64_t run_index);
+  int frame_count() const override { return frame_count_; }
+  FrameObservation Observe(int frame_index) override;
+
+ private:
+  const scenes::Scenario& scenario_;
+  scenes::Trajectory trajectory_;
+  scenes::CameraModel camera_;
+  Eigen::Matrix3d R_body_from_camera_;
+  NavTimeline nav_;
+  PixelNoise pixel_noise_;
+  int frame_count_ = 0;
+};
+
+// The analytic pixel of `p_in_nav` seen from a truth pose (OpenCV
+// convention, distortion included); empty when behind or outside the image.
+std::optional<Eigen::Vector2d> ProjectAtTruth(const scenes::CameraModel& camera,
+                                              const Eigen::Matrix3d& R_body_from_camera,
+                                              const scenes::TruthPose& pose,
+                                              const Eigen::Vector3d& p_in_nav);
+
+}  // namespace geoloc::harness
