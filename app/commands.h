@@ -11,4 +11,7 @@ using CommandRunner = std::function<int()>;
 // `geoloc montecarlo`: the synthetic Monte Carlo (Tables II-V).
 CommandRunner AddMonteCarloCommand(CLI::App& app);
 
+// `geoloc run`: one flight end to end, with its output files.
+CommandRunner AddRunCommand(CLI::App& app);
+
 }  // namespace geoloc::app

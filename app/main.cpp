@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   // Each runner returns -1 when its subcommand was not the one parsed.
   const std::vector<geoloc::app::CommandRunner> commands = {
       geoloc::app::AddMonteCarloCommand(app),
+      geoloc::app::AddRunCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {

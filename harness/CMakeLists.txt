@@ -1,5 +1,6 @@
 # The pipeline: fly, simulate sensors, (render, detect,) estimate, score.
 add_library(geoloc_harness
+  src/apriltag_detector.cpp
   src/atomic_file.cpp
   src/estimator_config.cpp
   src/geodetic.cpp
@@ -9,8 +10,10 @@ add_library(geoloc_harness
   src/statistics.cpp
   src/evaluation.cpp
   src/synthetic_source.cpp
+  src/run_outputs.cpp
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness
   PUBLIC geoloc_estimator geoloc_scenes geoloc_renderer nlohmann_json::nlohmann_json
-  PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings)
+  PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings apriltag::apriltag
+          apriltag::apriltag-utils)

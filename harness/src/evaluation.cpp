@@ -64,6 +64,7 @@ MethodResult UsualApproach(const Observations& obs, const Eigen::Matrix3d& R_bod
     return m;
   }
   m.ok = true;
+  m.target_in_nav = fix.p_in_nav;
   m.target_error_ned_m = fix.p_in_nav - target;
   return m;
 }
@@ -98,7 +99,10 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
     return m;
   }
   m.ok = true;
+  m.target_in_nav = fix.p_in_nav;
   m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
+  m.h_m = calibration->calibration.h_m;
+  m.yaw_bias_deg = estimator::RadToDeg(calibration->calibration.yaw_bias_rad);
   // The truth of h: the GOI below the (constant) flight altitude, paper sign.
   const double true_h = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
   m.h_error_m = calibration->calibration.h_m - true_h;

@@ -34,10 +34,13 @@ struct MethodResult {
   std::string name;         // "usual", "paper", ...: the JSON block and table it feeds
   bool calibrates = false;  // estimates delta psi and h (Tables IV-V), or not (Table II)
   bool ok = false;
-  std::string reason;   // snake_case failure cause ("" when ok)
-  std::string message;  // human-readable failure
+  std::string reason;                                       // snake_case failure cause ("" when ok)
+  std::string message;                                      // human-readable failure
+  Eigen::Vector3d target_in_nav = Eigen::Vector3d::Zero();  // the estimate, NED metres
   Eigen::Vector3d target_error_ned_m = Eigen::Vector3d::Zero();  // estimate - truth
-  double h_error_m = 0.0;                                        // h hat - h (calibrating methods)
+  double h_m = 0.0;                 // h hat, paper sign (calibrating methods)
+  double yaw_bias_deg = 0.0;        // delta psi hat (calibrating methods)
+  double h_error_m = 0.0;           // h hat - h (calibrating methods)
   double yaw_bias_error_deg = 0.0;  // delta psi hat - delta psi (calibrating methods)
 };
 

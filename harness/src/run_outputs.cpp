@@ -1,0 +1,187 @@
+#include "geoloc/harness/run_outputs.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "geoloc/estimator/rotation.h"
+#include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/geodetic.h"
+
+namespace geoloc::harness {
+namespace {
+
+using estimator::RadToDeg;
+
+void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
+              const PointSighting& s) {
+  os << f.frame_index << ',' << f.time_s << ',' << object << ',' << s.in_view << ',' << s.detected
+     << ',' << s.failure << ',';
+  if (s.in_view) {
+    os << s.truth_px.x() << ',' << s.truth_px.y();
+  } else {
+    os << ',';
+  }
+  os << ',';
+  if (s.detected) {
+    os << s.measured_px.x() << ',' << s.measured_px.y() << ',';
+    if (s.in_view) os << (s.measured_px - s.truth_px).norm();
+  } else {
+    os << ",,";
+  }
+  os << '\n';
+}
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& obs,
+                            const RunResult& result, const std::string& mode) {
+  RunOutputs out;
+  {
+    std::ostringstream os;
+    os << std::setprecision(10);
+    os << "frame,time_s,object,in_view,detected,failure,truth_u_px,truth_v_px,detected_u_px,"
+          "detected_v_px,error_px\n";
+    for (const FrameObservation& f : obs.frames) {
+      Sighting(os, f, "goi", f.goi);
+      Sighting(os, f, "target", f.target);
+    }
+    out.detections_csv = os.str();
+  }
+  {
+    std::ostringstream os;
+    os << std::setprecision(10);
+    os << "frame,time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,goi_u_px,goi_v_px,"
+          "target_u_px,target_v_px\n";
+    for (const FrameObservation& f : obs.frames) {
+      os << f.frame_index << ',' << f.time_s << ',' << f.nav.p_in_nav.x() << ','
+         << f.nav.p_in_nav.y() << ',' << f.nav.p_in_nav.z() << ','
+         << RadToDeg(f.nav.attitude.yaw_rad) << ',' << RadToDeg(f.nav.attitude.pitch_rad) << ','
+         << RadToDeg(f.nav.attitude.roll_rad);
+      for (const PointSighting* s : {&f.goi, &f.target}) {
+        if (s->detected) {
+          os << ',' << s->measured_px.x() << ',' << s->measured_px.y();
+        } else {
+          os << ",,";
+        }
+      }
+      os << '\n';
+    }
+    out.measurements_csv = os.str();
+  }
+
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["source"] = scenario.source_path;
+  j["mode"] = mode;
+  j["frames"] = obs.frames_flown;
+  j["goi_bearings"] = result.goi_bearings;
+  j["target_bearings"] = result.target_bearings;
+  j["target_shot_time_s"] = obs.target_shot_time_s;
+  j["truth"] = {{"target_in_nav_m", Vec(scenario.target.p_in_nav)},
+                {"yaw_bias_deg", scenario.sensors.yaw_bias_deg},
+                {"h_m", -scenario.flight.altitude_m - scenario.goi.p_in_nav.z()}};
+  j["frame"] = "NED metres from geodetic_origin; h = z_p - z_v (paper sign, < 0 below the UAV)";
+  for (const MethodResult& m : result.methods) {
+    nlohmann::json b;
+    b["ok"] = m.ok;
+    if (!m.ok) {
+      b["reason"] = m.reason;
+      b["message"] = m.message;
+    } else {
+      const Wgs84 w = Wgs84FromNed(scenario.geodetic_origin, m.target_in_nav);
+      b["target_in_nav_m"] = Vec(m.target_in_nav);
+      b["target_wgs84"] = {{"latitude_deg", w.latitude_deg},
+                           {"longitude_deg", w.longitude_deg},
+                           {"height_m", w.height_m}};
+      b["target_error_ned_m"] = Vec(m.target_error_ned_m);
+      if (m.calibrates) {
+        b["yaw_bias_deg"] = m.yaw_bias_deg;
+        b["h_m"] = m.h_m;
+        b["yaw_bias_error_deg"] = m.yaw_bias_error_deg;
+        b["h_error_m"] = m.h_error_m;
+      }
+    }
+    j["methods"][m.name] = b;
+  }
+  if (const MethodResult* paper = result.Find("paper"); paper && paper->ok) {
+    nlohmann::json c;
+    const estimator::CalibrationResult& cal = result.calibration;
+    c["iterations"] = cal.iterations;
+    c["stereo_pairs"] = cal.altitude.pairs_used;
+    c["stereo_pairs_rejected"] = cal.altitude.pairs_rejected;
+    c["baseline_threshold_m"] = cal.altitude.baseline_threshold_m;
+    c["wls_linearization"] = estimator::WlsLinearizationName(cal.wls.linearization);
+    c["wls_iterations"] = cal.wls.iterations;
+    c["bearings_rejected"] = cal.wls.bearings_rejected;
+    std::vector<double> trace;
+    for (double y : cal.yaw_bias_trace_rad) trace.push_back(RadToDeg(y));
+    c["yaw_bias_trace_deg"] = trace;
+    c["h_trace_m"] = cal.h_trace_m;
+    j["calibration"] = c;
+  }
+  out.estimate_json = j.dump(2) + "\n";
+
+  std::ostringstream md;
+  md << std::fixed << std::setprecision(2);
+  md << "# geoloc run: " << scenario.name << "\n\n"
+     << "Scenario `" << scenario.source_path << "`, " << mode << " frames: " << obs.frames_flown
+     << " flown, GOI seen in " << result.goi_bearings << ", target in " << result.target_bearings
+     << "; single shot at t = " << obs.target_shot_time_s << " s.\n\n"
+     << "| method | δψ̂, deg | ĥ, m | target north err, m | east err, m | up err, m |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const MethodResult& m : result.methods) {
+    md << "| " << m.name << " | ";
+    if (!m.ok) {
+      md << "failed: " << m.reason << " | | | | |\n";
+      continue;
+    }
+    if (m.calibrates) {
+      md << m.yaw_bias_deg << " | " << m.h_m << " | ";
+    } else {
+      md << "— | — | ";
+    }
+    md << m.target_error_ned_m.x() << " | " << m.target_error_ned_m.y() << " | "
+       << 0.0 - m.target_error_ned_m.z() << " |\n";
+  }
+  md << "\nTruth: δψ = " << scenario.sensors.yaw_bias_deg
+     << " deg, h = " << -scenario.flight.altitude_m - scenario.goi.p_in_nav.z() << " m.\n";
+  out.report_md = md.str();
+  return out;
+}
+
+void WriteRunOutputs(const std::string& out_dir, const RunOutputs& o) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot create output directory " + out_dir + ": " + ec.message());
+  const fs::path staging = fs::path(out_dir) / (".staging-" + std::to_string(::getpid()));
+  fs::create_directories(staging);
+  const std::pair<const char*, const std::string*> files[] = {
+      {"detections.csv", &o.detections_csv},
+      {"measurements.csv", &o.measurements_csv},
+      {"estimate.json", &o.estimate_json},
+      {"report.md", &o.report_md}};
+  try {
+    for (const auto& [name, content] : files) {
+      WriteFileAtomically((staging / name).string(), *content);
+    }
+    for (const auto& [name, content] : files) {
+      fs::rename(staging / name, fs::path(out_dir) / name);
+    }
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::remove_all(staging, ec);
+}
+
+}  // namespace geoloc::harness
