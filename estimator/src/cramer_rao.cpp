@@ -80,11 +80,12 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
           internal::LinearizeProjection(X, pose, R_camera_from_body, options.min_depth_m);
       if (!jac.ok) {
         std::ostringstream msg;
-        msg << "point " << j << " is behind the camera of frame " << k << " (t = "
-            << f.true_nav.time_s << " s)";
+        msg << "point " << j << " is behind the camera of frame " << k
+            << " (t = " << f.true_nav.time_s << " s)";
         return Fail(Status::kInvalidInput, msg.str());
       }
-      fl.d_theta.middleRows(2 * i, 2) = jac.d_point * M[j];
+      const Eigen::MatrixXd d_point = jac.d_point;  // dynamic: GCC 12 misreads the mixed product
+      fl.d_theta.middleRows(2 * i, 2).noalias() = d_point * M[j];
       fl.d_pose.middleRows(2 * i, 2) = jac.d_pose;
       fl.image_var.segment(2 * i, 2) = image_var;
       ++out.observations_used;

@@ -13,8 +13,7 @@ namespace geoloc::estimator {
 std::string JointEstimatorOptions::Check() const {
   if (weight_updates < 1) return "JointEstimatorOptions.weight_updates must be >= 1";
   if (max_solver_iterations < 1) return "JointEstimatorOptions.max_solver_iterations must be >= 1";
-  if (!(function_tolerance > 0.0) || !(gradient_tolerance > 0.0) ||
-      !(parameter_tolerance > 0.0)) {
+  if (!(function_tolerance > 0.0) || !(gradient_tolerance > 0.0) || !(parameter_tolerance > 0.0)) {
     return "JointEstimatorOptions tolerances must be > 0";
   }
   if (!(robust_loss_scale >= 0.0) || !std::isfinite(robust_loss_scale)) {
@@ -25,7 +24,9 @@ std::string JointEstimatorOptions::Check() const {
   return "";
 }
 
-double JointEstimate::yaw_bias_sigma_rad() const { return std::sqrt(std::max(0.0, covariance(3, 3))); }
+double JointEstimate::yaw_bias_sigma_rad() const {
+  return std::sqrt(std::max(0.0, covariance(3, 3)));
+}
 double JointEstimate::h_sigma_m() const { return std::sqrt(std::max(0.0, covariance(4, 4))); }
 
 namespace {
@@ -77,6 +78,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   const internal::Pose6 pose_var =
       internal::PoseVariances(noise).cwiseMax(internal::Pose6::Constant(1e-20));
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
+  const internal::Pose6 raw_pose_var = internal::PoseVariances(noise);
 
   double g[3] = {initial.goi_ne_m.x(), initial.goi_ne_m.y(), initial.goi_down_m()};
   double yaw_bias = initial.yaw_bias_rad;
@@ -104,14 +106,14 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     ceres::LossFunction* loss = options.robust_loss_scale > 0.0
                                     ? new ceres::CauchyLoss(options.robust_loss_scale)
                                     : nullptr;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GoiReprojection, 2, 3, 1>(f), loss,
-                             g, &yaw_bias);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GoiReprojection, 2, 3, 1>(f), loss, g,
+                             &yaw_bias);
   }
   out.bearings_used = static_cast<int>(used.size());
   if (out.bearings_used < 2) {
     std::ostringstream m;
-    m << "needs at least 2 bearings with the GOI in front of the camera; got "
-      << out.bearings_used << " of " << bearings.size();
+    m << "needs at least 2 bearings with the GOI in front of the camera; got " << out.bearings_used
+      << " of " << bearings.size();
     return Fail(out, Status::kTooFewBearings, m.str());
   }
   if (!options.estimate_goi_down) {
@@ -147,8 +149,8 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     out.solver_iterations += static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable() || !std::isfinite(yaw_bias) || !std::isfinite(g[0]) ||
         !std::isfinite(g[1]) || !std::isfinite(g[2])) {
-      return Fail(out, Status::kNoConvergence, "Ceres found no usable solution: " +
-                                                   summary.message);
+      return Fail(out, Status::kNoConvergence,
+                  "Ceres found no usable solution: " + summary.message);
     }
   }
 
@@ -176,6 +178,50 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       P(i, 3) = P(3, i) = gy[i];
     }
     P(3, 3) = yy[0];
+  }
+
+  // Second-order bias correction of the estimate (the analytical bias of a
+  // nonlinear least-squares estimator, Box 1971): at the truth the score
+  // sum_k H_k^T S_k^-1 r_k has a non-zero mean at O(sigma^2) because H_k,
+  // S_k and pi are evaluated at the noisy measured pose. Its mean is
+  // evaluated at the estimate (theta^, the ML-smoothed poses as the truth)
+  // with the sigma points eta^ +- sigma_i e_i, and theta^ -= P * mean score.
+  if (options.second_order_bias_correction) {
+    const Eigen::Vector3d g0(g[0], g[1], g[2]);
+    Eigen::Vector4d score = Eigen::Vector4d::Zero();
+    for (const GoiReprojection* f : functors) {
+      internal::Pose6 q = f->pose;
+      q(internal::kYawIndex) -= yaw_bias;
+      const internal::ProjectionJacobian jac = internal::LinearizeProjection(g0, q, R_cb, 1e-9);
+      if (!jac.ok) continue;
+      const Eigen::Matrix2d S =
+          internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
+      const internal::Pose6 truth =
+          q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(f->z - jac.xy));
+      const internal::ProjectionJacobian at_truth =
+          internal::LinearizeProjection(g0, truth, R_cb, 1e-9);
+      if (!at_truth.ok) continue;
+      for (int i = 0; i < 6; ++i) {
+        if (!(raw_pose_var(i) > 0.0)) continue;
+        for (double sign : {-1.0, 1.0}) {
+          internal::Pose6 measured = truth;
+          measured(i) += sign * std::sqrt(raw_pose_var(i));
+          const internal::ProjectionJacobian j =
+              internal::LinearizeProjection(g0, measured, R_cb, 1e-9);
+          if (!j.ok) continue;
+          Eigen::Matrix<double, 2, 4> H;
+          H << j.d_point, -j.d_pose.col(internal::kYawIndex);
+          const Eigen::Matrix2d Sm =
+              internal::ResidualCovariance(j, pose_var, image_var, options.covariance_floor);
+          score += 0.5 * H.transpose() * Sm.ldlt().solve(at_truth.xy - j.xy);
+        }
+      }
+    }
+    const Eigen::Vector4d step = P * score;
+    if (step.allFinite()) {
+      for (int i = 0; i < 3; ++i) g[i] -= step(i);
+      yaw_bias -= step(3);
+    }
   }
 
   // h from the ML-smoothed UAV altitudes, and the functional covariance.
@@ -226,8 +272,7 @@ JointEstimate CalibrateJointOverflight(const std::vector<Bearing>& bearings,
                                        const MeasurementNoise& noise,
                                        const OverflightCalibrationOptions& paper_options,
                                        const JointEstimatorOptions& options) {
-  CalibrationResult paper =
-      CalibrateOverflight(bearings, R_body_from_camera, noise, paper_options);
+  CalibrationResult paper = CalibrateOverflight(bearings, R_body_from_camera, noise, paper_options);
   if (paper.status != Status::kOk) {
     JointEstimate out;
     out.status = paper.status;

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 
 namespace geoloc::estimator::internal {
 
@@ -76,7 +77,8 @@ FullModel BuildFullModel(const std::vector<FrameLinearization>& frames, const Po
     B(yaw_bias_index, kYawIndex) += w_eta(kYawIndex);
     Eigen::Matrix<double, 6, 6> D = f.d_pose.transpose() * w_z.asDiagonal() * f.d_pose;
     D.diagonal() += w_eta;
-    const Eigen::Matrix<double, 6, 6> D_inv = D.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+    const Eigen::Matrix<double, 6, 6> D_inv =
+        D.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
     const Eigen::MatrixXd B_Dinv = B * D_inv;
     m.reduced_information += A - B_Dinv * B.transpose();
     m.B_Dinv.push_back(B_Dinv);

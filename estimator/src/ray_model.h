@@ -61,8 +61,7 @@ struct ProjectionJacobian {
   Eigen::Matrix<double, 2, 6> d_pose = Eigen::Matrix<double, 2, 6>::Zero();
 };
 ProjectionJacobian LinearizeProjection(const Eigen::Vector3d& point, const Pose6& pose,
-                                       const Eigen::Matrix3d& R_camera_from_body,
-                                       double min_depth);
+                                       const Eigen::Matrix3d& R_camera_from_body, double min_depth);
 
 // The per-observation covariance of the reprojection residual with the pose
 // noise marginalised by linearisation: S = Sigma_z + J_eta Sigma_eta J_eta^T
@@ -76,9 +75,9 @@ Eigen::Matrix2d SqrtInformation(const Eigen::Matrix2d& S);
 // One frame of the full model (parameters theta of size P, nuisance eta_k):
 // the image measurements of the frame stacked, z = pi(theta, eta_k).
 struct FrameLinearization {
-  Eigen::MatrixXd d_theta;      // 2m x P: d pi / d theta at the linearisation point
-  Eigen::MatrixXd d_pose;       // 2m x 6: d pi / d eta_k
-  Eigen::VectorXd image_var;    // 2m: diag(Sigma_z)
+  Eigen::MatrixXd d_theta;    // 2m x P: d pi / d theta at the linearisation point
+  Eigen::MatrixXd d_pose;     // 2m x 6: d pi / d eta_k
+  Eigen::VectorXd image_var;  // 2m: diag(Sigma_z)
 };
 
 // Fisher information of the full model with the nuisance poses eliminated
@@ -90,9 +89,9 @@ struct FrameLinearization {
 //   J   = sum_k A_k - B_k D_k^-1 B_k^T
 // which equals sum_k H_k^T S_k^-1 H_k of the marginal residual.
 struct FullModel {
-  Eigen::MatrixXd reduced_information;                 // J, P x P
-  std::vector<Eigen::MatrixXd> B_Dinv;                 // B_k D_k^-1, P x 6
-  std::vector<Eigen::Matrix<double, 6, 6>> D_inv;      // D_k^-1
+  Eigen::MatrixXd reduced_information;             // J, P x P
+  std::vector<Eigen::MatrixXd> B_Dinv;             // B_k D_k^-1, P x 6
+  std::vector<Eigen::Matrix<double, 6, 6>> D_inv;  // D_k^-1
 };
 FullModel BuildFullModel(const std::vector<FrameLinearization>& frames, const Pose6& pose_var,
                          int yaw_bias_index);

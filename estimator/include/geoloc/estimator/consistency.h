@@ -42,11 +42,11 @@ struct NeesBand {
 NeesBand NeesConsistencyBand(int dof, int runs, double confidence = 0.95);
 
 struct NeesSummary {
-  int runs = 0;         // finite NEES values averaged
-  int non_finite = 0;   // runs whose NEES was +inf (bad covariance), left out of the mean
-  int dof = 0;          // d
-  double mean = 0.0;    // mean NEES over the finite runs
-  NeesBand band;        // for `runs` runs
+  int runs = 0;             // finite NEES values averaged
+  int non_finite = 0;       // runs whose NEES was +inf (bad covariance), left out of the mean
+  int dof = 0;              // d
+  double mean = 0.0;        // mean NEES over the finite runs
+  NeesBand band;            // for `runs` runs
   bool consistent = false;  // band.lower <= mean <= band.upper (and runs > 0)
 };
 NeesSummary SummarizeNees(const std::vector<double>& nees, int dof, double confidence = 0.95);

@@ -59,8 +59,8 @@ struct CramerRaoBound {
   std::string message;
   // theta's layout: for each point its free coordinates (north, east, down;
   // or north, east when tied), then delta psi (radians).
-  Eigen::MatrixXd information;  // J
-  Eigen::MatrixXd covariance;   // J^-1, the CRLB of theta
+  Eigen::MatrixXd information;    // J
+  Eigen::MatrixXd covariance;     // J^-1, the CRLB of theta
   std::vector<int> point_offset;  // index of point j's north in theta
   int yaw_bias_index = 0;         // index of delta psi in theta
   // Bound on the NED covariance of each point (a tied point's down row is

@@ -19,6 +19,8 @@
 // (`weight_updates`), the usual iteratively reweighted form of the Gaussian
 // ML whose S depends on the unknowns. The GOI's altitude needs no stereo
 // pair: the rays' convergence determines it, and the paper's h follows.
+// A second-order bias correction follows the solve
+// (`second_order_bias_correction`).
 //
 // Covariance: the [g, dpsi] block is ceres::Covariance at the optimum, i.e.
 // (sum_k H_k^T S_k^-1 H_k)^-1 -- the Cramer-Rao bound of cramer_rao.h
@@ -42,8 +44,8 @@ struct JointEstimatorOptions {
   // false: hold the GOI's down coordinate at the initial calibration's
   // (the "2-D + known h" variant); only north, east and dpsi are estimated.
   bool estimate_goi_down = true;
-  int weight_updates = 2;          // solves, with S_k re-evaluated before each (>= 1)
-  int max_solver_iterations = 50;  // Levenberg-Marquardt iterations per solve
+  int weight_updates = 2;              // solves, with S_k re-evaluated before each (>= 1)
+  int max_solver_iterations = 50;      // Levenberg-Marquardt iterations per solve
   double function_tolerance = 1e-14;   // Ceres' relative cost change
   double gradient_tolerance = 1e-14;   // Ceres' max-norm of the projected gradient
   double parameter_tolerance = 1e-12;  // Ceres' relative step
@@ -53,6 +55,15 @@ struct JointEstimatorOptions {
   // A bearing whose GOI lies less than this in front of its camera at the
   // initial estimate is rejected (and counted), metres.
   double min_depth_m = 1.0;
+  // Remove the estimator's O(sigma^2) bias after the solve: theta^ -= P E[score],
+  // the score's mean at the truth (H_k, S_k and pi are evaluated at the noisy
+  // measured pose) computed with sigma points eta^_k +- sigma_i e_i about the
+  // ML-smoothed poses. Without it the 5 deg attitude noise biases the
+  // loiter's GOI altitude by ~0.55 m (h rms 1.45x the CRLB, NEES too high).
+  // It is a property of the noise model: on noise-free bearings with a
+  // non-zero noise model it moves the estimate off the truth by about that
+  // bias; turn it off (or use a zero noise model) there.
+  bool second_order_bias_correction = true;
   // Added to S_k's diagonal, (normalised image units)^2, so that a noise-free
   // model (all sigma = 0) still has finite weights.
   double covariance_floor = 1e-14;

@@ -23,12 +23,12 @@ struct TerrainRayCastOptions {
   // The model's error: the terrain used is terrain_down(n, e) - this, i.e.
   // a positive error is a model that reads the ground higher than it is, metres.
   double terrain_height_error_m = 0.0;
-  double yaw_bias_rad = 0.0;     // subtracted from the measured yaw (0: the raw yaw), radians
-  double step_m = 1.0;           // march step along the ray; smaller than terrain features, metres
-  double max_range_m = 5000.0;   // give up (kNoIntersection) beyond this slant range, metres
-  double tolerance_m = 1e-9;     // bracket width at which the crossing is accepted, metres
-  int max_refinements = 200;     // cap on the bracket refinement steps
-  std::string Check() const;     // empty when valid
+  double yaw_bias_rad = 0.0;    // subtracted from the measured yaw (0: the raw yaw), radians
+  double step_m = 1.0;          // march step along the ray; smaller than terrain features, metres
+  double max_range_m = 5000.0;  // give up (kNoIntersection) beyond this slant range, metres
+  double tolerance_m = 1e-9;    // bracket width at which the crossing is accepted, metres
+  int max_refinements = 200;    // cap on the bracket refinement steps
+  std::string Check() const;    // empty when valid
 };
 
 // The first point along the ray p_v + s d (s > 0, d the unit ray) where it
