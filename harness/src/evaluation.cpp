@@ -2,8 +2,12 @@
 
 #include <cmath>
 
+#include "geoloc/estimator/consistency.h"
+#include "geoloc/estimator/joint_estimator.h"
 #include "geoloc/estimator/rotation.h"
+#include "geoloc/estimator/target_fusion.h"
 #include "geoloc/estimator/target_geolocation.h"
+#include "geoloc/estimator/terrain_geolocation.h"
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_model.h"
@@ -52,11 +56,35 @@ void Fail(MethodResult& m, const std::string& reason, const std::string& message
   m.message = message;
 }
 
+// Scores a calibration and a target fix into a calibrating method's result.
+void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalibration& cal,
+                     const Eigen::Vector3d& target_in_nav, MethodResult& m) {
+  m.ok = true;
+  m.target_in_nav = target_in_nav;
+  m.target_error_ned_m = target_in_nav - scenario.target.p_in_nav;
+  m.h_m = cal.h_m;
+  m.yaw_bias_deg = estimator::RadToDeg(cal.yaw_bias_rad);
+  // The truth of h: the GOI below the (constant) flight altitude, paper sign.
+  const double true_h = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
+  m.h_error_m = cal.h_m - true_h;
+  m.yaw_bias_error_deg = m.yaw_bias_deg - scenario.sensors.yaw_bias_deg;
+}
+
+bool NeedShot(const Observations& obs, MethodResult& m) {
+  if (obs.target_in_view) return true;
+  Fail(m, "target_not_in_view",
+       "the target is not in view at the shot frame (t = " +
+           std::to_string(obs.target_shot_time_s) + " s); move target.shot_time_s");
+  return false;
+}
+
 // The usual approach: raw yaw, true target altitude (Table II).
-MethodResult UsualApproach(const Observations& obs, const Eigen::Matrix3d& R_body_from_camera,
-                           const Eigen::Vector3d& target) {
+MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations& obs,
+                           const Eigen::Matrix3d& R_body_from_camera) {
   MethodResult m;
   m.name = "usual";
+  if (!NeedShot(obs, m)) return m;
+  const Eigen::Vector3d& target = scenario.target.p_in_nav;
   const estimator::TargetFix fix =
       estimator::LocateTargetUsualApproach(obs.target_bearing, R_body_from_camera, target.z());
   if (fix.status != estimator::Status::kOk) {
@@ -66,6 +94,29 @@ MethodResult UsualApproach(const Observations& obs, const Eigen::Matrix3d& R_bod
   m.ok = true;
   m.target_in_nav = fix.p_in_nav;
   m.target_error_ned_m = fix.p_in_nav - target;
+  return m;
+}
+
+// The terrain-model baseline (OpenAthena-style): the raw-yaw ray cast onto
+// the terrain model, here the flat ground through the target, with the
+// scenario's terrain height error.
+MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observations& obs,
+                             const Eigen::Matrix3d& R_body_from_camera) {
+  MethodResult m;
+  m.name = "terrain";
+  if (!NeedShot(obs, m)) return m;
+  estimator::TerrainRayCastOptions o;
+  o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
+  const estimator::TargetFix fix =
+      estimator::LocateTargetOnTerrain(obs.target_bearing, R_body_from_camera,
+                                       estimator::FlatTerrain(scenario.target.p_in_nav.z()), o);
+  if (fix.status != estimator::Status::kOk) {
+    Fail(m, estimator::StatusName(fix.status), fix.message);
+    return m;
+  }
+  m.ok = true;
+  m.target_in_nav = fix.p_in_nav;
+  m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
   return m;
 }
 
@@ -92,23 +143,83 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
     Fail(m, estimator::StatusName(calibration->status), calibration->message);
     return m;
   }
+  if (!NeedShot(obs, m)) return m;
   const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
       obs.target_bearing, R_body_from_camera, calibration->calibration);
   if (fix.status != estimator::Status::kOk) {
     Fail(m, estimator::StatusName(fix.status), fix.message);
     return m;
   }
-  m.ok = true;
-  m.target_in_nav = fix.p_in_nav;
-  m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
-  m.h_m = calibration->calibration.h_m;
-  m.yaw_bias_deg = estimator::RadToDeg(calibration->calibration.yaw_bias_rad);
-  // The truth of h: the GOI below the (constant) flight altitude, paper sign.
-  const double true_h = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
-  m.h_error_m = calibration->calibration.h_m - true_h;
-  m.yaw_bias_error_deg =
-      estimator::RadToDeg(calibration->calibration.yaw_bias_rad) - scenario.sensors.yaw_bias_deg;
+  ScoreCalibrated(scenario, calibration->calibration, fix.p_in_nav, m);
   return m;
+}
+
+// Beyond the paper: the joint ML calibration from the paper's start, the
+// single shot with it ("joint"), and the target fused over every frame that
+// sees it with a robust loss ("joint_fused").
+void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
+                  const Eigen::Matrix3d& R_body_from_camera,
+                  const estimator::CalibrationResult& paper, const MethodResult& paper_result,
+                  std::vector<MethodResult>& out) {
+  MethodResult single, fused;
+  single.name = "joint";
+  fused.name = "joint_fused";
+  single.calibrates = fused.calibrates = true;
+  auto fail_both = [&](const std::string& reason, const std::string& message) {
+    Fail(single, reason, message);
+    Fail(fused, reason, message);
+    out.push_back(single);
+    out.push_back(fused);
+  };
+  if (paper.status != estimator::Status::kOk || obs.goi_bearings.size() < 2) {
+    fail_both(paper_result.reason.empty() ? "initialisation_failed" : paper_result.reason,
+              "the joint estimator starts from the paper's calibration, which failed: " +
+                  paper_result.message);
+    return;
+  }
+  const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
+  const estimator::JointEstimate joint =
+      estimator::EstimateJoint(obs.goi_bearings, R_body_from_camera, noise, paper.calibration);
+  if (joint.status != estimator::Status::kOk) {
+    fail_both(estimator::StatusName(joint.status), joint.message);
+    return;
+  }
+  // NEES of [GOI north, east, down, delta psi] against the solver's covariance.
+  Eigen::Vector4d error;
+  error << joint.goi_in_nav - scenario.goi.p_in_nav,
+      joint.calibration.yaw_bias_rad - estimator::DegToRad(scenario.sensors.yaw_bias_deg);
+  const double calibration_nees = estimator::Nees(error, joint.covariance.topLeftCorner<4, 4>());
+
+  if (NeedShot(obs, single)) {
+    const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
+        obs.target_bearing, R_body_from_camera, joint.calibration);
+    if (fix.status == estimator::Status::kOk) {
+      ScoreCalibrated(scenario, joint.calibration, fix.p_in_nav, single);
+      single.nees = calibration_nees;
+      single.nees_dof = 4;
+    } else {
+      Fail(single, estimator::StatusName(fix.status), fix.message);
+    }
+  }
+
+  if (obs.target_bearings.empty()) {
+    Fail(fused, "target_never_in_view", "the target is in view in no frame");
+  } else {
+    Eigen::Matrix2d cal_cov;  // [delta psi, GOI down]
+    cal_cov << joint.covariance(3, 3), joint.covariance(3, 2), joint.covariance(2, 3),
+        joint.covariance(2, 2);
+    const estimator::FusedTarget t = estimator::FuseTarget(obs.target_bearings, R_body_from_camera,
+                                                           noise, joint.calibration, cal_cov);
+    if (t.status == estimator::Status::kOk) {
+      ScoreCalibrated(scenario, joint.calibration, t.p_in_nav, fused);
+      fused.nees = estimator::Nees(fused.target_error_ned_m, t.covariance);
+      fused.nees_dof = 3;
+    } else {
+      Fail(fused, estimator::StatusName(t.status), t.message);
+    }
+  }
+  out.push_back(single);
+  out.push_back(fused);
 }
 
 }  // namespace
@@ -127,20 +238,12 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
   const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
 
-  if (!obs.target_in_view) {
-    for (const char* name : {"usual", "paper"}) {
-      MethodResult m;
-      m.name = name;
-      m.calibrates = m.name != "usual";
-      Fail(m, "target_not_in_view",
-           "the target is not in view at the shot frame (t = " +
-               std::to_string(obs.target_shot_time_s) + " s); move target.shot_time_s");
-      r.methods.push_back(m);
-    }
-    return r;
-  }
-  r.methods.push_back(UsualApproach(obs, R_body_from_camera, scenario.target.p_in_nav));
+  // A fixed order, every method always present: usual, terrain, paper,
+  // joint, joint_fused.
+  r.methods.push_back(UsualApproach(scenario, obs, R_body_from_camera));
+  r.methods.push_back(TerrainApproach(scenario, obs, R_body_from_camera));
   r.methods.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration));
+  JointMethods(scenario, obs, R_body_from_camera, r.calibration, r.methods.back(), r.methods);
   return r;
 }
 

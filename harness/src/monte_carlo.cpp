@@ -6,8 +6,11 @@
 #include <sstream>
 #include <thread>
 
+#include "geoloc/estimator/cramer_rao.h"
 #include "geoloc/estimator/rotation.h"
 #include "geoloc/estimator/yaw_bias_wls.h"
+#include "geoloc/harness/estimator_config.h"
+#include "geoloc/harness/synthetic_source.h"
 
 namespace geoloc::harness {
 
@@ -20,8 +23,56 @@ std::string MonteCarloOptions::Check() const {
 namespace {
 
 struct Samples {
-  std::vector<double> north, east, up, h, yaw;
+  std::vector<double> north, east, up, h, yaw, nees;
+  int nees_dof = 0;
 };
+
+CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
+  CramerRaoFigures out;
+  // The truth poses and what each frame sees do not depend on the noise.
+  SyntheticObservationSource source(scenario, 0, 0);
+  std::vector<estimator::CrlbFrame> frames;
+  std::vector<estimator::NavMeasurement> goi_poses;
+  for (int k = 0; k < source.frame_count(); ++k) {
+    const FrameObservation f = source.Observe(k);
+    estimator::CrlbFrame c;
+    c.true_nav.time_s = f.time_s;
+    c.true_nav.p_in_nav = f.truth.p_in_nav;
+    c.true_nav.attitude = AttitudeOf(f.truth);
+    if (f.goi.in_view) {
+      c.points_seen.push_back(0);
+      goi_poses.push_back(c.true_nav);
+    }
+    if (f.target.in_view) c.points_seen.push_back(1);
+    if (!c.points_seen.empty()) frames.push_back(c);
+  }
+  std::vector<estimator::CrlbPoint> points(2);
+  points[0].p_in_nav = scenario.goi.p_in_nav;
+  points[1].p_in_nav = scenario.target.p_in_nav;
+  points[1].down_tied_to_goi = true;
+  const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
+  const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
+  // Calibration (Table IV): the GOI's bearings alone, as every calibrating
+  // method uses them.
+  const estimator::CramerRaoBound goi = estimator::ComputeGoiCramerRaoBound(
+      goi_poses, scenario.goi.p_in_nav, R_body_from_camera, noise);
+  // Target: every frame that sees the GOI or the target, the target on the
+  // GOI's plane.
+  const estimator::CramerRaoBound all =
+      estimator::ComputeCramerRaoBound(frames, points, R_body_from_camera, noise);
+  for (const estimator::CramerRaoBound* b : {&goi, &all}) {
+    if (b->status != estimator::Status::kOk) {
+      out.message = b->message;
+      return out;
+    }
+  }
+  out.ok = true;
+  out.yaw_bias_sigma_deg = estimator::RadToDeg(goi.yaw_bias_sigma_rad);
+  out.h_sigma_m = goi.h_sigma_m;
+  out.goi_sigma_ned_m = goi.point_covariance_ned[0].diagonal().cwiseSqrt();
+  out.target_sigma_ned_m = all.point_covariance_ned[1].diagonal().cwiseSqrt();
+  return out;
+}
 
 nlohmann::json StatsJson(const ErrorStats& e) {
   return {{"rms", e.rms}, {"std", e.std}, {"max", e.max}, {"mean", e.mean}, {"count", e.count}};
@@ -36,6 +87,14 @@ nlohmann::json MethodJson(const MethodStats& m) {
     j["up_m"] = StatsJson(m.up_m);
     j["h_m"] = StatsJson(m.h_m);
     j["yaw_bias_deg"] = StatsJson(m.yaw_bias_deg);
+  }
+  if (m.nees.dof > 0) {
+    j["nees"] = {{"mean", m.nees.mean},
+                 {"dof", m.nees.dof},
+                 {"runs", m.nees.runs},
+                 {"non_finite", m.nees.non_finite},
+                 {"band_95", {m.nees.band.lower, m.nees.band.upper}},
+                 {"consistent", m.nees.consistent}};
   }
   int failed = 0;
   for (const auto& [reason, count] : m.failures) {
@@ -107,6 +166,10 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
         s.h.push_back(m.h_error_m);
         s.yaw.push_back(m.yaw_bias_error_deg);
       }
+      if (m.nees_dof > 0) {
+        s.nees.push_back(m.nees);
+        s.nees_dof = m.nees_dof;
+      }
     }
     const MethodResult* paper = r.Find("paper");
     if (!have_trace && paper && paper->ok) {
@@ -125,7 +188,11 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
     m.up_m = Summarize(samples[k].up);
     m.h_m = Summarize(samples[k].h);
     m.yaw_bias_deg = Summarize(samples[k].yaw);
+    if (samples[k].nees_dof > 0) {
+      m.nees = estimator::SummarizeNees(samples[k].nees, samples[k].nees_dof);
+    }
   }
+  out.crlb = ComputeCrlb(scenario);
   out.mean_goi_bearings = goi_bearings / options.runs;
   out.mean_target_bearings = target_bearings / options.runs;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -158,6 +225,18 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   for (const MethodStats& m : r.methods) {
     j["methods"].push_back(m.name);
     j[m.name] = MethodJson(m);
+  }
+  if (r.crlb.ok) {
+    j["crlb"] = {
+        {"yaw_bias_sigma_deg", r.crlb.yaw_bias_sigma_deg},
+        {"h_sigma_m", r.crlb.h_sigma_m},
+        {"goi_sigma_ned_m",
+         {r.crlb.goi_sigma_ned_m.x(), r.crlb.goi_sigma_ned_m.y(), r.crlb.goi_sigma_ned_m.z()}},
+        {"target_fused_sigma_ned_m",
+         {r.crlb.target_sigma_ned_m.x(), r.crlb.target_sigma_ned_m.y(),
+          r.crlb.target_sigma_ned_m.z()}}};
+  } else {
+    j["crlb"] = {{"error", r.crlb.message}};
   }
   j["iteration_trace"] = {
       {"run", r.trace_run}, {"yaw_bias_deg", r.yaw_bias_trace_deg}, {"h_m", r.h_trace_m}};

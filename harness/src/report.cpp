@@ -27,8 +27,27 @@ const char* kHeader =
 // Human names of the methods, for table titles.
 std::string Title(const MethodStats& m) {
   if (m.name == "usual") return "usual approach (raw yaw, true target altitude)";
+  if (m.name == "terrain") return "terrain model (raw yaw ray cast onto the terrain)";
   if (m.name == "paper") return "paper's method";
+  if (m.name == "joint") return "joint ML calibration, single shot";
+  if (m.name == "joint_fused") return "joint ML calibration, target fused over all frames";
   return m.name;
+}
+
+std::string CrlbRow(const std::string& label, double sigma) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " %8.2f |          |          |          |\n", sigma);
+  return "  | " + PadLabel(label, 14) + " |" + buf;
+}
+
+void NeesLine(std::ostream& os, const MethodStats& m) {
+  if (m.nees.dof == 0) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "  NEES (%d dof) mean %.2f over %d runs, 95%% band [%.2f, %.2f]: %s\n", m.nees.dof,
+                m.nees.mean, m.nees.runs, m.nees.band.lower, m.nees.band.upper,
+                m.nees.consistent ? "consistent" : "NOT consistent");
+  os << buf;
 }
 
 void Failures(std::ostream& os, const MethodStats& m, int runs) {
@@ -72,12 +91,26 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
 
   for (const MethodStats& m : r.methods) {
     if (!m.calibrates) continue;
-    os << "Table IV  relative altitude and yaw bias, " << Title(m) << ", " << m.succeeded
-       << " runs\n"
-       << kHeader << Row("h, m", m.h_m) << Row("δψ, deg", m.yaw_bias_deg) << "\n";
-    os << "Table V   single shot, " << Title(m) << ", " << m.succeeded << " runs\n"
-       << kHeader << Row("north, m", m.north_m) << Row("east, m", m.east_m) << Row("up, m", m.up_m)
-       << "\n";
+    // joint_fused shares the joint calibration: its Table IV would repeat joint's.
+    if (m.name != "joint_fused") {
+      os << "Table IV  relative altitude and yaw bias, " << Title(m) << ", " << m.succeeded
+         << " runs\n"
+         << kHeader << Row("h, m", m.h_m) << Row("δψ, deg", m.yaw_bias_deg);
+      if (r.crlb.ok) {
+        os << CrlbRow("CRLB h, m", r.crlb.h_sigma_m)
+           << CrlbRow("CRLB δψ, deg", r.crlb.yaw_bias_sigma_deg);
+      }
+      NeesLine(os, m);
+      os << "\n";
+    }
+    os << "Table V   target, " << Title(m) << ", " << m.succeeded << " runs\n"
+       << kHeader << Row("north, m", m.north_m) << Row("east, m", m.east_m) << Row("up, m", m.up_m);
+    if (r.crlb.ok && m.name == "joint_fused") {
+      os << CrlbRow("CRLB north, m", r.crlb.target_sigma_ned_m.x())
+         << CrlbRow("CRLB east, m", r.crlb.target_sigma_ned_m.y());
+    }
+    if (m.name == "joint_fused") NeesLine(os, m);
+    os << "\n";
   }
 
   for (const MethodStats& m : r.methods) Failures(os, m, n);

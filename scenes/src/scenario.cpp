@@ -100,8 +100,9 @@ std::string CheckWorld(const Scenario& s) {
     if (t.family.empty()) return at + ".family must name an AprilTag family (e.g. tag36h11)";
     if (t.id < 0) return at + ".id must be >= 0 (got " + std::to_string(t.id) + ")";
     p = FirstProblem({Positive(at + ".size_m", t.size_m), Finite(at + ".north_m", t.p_in_nav.x()),
-                      Finite(at + ".east_m", t.p_in_nav.y()), Finite(at + ".down_m", t.p_in_nav.z()),
-                      Finite(at + ".yaw_deg", t.yaw_deg), Unit(at + ".black_albedo", t.black_albedo),
+                      Finite(at + ".east_m", t.p_in_nav.y()),
+                      Finite(at + ".down_m", t.p_in_nav.z()), Finite(at + ".yaw_deg", t.yaw_deg),
+                      Unit(at + ".black_albedo", t.black_albedo),
                       Unit(at + ".white_albedo", t.white_albedo)});
     if (!p.empty()) return p;
     if (t.role != TagRole::kClutter) {
@@ -120,7 +121,8 @@ std::string CheckWorld(const Scenario& s) {
     const ModelSpec& m = w.models[i];
     const std::string at = "world.models[" + std::to_string(i) + "]";
     if (m.gltf.empty()) return at + ".gltf must name a glTF 2.0 file";
-    p = FirstProblem({Finite(at + ".north_m", m.p_in_nav.x()), Finite(at + ".east_m", m.p_in_nav.y()),
+    p = FirstProblem({Finite(at + ".north_m", m.p_in_nav.x()),
+                      Finite(at + ".east_m", m.p_in_nav.y()),
                       Finite(at + ".down_m", m.p_in_nav.z()), Finite(at + ".yaw_deg", m.yaw_deg),
                       Positive(at + ".scale", m.scale)});
     if (!p.empty()) return p;
@@ -222,6 +224,7 @@ std::string Scenario::Check() const {
       Positive("estimator.fixed_point_tolerance_deg", estimator.fixed_point_tolerance_deg),
       AtLeast("estimator.fixed_point_max_iterations", estimator.fixed_point_max_iterations, 1),
       Finite("estimator.initial_yaw_bias_deg", estimator.initial_yaw_bias_deg),
+      Finite("estimator.terrain_height_error_m", estimator.terrain_height_error_m),
   });
   if (!p.empty()) return p;
   p = CheckWorld(*this);

@@ -541,10 +541,10 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   target.Double("shot_time_s", &s.target.shot_time_s);
 
   if (top.Has("estimator")) {
-    const Block b =
-        top.Child("estimator", {"linearization", "max_wls_iterations", "wls_step_tolerance_deg",
-                                "l1", "l2", "rectification", "fixed_point_tolerance_deg",
-                                "fixed_point_max_iterations", "initial_yaw_bias_deg"});
+    const Block b = top.Child(
+        "estimator", {"linearization", "max_wls_iterations", "wls_step_tolerance_deg", "l1", "l2",
+                      "rectification", "fixed_point_tolerance_deg", "fixed_point_max_iterations",
+                      "initial_yaw_bias_deg", "terrain_height_error_m"});
     EstimatorSpec& e = s.estimator;
     b.Enum<WlsLinearization>("linearization",
                              {{"paper_single", WlsLinearization::kPaperSingle},
@@ -562,6 +562,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     b.Double("fixed_point_tolerance_deg", &e.fixed_point_tolerance_deg);
     b.Int("fixed_point_max_iterations", &e.fixed_point_max_iterations);
     b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
+    b.Double("terrain_height_error_m", &e.terrain_height_error_m);
   }
 
   if (top.Has("world")) {
@@ -570,10 +571,10 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   }
   if (top.Has("render")) {
     s.has_render = true;
-    ReadRender(top.Child("render", {"spp", "seed", "exposure", "gamma", "sun_azimuth_deg",
-                                    "sun_elevation_deg", "sun_irradiance", "sky_ambient",
-                                    "shadows", "noise", "exposure_time_s", "motion_blur",
-                                    "output", "depth_exr", "id_mask"}),
+    ReadRender(top.Child("render",
+                         {"spp", "seed", "exposure", "gamma", "sun_azimuth_deg",
+                          "sun_elevation_deg", "sun_irradiance", "sky_ambient", "shadows", "noise",
+                          "exposure_time_s", "motion_blur", "output", "depth_exr", "id_mask"}),
                &s.render);
   }
   return s;

@@ -36,6 +36,14 @@ TEST_P(NoiseFreeRecovery, IteratedRecoversBiasAltitudeAndTarget) {
   EXPECT_LT(std::abs(paper.yaw_bias_error_deg), 1e-6 * s.sensors.yaw_bias_deg);
   EXPECT_LT(std::abs(paper.h_error_m), 1e-6 * s.flight.altitude_m);
   EXPECT_LT(paper.target_error_ned_m.norm(), 1e-6 * (s.target.p_in_nav.norm() + 1.0));
+  // The estimators beyond the paper recover the truth as well.
+  for (const char* name : {"joint", "joint_fused"}) {
+    const MethodResult& m = *r.Find(name);
+    ASSERT_TRUE(m.ok) << name << ": " << m.reason << ": " << m.message;
+    EXPECT_LT(std::abs(m.yaw_bias_error_deg), 1e-6 * s.sensors.yaw_bias_deg) << name;
+    EXPECT_LT(std::abs(m.h_error_m), 1e-6 * s.flight.altitude_m) << name;
+    EXPECT_LT(m.target_error_ned_m.norm(), 1e-6 * (s.target.p_in_nav.norm() + 1.0)) << name;
+  }
 }
 
 TEST_P(NoiseFreeRecovery, PaperSingleLinearisationLeavesItsResidualBias) {
@@ -116,6 +124,13 @@ TEST(MonteCarlo, JsonCarriesThePaperTables) {
     EXPECT_EQ(j["paper"][k]["count"], 4) << k;
   }
   EXPECT_EQ(j["paper"]["failed"]["count"], 0);
+  EXPECT_EQ(j["joint"]["nees"]["dof"], 4);
+  EXPECT_EQ(j["joint_fused"]["nees"]["dof"], 3);
+  EXPECT_GT(j["crlb"]["yaw_bias_sigma_deg"].get<double>(), 0.0);
+  EXPECT_GT(j["crlb"]["h_sigma_m"].get<double>(), 0.0);
+  for (const char* method : {"usual", "terrain", "paper", "joint", "joint_fused"}) {
+    EXPECT_TRUE(j.contains(method)) << method;
+  }
   EXPECT_EQ(j["runs"], 4);
 }
 

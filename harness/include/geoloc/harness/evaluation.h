@@ -38,8 +38,13 @@ struct MethodResult {
   std::string message;                                      // human-readable failure
   Eigen::Vector3d target_in_nav = Eigen::Vector3d::Zero();  // the estimate, NED metres
   Eigen::Vector3d target_error_ned_m = Eigen::Vector3d::Zero();  // estimate - truth
-  double h_m = 0.0;                 // h hat, paper sign (calibrating methods)
-  double yaw_bias_deg = 0.0;        // delta psi hat (calibrating methods)
+  double h_m = 0.0;           // h hat, paper sign (calibrating methods)
+  double yaw_bias_deg = 0.0;  // delta psi hat (calibrating methods)
+  // Normalised estimation error squared of the method's own covariance
+  // (nees_dof = 0: the method reports none). joint: [GOI, delta psi], 4 dof;
+  // joint_fused: the target, 3 dof.
+  double nees = 0.0;
+  int nees_dof = 0;
   double h_error_m = 0.0;           // h hat - h (calibrating methods)
   double yaw_bias_error_deg = 0.0;  // delta psi hat - delta psi (calibrating methods)
 };

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/estimator/consistency.h"
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/statistics.h"
 #include "geoloc/scenes/scenario.h"
@@ -29,6 +30,23 @@ struct MethodStats {
   ErrorStats yaw_bias_deg;           // delta psi hat - delta psi, degrees (calibrating methods)
   int succeeded = 0;
   std::map<std::string, int> failures;  // reason -> count
+  // NEES of the method's own covariance over its successful runs (dof 0:
+  // the method reports no covariance).
+  estimator::NeesSummary nees;
+};
+
+// The Cramer-Rao lower bound at the scenario's truth (cramer_rao.h): the
+// true poses of the frames that see the GOI (and the target) as nuisance
+// parameters under the scenario's noise model.
+struct CramerRaoFigures {
+  bool ok = false;
+  std::string message;              // why not, when !ok
+  double yaw_bias_sigma_deg = 0.0;  // bound on delta psi
+  double h_sigma_m = 0.0;           // bound on h
+  Eigen::Vector3d goi_sigma_ned_m = Eigen::Vector3d::Zero();
+  // Bound on the target from every frame that sees it (fused), with the
+  // target on the GOI's plane; NED sigma, metres.
+  Eigen::Vector3d target_sigma_ned_m = Eigen::Vector3d::Zero();
 };
 
 struct MonteCarloResult {
@@ -36,6 +54,7 @@ struct MonteCarloResult {
   scenes::Maneuver maneuver = scenes::Maneuver::kOverflight;
   MonteCarloOptions options;
   std::vector<MethodStats> methods;  // in the runs' method order
+  CramerRaoFigures crlb;
   double mean_goi_bearings = 0.0;
   double mean_target_bearings = 0.0;
   // Table III: the fixed-point trace of the first run the paper's method solved.

@@ -88,6 +88,7 @@ struct EstimatorSpec {
   double fixed_point_tolerance_deg = 1e-3;  // eq (16) stops when |step| is below, degrees
   int fixed_point_max_iterations = 30;      // eq (16) iteration cap
   double initial_yaw_bias_deg = 0.0;        // eq (16) delta psi_0, degrees
+  double terrain_height_error_m = 0.0;      // terrain baseline: error of the terrain model, metres
 };
 
 // ---- The rendered world (`world:`) and image formation (`render:`). -------
@@ -101,11 +102,11 @@ enum class RenderOutput { kGrey, kRgb };
 
 struct GroundSpec {
   GroundKind kind = GroundKind::kPlane;
-  std::string texture;           // plane: tiled image file, relative to the scenario file ("" = none)
-  double texture_size_m = 8.0;   // plane: ground metres covered by one texture tile, metres
-  double down_m = 0.0;           // plane: height of the plane, NED down, metres
-  std::string gltf;              // gltf: terrain mesh file (glTF 2.0), relative to the scenario file
-  double albedo = 0.3;           // plane: reflectance multiplying the texture (or alone), unitless [0, 1]
+  std::string texture;  // plane: tiled image file, relative to the scenario file ("" = none)
+  double texture_size_m = 8.0;  // plane: ground metres covered by one texture tile, metres
+  double down_m = 0.0;          // plane: height of the plane, NED down, metres
+  std::string gltf;             // gltf: terrain mesh file (glTF 2.0), relative to the scenario file
+  double albedo = 0.3;  // plane: reflectance multiplying the texture (or alone), unitless [0, 1]
 };
 
 struct TagSpec {
@@ -133,20 +134,21 @@ struct WorldSpec {
 };
 
 struct SensorNoiseSpec {
-  double electrons_at_white = 0.0;  // photo-electrons at linear value 1 (Poisson); 0 = no shot noise
-  double read_noise_e = 0.0;        // Gaussian read noise, electrons rms (needs electrons_at_white > 0)
+  double electrons_at_white =
+      0.0;                    // photo-electrons at linear value 1 (Poisson); 0 = no shot noise
+  double read_noise_e = 0.0;  // Gaussian read noise, electrons rms (needs electrons_at_white > 0)
 };
 
 struct RenderSpec {
-  int spp = 4;                 // samples per pixel, a square number (1, 4, 9, ...): n x n strata
-  std::uint64_t seed = 1;      // sensor noise seed; frame k draws from (seed, k)
-  double exposure = 1.0;       // linear gain from radiance to sensor value (1 = full scale), unitless
-  double gamma = 2.2;          // encoded = linear^(1/gamma), unitless (1 = linear)
+  int spp = 4;             // samples per pixel, a square number (1, 4, 9, ...): n x n strata
+  std::uint64_t seed = 1;  // sensor noise seed; frame k draws from (seed, k)
+  double exposure = 1.0;   // linear gain from radiance to sensor value (1 = full scale), unitless
+  double gamma = 2.2;      // encoded = linear^(1/gamma), unitless (1 = linear)
   double sun_azimuth_deg = 135.0;   // direction to the sun, degrees clockwise from north
   double sun_elevation_deg = 50.0;  // sun above the horizon, degrees (0, 90]
-  double sun_irradiance = 0.8;      // sun irradiance on a surface facing it, unitless (full scale = 1)
-  double sky_ambient = 0.35;        // sky irradiance on any surface, unitless
-  bool shadows = true;              // sun shadows by occlusion rays
+  double sun_irradiance = 0.8;  // sun irradiance on a surface facing it, unitless (full scale = 1)
+  double sky_ambient = 0.35;    // sky irradiance on any surface, unitless
+  bool shadows = true;          // sun shadows by occlusion rays
   SensorNoiseSpec noise;
   double exposure_time_s = 0.0;  // shutter open time, seconds (for motion blur)
   bool motion_blur = false;      // spread the samples over the exposure (needs spp > 1)
@@ -166,7 +168,7 @@ struct Scenario {
   PointSpec goi;
   TargetSpec target;
   EstimatorSpec estimator;
-  bool has_world = false;   // the file has a `world:` block
+  bool has_world = false;  // the file has a `world:` block
   WorldSpec world;
   bool has_render = false;  // the file has a `render:` block
   RenderSpec render;

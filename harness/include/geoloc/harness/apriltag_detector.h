@@ -1,0 +1,63 @@
+#pragma once
+// RAII wrapper of the AprilTag 3 detector. Detections come back in OpenCV's
+// pixel convention (docs/conventions.md): AprilTag puts pixel centres at
+// (i + 0.5, j + 0.5), so its coordinates are shifted by -0.5 px on both
+// axes here, and nowhere else.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+struct apriltag_detector;
+
+namespace geoloc::renderer {
+class AprilTagFamily;
+}
+
+namespace geoloc::harness {
+
+struct AprilTagDetectorOptions {
+  std::vector<std::string> families = {"tag36h11"};  // AprilTag family names
+  int threads = 1;                                   // detector worker threads
+  double quad_decimate = 1.0;       // image decimation for quad finding, >= 1 (1 = full resolution)
+  double quad_sigma = 0.0;          // Gaussian blur before quad finding, pixels (0 = none)
+  bool refine_edges = true;         // snap quad edges to strong gradients
+  double decode_sharpening = 0.25;  // sharpening of the decoded bits, unitless
+  int max_bits_corrected = 2;       // hamming distance the decoder accepts, bits
+
+  std::string Check() const;  // empty when valid
+};
+
+struct AprilTagDetection {
+  std::string family;
+  int id = 0;
+  int hamming = 0;               // bits corrected
+  double decision_margin = 0.0;  // AprilTag's decoding confidence, grey levels
+  Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();  // OpenCV pixel convention
+  // Corners in AprilTag's order (counter-clockwise in the image, starting at
+  // the printed tag's bottom-left), OpenCV pixel convention.
+  std::array<Eigen::Vector2d, 4> corners_px{};
+};
+
+class AprilTagDetector {
+ public:
+  // Throws std::invalid_argument for bad options or an unknown family.
+  explicit AprilTagDetector(const AprilTagDetectorOptions& options = {});
+  ~AprilTagDetector();
+  AprilTagDetector(const AprilTagDetector&) = delete;
+  AprilTagDetector& operator=(const AprilTagDetector&) = delete;
+
+  // 8-bit grey image, row-major, `stride_px` bytes per row (0 = width).
+  // Not thread-safe: one detector per thread.
+  std::vector<AprilTagDetection> Detect(const std::uint8_t* grey, int width, int height,
+                                        int stride_px = 0);
+
+ private:
+  AprilTagDetectorOptions options_;
+  std::vector<std::unique_ptr<renderer::AprilTagFamily>> families_;
+  apriltag_detector* detector_ = nullptr;
+};
+
+}  // namespace geoloc::harness

@@ -1,0 +1,81 @@
+#include "geoloc/harness/apriltag_detector.h"
+
+#include <apriltag/apriltag.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "geoloc/renderer/apriltag_family.h"
+
+namespace geoloc::harness {
+namespace {
+// AprilTag's pixel centres are at (i + 0.5, j + 0.5); OpenCV's at (i, j).
+constexpr double kAprilTagToOpenCvPx = -0.5;
+}  // namespace
+
+std::string AprilTagDetectorOptions::Check() const {
+  if (families.empty()) return "families must name at least one AprilTag family";
+  if (threads < 1) return "threads must be >= 1";
+  if (!(quad_decimate >= 1.0) || !std::isfinite(quad_decimate)) return "quad_decimate must be >= 1";
+  if (!(quad_sigma >= 0.0) || !std::isfinite(quad_sigma)) return "quad_sigma must be >= 0";
+  if (!(decode_sharpening >= 0.0) || !std::isfinite(decode_sharpening)) {
+    return "decode_sharpening must be >= 0";
+  }
+  if (max_bits_corrected < 0 || max_bits_corrected > 3)
+    return "max_bits_corrected must be in [0, 3]";
+  return "";
+}
+
+AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : options_(options) {
+  if (const std::string bad = options_.Check(); !bad.empty()) {
+    throw std::invalid_argument("AprilTagDetectorOptions: " + bad);
+  }
+  for (const std::string& name : options_.families) {
+    families_.push_back(std::make_unique<renderer::AprilTagFamily>(name));
+  }
+  detector_ = apriltag_detector_create();
+  if (!detector_) throw std::runtime_error("apriltag_detector_create failed");
+  detector_->nthreads = options_.threads;
+  detector_->quad_decimate = static_cast<float>(getenv("DEC") ? atof(getenv("DEC")) : options_.quad_decimate);
+  detector_->quad_sigma = static_cast<float>(options_.quad_sigma);
+  detector_->refine_edges = options_.refine_edges;
+  detector_->decode_sharpening = options_.decode_sharpening;
+  for (const auto& family : families_) {
+    apriltag_detector_add_family_bits(detector_, family->get(), options_.max_bits_corrected);
+  }
+}
+
+AprilTagDetector::~AprilTagDetector() {
+  if (detector_) apriltag_detector_destroy(detector_);
+}
+
+std::vector<AprilTagDetection> AprilTagDetector::Detect(const std::uint8_t* grey, int width,
+                                                        int height, int stride_px) {
+  if (!grey || width <= 0 || height <= 0) {
+    throw std::invalid_argument("AprilTagDetector::Detect: empty image");
+  }
+  image_u8_t image{width, height, stride_px > 0 ? stride_px : width,
+                   const_cast<std::uint8_t*>(grey)};  // AprilTag only reads it
+  zarray_t* found = apriltag_detector_detect(detector_, &image);
+  std::vector<AprilTagDetection> out;
+  for (int i = 0; i < zarray_size(found); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(found, i, &det);
+    AprilTagDetection d;
+    d.family = det->family->name;
+    d.id = det->id;
+    d.hamming = det->hamming;
+    d.decision_margin = det->decision_margin;
+    d.centre_px =
+        Eigen::Vector2d(det->c[0], det->c[1]) + Eigen::Vector2d::Constant(kAprilTagToOpenCvPx);
+    for (int k = 0; k < 4; ++k) {
+      d.corners_px[k] = Eigen::Vector2d(det->p[k][0], det->p[k][1]) +
+                        Eigen::Vector2d::Constant(kAprilTagToOpenCvPx);
+    }
+    out.push_back(d);
+  }
+  apriltag_detections_destroy(found);
+  return out;
+}
+
+}  // namespace geoloc::harness
