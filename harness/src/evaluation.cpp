@@ -238,12 +238,24 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
   const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
 
-  // A fixed order, every method always present: usual, terrain, paper,
-  // joint, joint_fused.
-  r.methods.push_back(UsualApproach(scenario, obs, R_body_from_camera));
-  r.methods.push_back(TerrainApproach(scenario, obs, R_body_from_camera));
-  r.methods.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration));
-  JointMethods(scenario, obs, R_body_from_camera, r.calibration, r.methods.back(), r.methods);
+  // The paper's calibration also starts the joint estimator, so it runs
+  // whenever either is asked for; only the selected methods are reported,
+  // in the fixed order of EstimatorSpec::AllMethods().
+  std::vector<MethodResult> all;
+  if (scenario.estimator.Runs("usual")) {
+    all.push_back(UsualApproach(scenario, obs, R_body_from_camera));
+  }
+  if (scenario.estimator.Runs("terrain")) {
+    all.push_back(TerrainApproach(scenario, obs, R_body_from_camera));
+  }
+  const bool joint = scenario.estimator.Runs("joint") || scenario.estimator.Runs("joint_fused");
+  if (scenario.estimator.Runs("paper") || joint) {
+    all.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration));
+    if (joint) JointMethods(scenario, obs, R_body_from_camera, r.calibration, all.back(), all);
+  }
+  for (MethodResult& m : all) {
+    if (scenario.estimator.Runs(m.name)) r.methods.push_back(std::move(m));
+  }
   return r;
 }
 

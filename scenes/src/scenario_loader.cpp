@@ -236,6 +236,33 @@ class Block {
     Fail(key, PathOf(key) + ": expected a non-negative integer, got " + Describe(*value));
   }
 
+  // A list of names, each one of `allowed` and none twice.
+  void NameList(const std::string& key, const std::vector<std::string>& allowed,
+                std::vector<std::string>* out) const {
+    const YAML::Node* value = Find(key);
+    if (!value) return;
+    if (!value->IsSequence()) {
+      Fail(key, PathOf(key) + ": expected a list such as [" + Join(allowed) + "], got " +
+                    Describe(*value));
+    }
+    std::vector<std::string> names;
+    for (size_t i = 0; i < value->size(); ++i) {
+      const YAML::Node item = (*value)[i];
+      const std::string item_path = PathOf(key) + "[" + std::to_string(i) + "]";
+      if (!item.IsScalar() ||
+          std::find(allowed.begin(), allowed.end(), item.Scalar()) == allowed.end()) {
+        Fail(key, item_path + ": unknown value " + Describe(item) + " (allowed: " + Join(allowed) +
+                      ")" + (item.IsScalar() ? Suggestion(item.Scalar(), allowed) : ""));
+      }
+      if (std::find(names.begin(), names.end(), item.Scalar()) != names.end()) {
+        Fail(key, item_path + ": '" + item.Scalar() + "' is listed twice");
+      }
+      names.push_back(item.Scalar());
+    }
+    if (names.empty()) Fail(key, PathOf(key) + ": the list is empty; name at least one");
+    *out = names;
+  }
+
   // The maps of a list value, each checked against `known`; paths key[i].
   std::vector<Block> Items(const std::string& key, const std::vector<std::string>& known) const {
     std::vector<Block> items;
@@ -544,7 +571,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     const Block b = top.Child(
         "estimator", {"linearization", "max_wls_iterations", "wls_step_tolerance_deg", "l1", "l2",
                       "rectification", "fixed_point_tolerance_deg", "fixed_point_max_iterations",
-                      "initial_yaw_bias_deg", "terrain_height_error_m"});
+                      "initial_yaw_bias_deg", "terrain_height_error_m", "methods"});
     EstimatorSpec& e = s.estimator;
     b.Enum<WlsLinearization>("linearization",
                              {{"paper_single", WlsLinearization::kPaperSingle},
@@ -563,6 +590,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     b.Int("fixed_point_max_iterations", &e.fixed_point_max_iterations);
     b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
     b.Double("terrain_height_error_m", &e.terrain_height_error_m);
+    b.NameList("methods", EstimatorSpec::AllMethods(), &e.methods);
   }
 
   if (top.Has("world")) {

@@ -5,6 +5,7 @@
 // follow docs/conventions.md: positions in the local NED navigation frame
 // whose origin is `geodetic_origin`, angles in degrees in the file.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -89,6 +90,19 @@ struct EstimatorSpec {
   int fixed_point_max_iterations = 30;      // eq (16) iteration cap
   double initial_yaw_bias_deg = 0.0;        // eq (16) delta psi_0, degrees
   double terrain_height_error_m = 0.0;      // terrain baseline: error of the terrain model, metres
+  // Which estimators run and are reported (a subset of AllMethods(), in any
+  // order; reports keep AllMethods()' order).
+  std::vector<std::string> methods = AllMethods();
+  // usual: eq (17) with the raw yaw and the true target altitude (Table II);
+  // terrain: raw-yaw ray cast onto the terrain model; paper: Sec. III + eqs
+  // (17)-(18); joint: joint ML calibration + single shot; joint_fused: joint
+  // ML calibration + the target fused over every frame that sees it.
+  static std::vector<std::string> AllMethods() {
+    return {"usual", "terrain", "paper", "joint", "joint_fused"};
+  }
+  bool Runs(const std::string& method) const {
+    return std::find(methods.begin(), methods.end(), method) != methods.end();
+  }
 };
 
 // ---- The rendered world (`world:`) and image formation (`render:`). -------
@@ -106,7 +120,7 @@ struct GroundSpec {
   double texture_size_m = 8.0;  // plane: ground metres covered by one texture tile, metres
   double down_m = 0.0;          // plane: height of the plane, NED down, metres
   std::string gltf;             // gltf: terrain mesh file (glTF 2.0), relative to the scenario file
-  double albedo = 0.3;  // plane: reflectance multiplying the texture (or alone), unitless [0, 1]
+  double albedo = 1.0;  // plane: multiplies the texture reflectance (or is it), unitless [0, 1]
 };
 
 struct TagSpec {
@@ -143,7 +157,7 @@ struct RenderSpec {
   int spp = 4;             // samples per pixel, a square number (1, 4, 9, ...): n x n strata
   std::uint64_t seed = 1;  // sensor noise seed; frame k draws from (seed, k)
   double exposure = 1.0;   // linear gain from radiance to sensor value (1 = full scale), unitless
-  double gamma = 2.2;      // encoded = linear^(1/gamma), unitless (1 = linear)
+  double gamma = 1.0;      // encoded = linear^(1/gamma), unitless (1 = linear, machine vision)
   double sun_azimuth_deg = 135.0;   // direction to the sun, degrees clockwise from north
   double sun_elevation_deg = 50.0;  // sun above the horizon, degrees (0, 90]
   double sun_irradiance = 0.8;  // sun irradiance on a surface facing it, unitless (full scale = 1)
