@@ -22,6 +22,7 @@ if(GEOLOC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(GEOLOC_SANITIZE=1)  # lets the slowest end-to-end tests skip
 endif()
 
 include(cmake/Dependencies.cmake)

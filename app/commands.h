@@ -14,4 +14,7 @@ CommandRunner AddMonteCarloCommand(CLI::App& app);
 // `geoloc run`: one flight end to end, with its output files.
 CommandRunner AddRunCommand(CLI::App& app);
 
+// `geoloc render`: a scenario's camera frames as PNGs with JSON sidecars.
+CommandRunner AddRenderCommand(CLI::App& app);
+
 }  // namespace geoloc::app

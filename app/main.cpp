@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const std::vector<geoloc::app::CommandRunner> commands = {
       geoloc::app::AddMonteCarloCommand(app),
       geoloc::app::AddRunCommand(app),
+      geoloc::app::AddRenderCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {

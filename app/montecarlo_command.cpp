@@ -58,6 +58,10 @@ CommandRunner AddMonteCarloCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--threads", args->options.threads, "Worker threads (0 = all cores)")
       ->capture_default_str();
+  cmd->add_option("--mode", args->options.mode,
+                  "synthetic (analytic projection + pixel noise) or rendered (render + AprilTag)")
+      ->check(CLI::IsMember({"synthetic", "rendered"}))
+      ->capture_default_str();
   cmd->add_option("--json", args->json_path, "Write the figures as JSON to this file");
   cmd->add_option("--csv", args->csv_path, "Write one line per run (errors, outcome) to this file");
   cmd->add_option("--set", args->sets, "Override a scenario field: path.to.key=value")->take_all();

@@ -1,32 +1,119 @@
+// `geoloc run`: one flight end to end. Frames are rendered and detected
+// (rendered mode, for scenarios with a world) or projected analytically
+// (synthetic mode); then every estimator calibrates and locates the target.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/run_outputs.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::app {
 namespace {
 
 struct RunArgs {
-  std::string scenario_path, out_dir, mode = "synthetic";
+  std::string scenario_path, out_dir, mode = "auto";
   std::vector<std::string> sets;
   std::uint64_t seed = 1;
+  bool save_frames = false;
+  int threads = 0;
+};
+
+// A progress bar on a terminal; a plain line every 10 % otherwise.
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(::isatty(STDERR_FILENO) != 0) {}
+  void Update(int done) {
+    if (tty_) {
+      const int width = 40, filled = total_ > 0 ? width * done / total_ : width;
+      std::fprintf(stderr, "\r  [%s%s] %d/%d frames", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done, total_);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else if (done == total_ || (total_ >= 10 && done % (total_ / 10) == 0)) {
+      std::fprintf(stderr, "  %d/%d frames\n", done, total_);
+    }
+  }
+
+ private:
+  int total_;
+  bool tty_;
 };
 
 int Run(const RunArgs& a) {
   const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.sets);
-  harness::SyntheticObservationSource source(scenario, a.seed, 0);
-  const harness::Observations obs = harness::CollectObservations(scenario, source);
-  const harness::RunResult result = harness::EstimateAndScore(scenario, obs, 0);
+  const std::string mode =
+      a.mode == "auto" ? (scenario.has_world ? "rendered" : "synthetic") : a.mode;
+  std::unique_ptr<harness::ObservationSource> source;
+  harness::RenderedObservationSource* rendered = nullptr;
+  if (mode == "rendered") {
+    harness::RenderedSourceOptions options;
+    options.render_threads = a.threads;
+    auto r = std::make_unique<harness::RenderedObservationSource>(scenario, a.seed, 0, options);
+    rendered = r.get();
+    source = std::move(r);
+  } else {
+    source = std::make_unique<harness::SyntheticObservationSource>(scenario, a.seed, 0);
+  }
 
-  std::cout << "geoloc run: " << scenario.name << " (" << a.mode << "), " << obs.frames_flown
-            << " frames, GOI seen in " << result.goi_bearings << ", target in "
+  // Frames go to a staging directory, moved into place only on success.
+  namespace fs = std::filesystem;
+  const fs::path frames_staging = fs::path(a.out_dir) / ".frames-staging";
+  if (a.save_frames) {
+    if (!rendered) {
+      std::cerr << "geoloc run: --save-frames needs the rendered mode\n";
+      return 2;
+    }
+    fs::remove_all(frames_staging);
+    fs::create_directories(frames_staging);
+  }
+  Progress progress(source->frame_count());
+  double render_ms = 0, wait_ms = 0, detect_ms = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const harness::Observations obs =
+      harness::CollectObservations(scenario, *source, [&](const harness::FrameObservation& f) {
+        if (rendered) {
+          render_ms += rendered->last_stats().render_ms;
+          wait_ms += rendered->last_stats().wait_ms;
+          detect_ms += rendered->last_stats().detect_ms;
+          if (a.save_frames) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%06d.png", f.frame_index);
+            renderer::WritePng((frames_staging / name).string(), rendered->last_frame().image);
+          }
+        }
+        progress.Update(f.frame_index + 1);
+      });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const harness::RunResult result = harness::EstimateAndScore(scenario, obs, 0);
+  const harness::DetectionStats det = harness::SummarizeDetections(obs);
+
+  std::cout << "geoloc run: " << scenario.name << " (" << mode << "), " << obs.frames_flown
+            << " frames in " << seconds << " s (" << obs.frames_flown / seconds
+            << " frames/s), GOI seen in " << result.goi_bearings << ", target in "
             << result.target_bearings << "\n";
+  if (rendered) {
+    const int n = std::max(1, obs.frames_flown);
+    std::printf("  per frame: render %.1f ms (overlapped; waited %.1f ms), detect %.1f ms\n",
+                render_ms / n, wait_ms / n, detect_ms / n);
+    std::printf("  detection error vs analytic centre: %.3f px rms, %.3f px max over %d axes\n",
+                det.error_px.rms, det.error_max_px, det.error_px.count);
+    for (const auto& [cause, count] : det.misses) {
+      std::printf("  missed: %s x%d\n", cause.c_str(), count);
+    }
+  }
   bool any_ok = false;
   for (const harness::MethodResult& m : result.methods) {
     if (!m.ok) {
@@ -34,22 +121,28 @@ int Run(const RunArgs& a) {
       continue;
     }
     any_ok = any_ok || m.calibrates;
-    std::cout << "  " << m.name << ":";
+    std::printf("  %-12s", m.name.c_str());
     if (m.calibrates) {
-      std::cout << " yaw bias " << m.yaw_bias_deg << " deg (error " << m.yaw_bias_error_deg
-                << "), h " << m.h_m << " m (error " << m.h_error_m << "),";
+      std::printf(" yaw bias %7.2f deg (err %6.2f), h %7.2f m (err %5.2f),", m.yaw_bias_deg,
+                  m.yaw_bias_error_deg, m.h_m, m.h_error_m);
     }
-    std::cout << " target error north " << m.target_error_ned_m.x() << " m, east "
-              << m.target_error_ned_m.y() << " m, up " << 0.0 - m.target_error_ned_m.z() << " m\n";
+    std::printf(" target err N %6.2f E %6.2f U %5.2f m\n", m.target_error_ned_m.x(),
+                m.target_error_ned_m.y(), 0.0 - m.target_error_ned_m.z());
   }
   if (!any_ok) {
+    fs::remove_all(frames_staging);
     std::cerr << "geoloc run: no method calibrated and located the target; nothing written to "
               << a.out_dir << "\n";
     return 3;
   }
-  harness::WriteRunOutputs(a.out_dir, harness::FormatRunOutputs(scenario, obs, result, a.mode));
-  std::cout << "wrote " << a.out_dir
-            << "/{detections.csv,measurements.csv,estimate.json,report.md}\n";
+  harness::WriteRunOutputs(a.out_dir, harness::FormatRunOutputs(scenario, obs, result, mode));
+  if (a.save_frames) {
+    const fs::path frames = fs::path(a.out_dir) / "frames";
+    fs::remove_all(frames);
+    fs::rename(frames_staging, frames);
+  }
+  std::cout << "wrote " << a.out_dir << "/{detections.csv,measurements.csv,estimate.json,report.md"
+            << (a.save_frames ? ",frames/" : "") << "}\n";
   return 0;
 }
 
@@ -63,10 +156,15 @@ CommandRunner AddRunCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
-  cmd->add_option("--mode", args->mode, "Frame source")
-      ->check(CLI::IsMember({"synthetic"}))
+  cmd->add_option("--mode", args->mode,
+                  "Frame source: rendered (render + AprilTag), synthetic (analytic), or auto "
+                  "(rendered when the scenario has a world)")
+      ->check(CLI::IsMember({"auto", "rendered", "synthetic"}))
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the sensor noise")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Render threads (0 = all cores)")
+      ->capture_default_str();
+  cmd->add_flag("--save-frames", args->save_frames, "Also write the rendered frames as PNG");
   cmd->add_option("--set", args->sets, "Override a scenario field: path.to.key=value")->take_all();
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
 }

@@ -11,6 +11,8 @@ add_library(geoloc_harness
   src/evaluation.cpp
   src/synthetic_source.cpp
   src/run_outputs.cpp
+  src/rendered_source.cpp
+  src/detection_stats.cpp
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness

@@ -18,5 +18,10 @@ endfunction()
 
 geoloc_module_tests(estimator geoloc_estimator)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
-geoloc_module_tests(renderer geoloc_renderer)
+geoloc_module_tests(renderer geoloc_renderer geoloc_harness)
 geoloc_module_tests(harness geoloc_harness)
+
+# The command line on bad input: clear messages, non-zero exits, no outputs.
+add_test(NAME geoloc_cli_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)

@@ -36,7 +36,7 @@ AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : opt
   detector_ = apriltag_detector_create();
   if (!detector_) throw std::runtime_error("apriltag_detector_create failed");
   detector_->nthreads = options_.threads;
-  detector_->quad_decimate = static_cast<float>(getenv("DEC") ? atof(getenv("DEC")) : options_.quad_decimate);
+  detector_->quad_decimate = static_cast<float>(options_.quad_decimate);
   detector_->quad_sigma = static_cast<float>(options_.quad_sigma);
   detector_->refine_edges = options_.refine_edges;
   detector_->decode_sharpening = options_.decode_sharpening;

@@ -14,7 +14,8 @@
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
-Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source) {
+Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source,
+                                 const std::function<void(const FrameObservation&)>& on_frame) {
   Observations obs;
   const scenes::CameraModel camera(scenario.camera.intrinsics);
   obs.frames.reserve(source.frame_count());
@@ -35,6 +36,7 @@ Observations CollectObservations(const scenes::Scenario& scenario, ObservationSo
       obs.target_in_view = f.target.detected;
       if (f.target.detected) obs.target_bearing = obs.target_bearings.back();
     }
+    if (on_frame) on_frame(f);
     obs.frames.push_back(f);
   }
   obs.frames_flown = source.frame_count();

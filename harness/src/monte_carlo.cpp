@@ -10,6 +10,7 @@
 #include "geoloc/estimator/rotation.h"
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/harness/estimator_config.h"
+#include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/synthetic_source.h"
 
 namespace geoloc::harness {
@@ -17,6 +18,9 @@ namespace geoloc::harness {
 std::string MonteCarloOptions::Check() const {
   if (runs < 1) return "--runs must be >= 1 (got " + std::to_string(runs) + ")";
   if (threads < 0) return "--threads must be >= 0 (0 = all cores)";
+  if (mode != "synthetic" && mode != "rendered") {
+    return "--mode must be synthetic or rendered (got '" + mode + "')";
+  }
   return "";
 }
 
@@ -122,11 +126,23 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   const auto start = std::chrono::steady_clock::now();
 
   std::vector<RunResult> runs(options.runs);
+  if (options.mode == "rendered") {
+    RenderedSourceOptions render_options;
+    render_options.render_threads = options.threads;
+    for (int i = 0; i < options.runs; ++i) {
+      RenderedObservationSource source(scenario, options.seed, static_cast<std::uint64_t>(i),
+                                       render_options);
+      const Observations obs = CollectObservations(scenario, source);
+      Accumulate(out.detection, SummarizeDetections(obs));
+      runs[i] = EstimateAndScore(scenario, obs, static_cast<std::uint64_t>(i));
+    }
+  }
   const int threads = std::max(
       1, std::min(options.runs, options.threads > 0
                                     ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency())));
   std::atomic<int> next{0};
+  if (options.mode == "rendered") next = options.runs;  // done above
   auto worker = [&] {
     for (int i = next++; i < options.runs; i = next++) {
       runs[i] = RunSynthetic(scenario, options.seed, static_cast<std::uint64_t>(i));
@@ -205,7 +221,20 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   j["scenario"] = r.scenario_name;
   j["source"] = scenario.source_path;
   j["maneuver"] = r.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
-  j["mode"] = "synthetic";
+  j["mode"] = r.options.mode;
+  if (r.options.mode == "rendered") {
+    const DetectionStats& d = r.detection;
+    nlohmann::json misses = nlohmann::json::object();
+    for (const auto& [cause, count] : d.misses) misses[cause] = count;
+    j["detection"] = {{"frames", d.frames},
+                      {"goi_in_view", d.goi_in_view},
+                      {"goi_detected", d.goi_detected},
+                      {"target_in_view", d.target_in_view},
+                      {"target_detected", d.target_detected},
+                      {"error_px", StatsJson(d.error_px)},
+                      {"error_max_px", d.error_max_px},
+                      {"misses", misses}};
+  }
   j["runs"] = r.options.runs;
   j["seed"] = r.options.seed;
   j["mean_goi_bearings"] = r.mean_goi_bearings;

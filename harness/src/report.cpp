@@ -114,6 +114,17 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
   }
 
   for (const MethodStats& m : r.methods) Failures(os, m, n);
+  if (r.options.mode == "rendered") {
+    const DetectionStats& d = r.detection;
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "Detection (rendered): GOI %d of %d in-view frames, target %d of %d; centre "
+                  "error %.3f px rms per axis, %.3f px max\n",
+                  d.goi_detected, d.goi_in_view, d.target_detected, d.target_in_view,
+                  d.error_px.rms, d.error_max_px);
+    os << buf;
+    for (const auto& [cause, count] : d.misses) os << "  missed " << cause << " x" << count << "\n";
+  }
 }
 
 }  // namespace geoloc::harness

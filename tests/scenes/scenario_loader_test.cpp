@@ -413,5 +413,64 @@ TEST(ScenarioCheck, CodeBuiltScenario) {
   EXPECT_THAT(arc.Check(), StartsWith("target.shot_time_s must be within the flight"));
 }
 
+TEST(ScenarioLoader, TheBundledRenderedScenarioLoads) {
+  const Scenario s =
+      LoadScenario(std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml");
+  EXPECT_TRUE(s.has_world);
+  EXPECT_TRUE(s.has_render);
+  ASSERT_EQ(s.world.tags.size(), 4u);
+  EXPECT_EQ(s.world.tags[0].role, TagRole::kGoi);
+  EXPECT_EQ(s.world.tags[3].family, "tag25h9");
+  EXPECT_DOUBLE_EQ(s.world.tags[1].yaw_deg, 15.0);
+  ASSERT_EQ(s.world.models.size(), 1u);
+  EXPECT_EQ(s.world.ground.texture, "../../assets/ground_clutter.png");
+  EXPECT_EQ(s.render.spp, 4);
+  EXPECT_DOUBLE_EQ(s.render.noise.electrons_at_white, 20000.0);
+  EXPECT_TRUE(s.render.depth_exr);
+  // The paper files have neither block.
+  const Scenario paper = LoadScenario(PaperFile("overflight.yaml"));
+  EXPECT_FALSE(paper.has_world);
+  EXPECT_FALSE(paper.has_render);
+}
+
+TEST(ScenarioLoader, WorldAndRenderKeysAreChecked) {
+  const std::string world = std::string(kMinimal) + "world:\n  tags:\n";  // line 15, 16
+  EXPECT_EQ(ErrorOf(world + "    - {id: 1, size_m: 0}\n"),
+            "x.yaml: world.tags[0].size_m must be > 0 (got 0)");
+  EXPECT_EQ(ErrorOf(world + "    - {id: 1, size_m: -2}\n"),
+            "x.yaml: world.tags[0].size_m must be > 0 (got -2)");
+  EXPECT_THAT(ErrorOf(world + "    - {id: 1}\n"),
+              HasSubstr("missing required key 'size_m' in 'world.tags[0]'"));
+  EXPECT_THAT(ErrorOf(world + "    - {id: 1, size_m: 1, sise: 2}\n"),
+              StartsWith("x.yaml:17: unknown key 'sise' in 'world.tags[0]'"));
+  EXPECT_THAT(
+      ErrorOf(world + "    - {id: 1, size_m: 1, role: boss}\n"),
+      HasSubstr("world.tags[0].role: unknown value 'boss' (allowed: goi, target, clutter)"));
+  EXPECT_THAT(
+      ErrorOf(world + "    - {id: 1, size_m: 1, role: goi, north_m: 3}\n"),
+      HasSubstr("world.tags[0] has role goi but its centre (3, 0, 0) is not goi (0, 0, 0)"));
+  EXPECT_EQ(ErrorOf(world + "    - {id: 1, size_m: 1, role: goi}\n"), "");
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "world: {tags: 3}\n"),
+              HasSubstr("world.tags: expected a list of maps, got '3'"));
+  EXPECT_THAT(
+      ErrorOf(std::string(kMinimal) + "world: {ground: {kind: gltf}}\n"),
+      HasSubstr("missing required key 'gltf' in 'world.ground' (world.ground.kind is gltf)"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "world: {models: [{north_m: 1}]}\n"),
+              HasSubstr("missing required key 'gltf' in 'world.models[0]'"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {spp: 3}\n"),
+              HasSubstr("render.spp must be a square number"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {shadows: maybe}\n"),
+              HasSubstr("render.shadows: expected true or false, got 'maybe'"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {motion_blur: true}\n"),
+              HasSubstr("render.motion_blur needs render.exposure_time_s > 0"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {output: cmyk}\n"),
+              HasSubstr("render.output: unknown value 'cmyk' (allowed: grey, rgb)"));
+  EXPECT_THAT(ErrorOf(kMinimal, {"render.noise.read_noise_e=3"}),
+              HasSubstr("render.noise.read_noise_e needs render.noise.electrons_at_white > 0"));
+  EXPECT_THAT(
+      ErrorOf(Edited("  fov_deg: 60\n", "  fx_px: 0\n  fy_px: 500\n  cx_px: 1\n  cy_px: 1\n")),
+      HasSubstr("x.yaml: camera.fx_px must be finite and > 0 (got 0)"));
+}
+
 }  // namespace
 }  // namespace geoloc::scenes

@@ -5,6 +5,7 @@
 // synthetic source (analytic projection and noise, no rendering).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,10 @@ struct Observations {
 };
 
 // Observes every frame of `source` and undistorts the sightings into bearings.
-Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source);
+// `on_frame`, if set, is called after each frame (progress, saving frames).
+Observations CollectObservations(
+    const scenes::Scenario& scenario, ObservationSource& source,
+    const std::function<void(const FrameObservation&)>& on_frame = nullptr);
 
 // What one estimator made of one run, scored against the truth.
 struct MethodResult {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geoloc/estimator/consistency.h"
+#include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/statistics.h"
 #include "geoloc/scenes/scenario.h"
@@ -16,9 +17,13 @@
 namespace geoloc::harness {
 
 struct MonteCarloOptions {
-  int runs = 100;             // Monte Carlo runs (the paper: 100)
-  std::uint64_t seed = 1;     // base seed; run i draws from (seed, i)
-  int threads = 0;            // worker threads; 0 = all cores
+  int runs = 100;          // Monte Carlo runs (the paper: 100)
+  std::uint64_t seed = 1;  // base seed; run i draws from (seed, i)
+  int threads = 0;         // worker threads; 0 = all cores
+  // "synthetic": analytic projection, runs in parallel; "rendered": every
+  // frame rendered and detected, runs one after another with the renderer
+  // on `threads` cores (frames are parallel inside a run).
+  std::string mode = "synthetic";
   std::string Check() const;  // empty when valid
 };
 
@@ -62,6 +67,7 @@ struct MonteCarloResult {
   std::vector<double> yaw_bias_trace_deg;
   std::vector<double> h_trace_m;
   double seconds = 0.0;         // wall time of the runs
+  DetectionStats detection;     // rendered mode: over every run and frame
   std::vector<RunResult> runs;  // every run, in run order
 
   const MethodStats* Find(const std::string& name) const;

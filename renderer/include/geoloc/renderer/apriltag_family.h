@@ -23,9 +23,9 @@ class AprilTagFamily {
   static const std::vector<std::string>& KnownNames();
 
   const std::string& name() const { return name_; }
-  int code_count() const;        // ids are [0, code_count())
-  int width_at_border() const;   // cells across the detected quad (black border square)
-  int total_width() const;       // cells across the whole printed tag
+  int code_count() const;       // ids are [0, code_count())
+  int width_at_border() const;  // cells across the detected quad (black border square)
+  int total_width() const;      // cells across the whole printed tag
   apriltag_family* get() const { return family_; }
 
   // The printed tag `id` as rows of `cells_px` x `cells_px` blocks per cell:

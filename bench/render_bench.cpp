@@ -1,0 +1,198 @@
+// Renderer speed and detector agreement (docs/renderer.md).
+//   build-render/bench/render_bench                      all of it
+//   build-render/bench/render_bench --benchmark_filter=Render|Bare
+// At 1280x960 (the bundled scenario, scenes/tags/overflight_tags.yaml, made
+// larger): Mrays/s and ms per frame for 1 and 4 spp on 1 and 2 threads, the
+// bare Embree loop over the same primary rays (rtcIntersect1 and
+// rtcIntersect16), and the ratio of the two. TagGrid runs the acceptance grid
+// of viewing geometries and reports the detector's error against the
+// sidecar's analytic pixels.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/tag_view.h"
+#include "geoloc/scenes/scenario_loader.h"
+
+namespace {
+
+using geoloc::renderer::ScenarioRenderer;
+
+constexpr int kFrame = 100;  // the UAV 14 m before the GOI; tags and crate in view
+
+const geoloc::scenes::Scenario& Scenario(int spp) {
+  static std::map<int, geoloc::scenes::Scenario> cache;
+  auto it = cache.find(spp);
+  if (it == cache.end()) {
+    it = cache
+             .emplace(spp, geoloc::scenes::LoadScenario(
+                               std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml",
+                               {"camera.width_px=1280", "camera.height_px=960",
+                                "render.spp=" + std::to_string(spp)}))
+             .first;
+  }
+  return it->second;
+}
+
+// One renderer per (spp, threads), built outside the timing.
+const ScenarioRenderer& RendererFor(int spp, int threads) {
+  static std::map<std::pair<int, int>, std::unique_ptr<ScenarioRenderer>> cache;
+  auto& r = cache[{spp, threads}];
+  if (!r) r = std::make_unique<ScenarioRenderer>(Scenario(spp), threads);
+  return *r;
+}
+
+void BM_Render(benchmark::State& state) {
+  const int spp = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const ScenarioRenderer& r = RendererFor(spp, threads);
+  const auto poses = geoloc::renderer::SamplePoses(r.scenario(), kFrame);
+  double ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    geoloc::renderer::Film film = r.renderer().Render(poses);
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(film);
+  }
+  const double rays = 1280.0 * 960.0 * spp;
+  state.counters["Mrays/s"] =
+      benchmark::Counter(rays * 1e-6 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["ms/frame"] = ms / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_Render)
+    ->ArgsProduct({{1, 4}, {1, 2}})
+    ->ArgNames({"spp", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Frame including the sensor model (noise, 8-bit), as `geoloc render` times it.
+void BM_RenderAndDevelop(benchmark::State& state) {
+  const int spp = static_cast<int>(state.range(0));
+  const ScenarioRenderer& r = RendererFor(spp, 2);
+  double ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto frame = r.Render(kFrame);
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(frame);
+  }
+  state.counters["ms/frame"] = ms / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_RenderAndDevelop)
+    ->Arg(4)
+    ->ArgName("spp")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_BareEmbree(benchmark::State& state) {
+  const bool packets = state.range(0) == 16;
+  const int threads = static_cast<int>(state.range(1));
+  const ScenarioRenderer& r = RendererFor(1, threads);
+  const auto pose = geoloc::renderer::SamplePoses(r.scenario(), kFrame)[0];
+  for (auto _ : state) benchmark::DoNotOptimize(r.renderer().TraceOnly(pose, packets));
+  state.counters["Mrays/s"] =
+      benchmark::Counter(1280.0 * 960.0 * 1e-6 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BareEmbree)
+    ->ArgsProduct({{1, 16}, {1, 2}})
+    ->ArgNames({"packet", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The acceptance grid: depression x slant range x tag size x distortion x spp.
+void BM_TagGrid(benchmark::State& state) {
+  double centre_sq = 0, centre_max = 0, corner_sq = 0, corner_max = 0;
+  int cases = 0, detected = 0;
+  for (auto _ : state) {
+    geoloc::harness::AprilTagDetector detector;
+    for (double depression : {30.0, 45.0, 60.0}) {
+      for (double range : {30.0, 60.0, 120.0}) {
+        for (double size : {0.5, 1.0, 2.0}) {
+          for (bool distortion : {false, true}) {
+            for (int spp : {1, 4}) {
+              geoloc::renderer::TagViewCase c;
+              c.depression_deg = depression;
+              c.slant_range_m = range;
+              c.tag_size_m = size;
+              c.distortion = distortion;
+              c.spp = spp;
+              c.tag_yaw_deg = 10.0 + depression + range + 7 * size;
+              c.ground_texture = std::string(GEOLOC_SOURCE_DIR) + "/assets/ground_clutter.png";
+              c.seed = static_cast<std::uint64_t>(++cases);
+              const auto view = geoloc::renderer::RenderTagView(c);
+              const auto found =
+                  detector.Detect(view.image.pixels.data(), view.image.width, view.image.height);
+              if (found.size() != 1 || found[0].id != c.id) continue;
+              ++detected;
+              const Eigen::Vector2d o(view.window.x0, view.window.y0);
+              const double dc = (found[0].centre_px + o - view.truth.centre.px).norm();
+              centre_sq += dc * dc;
+              centre_max = std::max(centre_max, dc);
+              for (int k = 0; k < 4; ++k) {
+                const double d = (found[0].corners_px[k] + o - view.truth.corners[k].px).norm();
+                corner_sq += d * d;
+                corner_max = std::max(corner_max, d);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  state.counters["cases"] = cases;
+  state.counters["detected"] = detected;
+  state.counters["centre_rms_px"] = std::sqrt(centre_sq / std::max(1, detected));
+  state.counters["centre_max_px"] = centre_max;
+  state.counters["corner_rms_px"] = std::sqrt(corner_sq / std::max(1, 4 * detected));
+  state.counters["corner_max_px"] = corner_max;
+}
+BENCHMARK(BM_TagGrid)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// Prints the ratio renderer / bare loop (1 spp, 2 threads) after the table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      const auto it = run.counters.find("Mrays/s");
+      if (it != run.counters.end()) rates_[run.benchmark_name()] = it->second;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const auto get = [&](const std::string& name) {
+      const auto it = rates_.find(name);
+      return it == rates_.end() ? 0.0 : static_cast<double>(it->second);
+    };
+    const double render = get("BM_Render/spp:1/threads:2/real_time");
+    for (const char* bare : {"BM_BareEmbree/packet:1/threads:2/real_time",
+                             "BM_BareEmbree/packet:16/threads:2/real_time"}) {
+      if (render > 0 && get(bare) > 0) {
+        std::printf("renderer / bare loop (1 spp, 2 threads, %s): %.2f\n", bare,
+                    render / get(bare));
+      }
+    }
+  }
+
+ private:
+  std::map<std::string, double> rates_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

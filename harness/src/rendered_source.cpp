@@ -1,0 +1,166 @@
+#include "geoloc/harness/rendered_source.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/scenes/trajectory.h"
+
+namespace geoloc::harness {
+
+std::string RenderedSourceOptions::Check() const {
+  if (render_threads < 0) return "render threads must be >= 0 (0 = all cores)";
+  if (max_hamming < 0) return "detector max_hamming must be >= 0";
+  return detector.Check();
+}
+
+namespace {
+
+scenes::Scenario PerRun(const scenes::Scenario& s, std::uint64_t seed, std::uint64_t run_index) {
+  scenes::Scenario copy = s;
+  // Image noise differs per run like every other noise; run 0 of seed 1 keeps
+  // the scenario's own render.seed, so `geoloc render` and `geoloc run` agree.
+  if (seed != 1 || run_index != 0) {
+    copy.render.seed =
+        s.render.seed ^ (seed * 0x9e3779b97f4a7c15ull) ^ (run_index + 1) * 0xbf58476d1ce4e5b9ull;
+  }
+  return copy;
+}
+
+int FindRole(const scenes::Scenario& s, scenes::TagRole role) {
+  for (size_t i = 0; i < s.world.tags.size(); ++i) {
+    if (s.world.tags[i].role == role) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+}  // namespace
+
+RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& scenario,
+                                                     std::uint64_t seed, std::uint64_t run_index,
+                                                     const RenderedSourceOptions& options)
+    : scenario_(PerRun(scenario, seed, run_index)),
+      options_(options),
+      nav_(SimulateNavigation(scenes::Trajectory(scenario.flight), scenario.sensors, seed,
+                              run_index)),
+      frame_count_(FrameCount(scenario)) {
+  const std::string where = scenario.source_path.empty() ? "scenario" : scenario.source_path;
+  if (!scenario.has_world) {
+    throw std::invalid_argument(where +
+                                ": the rendered mode needs a `world:` block with the GOI's and "
+                                "the target's tags (docs/scenario-format.md); use --mode "
+                                "synthetic for analytic projection");
+  }
+  goi_tag_ = FindRole(scenario_, scenes::TagRole::kGoi);
+  target_tag_ = FindRole(scenario_, scenes::TagRole::kTarget);
+  if (goi_tag_ < 0 || target_tag_ < 0) {
+    throw std::invalid_argument(where +
+                                ": world.tags needs one tag with role: goi and one with "
+                                "role: target (the rendered mode detects them)");
+  }
+  if (const std::string bad = options_.Check(); !bad.empty()) {
+    throw std::invalid_argument(where + ": " + bad);
+  }
+  options_.detector.families.clear();
+  for (const scenes::TagSpec& t : scenario_.world.tags) {
+    if (std::find(options_.detector.families.begin(), options_.detector.families.end(), t.family) ==
+        options_.detector.families.end()) {
+      options_.detector.families.push_back(t.family);
+    }
+  }
+  renderer_ = std::make_unique<renderer::ScenarioRenderer>(scenario_, options_.render_threads);
+  detector_ = std::make_unique<AprilTagDetector>(options_.detector);
+  last_frame_ = std::make_unique<renderer::RenderedFrame>();
+}
+
+RenderedObservationSource::~RenderedObservationSource() {
+  if (pending_.valid()) pending_.wait();  // the renderer must outlive its work
+}
+
+PointSighting RenderedObservationSource::Sight(
+    int tag_index, const std::vector<AprilTagDetection>& detections) const {
+  const renderer::TagInstance& tag = renderer_->world().tags()[tag_index];
+  const renderer::TagProjection p =
+      renderer::ProjectTag(renderer_->camera_model(), last_frame_->pose, tag);
+  PointSighting s;
+  s.in_view = p.centre.in_image;
+  if (s.in_view) s.truth_px = p.centre.px;
+  const AprilTagDetection* found = nullptr;
+  for (const AprilTagDetection& d : detections) {
+    if (d.family == tag.spec.family && d.id == tag.spec.id) found = &d;
+  }
+  if (found && found->hamming > options_.max_hamming) {
+    s.failure = "high_hamming";
+    return s;
+  }
+  if (found) {
+    s.detected = true;
+    s.measured_px = found->centre_px;
+    return s;
+  }
+  if (!p.centre.in_image) {
+    s.failure = "out_of_view";
+  } else if (!p.in_view) {
+    s.failure = "partly_out_of_view";
+  } else {
+    s.failure = "not_detected";
+  }
+  return s;
+}
+
+FrameObservation RenderedObservationSource::Observe(int k) {
+  using Clock = std::chrono::steady_clock;
+  FrameObservation f;
+  f.frame_index = k;
+  f.time_s = FrameTime(scenario_, k);
+  f.truth = scenes::Trajectory(scenario_.flight).At(f.time_s);
+  f.nav = nav_.At(f.time_s);
+
+  const auto t0 = Clock::now();
+  if (pending_index_ == k && pending_.valid()) {
+    *last_frame_ = pending_.get();
+  } else {
+    if (pending_.valid()) pending_.wait();
+    *last_frame_ = renderer_->Render(k);
+  }
+  pending_index_ = -1;
+  if (options_.prefetch && k + 1 < frame_count_) {
+    pending_ =
+        std::async(std::launch::async, [this, next = k + 1] { return renderer_->Render(next); });
+    pending_index_ = k + 1;
+  }
+  const auto t1 = Clock::now();
+  const renderer::ImageU8& image = last_frame_->image;
+  std::vector<std::uint8_t> grey;
+  const std::uint8_t* pixels = image.pixels.data();
+  if (image.channels != 1) {  // Rec. 601 luma for the detector
+    grey.resize(static_cast<size_t>(image.width) * image.height);
+    for (size_t i = 0; i < grey.size(); ++i) {
+      const std::uint8_t* p = &image.pixels[i * image.channels];
+      grey[i] = static_cast<std::uint8_t>((299 * p[0] + 587 * p[1] + 114 * p[2] + 500) / 1000);
+    }
+    pixels = grey.data();
+  }
+  const std::vector<AprilTagDetection> detections =
+      detector_->Detect(pixels, image.width, image.height);
+  const auto t2 = Clock::now();
+
+  f.goi = Sight(goi_tag_, detections);
+  f.target = Sight(target_tag_, detections);
+  last_stats_ = {};
+  last_stats_.render_ms = last_frame_->render_ms + last_frame_->develop_ms;
+  last_stats_.wait_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  last_stats_.detect_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  last_stats_.detections = static_cast<int>(detections.size());
+  for (const AprilTagDetection& d : detections) {
+    bool known = false;
+    for (const renderer::TagInstance& t : renderer_->world().tags()) {
+      known = known || (t.spec.family == d.family && t.spec.id == d.id);
+    }
+    last_stats_.unknown_detections += !known;
+  }
+  return f;
+}
+
+}  // namespace geoloc::harness

@@ -1,0 +1,55 @@
+#pragma once
+// Integrator stage: the radiance towards the camera at each primary hit.
+// It shades packets of points (up to kPacketSize) so that its shadow rays
+// can go to Embree as packets too.
+#include <Eigen/Core>
+#include <string>
+
+#include "geoloc/renderer/texture.h"
+#include "geoloc/renderer/world.h"
+
+namespace geoloc::renderer {
+
+constexpr int kPacketSize = 16;  // rays per Embree packet (rtcIntersect16)
+
+struct ShadingPoint {
+  bool hit = false;                                    // false: the ray met the sky
+  Eigen::Vector3f p_in_nav = Eigen::Vector3f::Zero();  // hit point, NED metres
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();    // unit, facing the incoming ray
+  Rgb albedo;                                          // footprint-filtered reflectance
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  // Radiance (unitless, 1 = full scale at exposure 1) for `count` points.
+  virtual void Shade(const World& world, const ShadingPoint* points, int count,
+                     Rgb* radiance) const = 0;
+};
+
+struct SunSkyOptions {
+  double sun_azimuth_deg = 135.0;   // direction to the sun, degrees clockwise from north
+  double sun_elevation_deg = 50.0;  // degrees above the horizon, (0, 90]
+  double sun_irradiance = 0.8;      // on a surface facing the sun, unitless
+  double sky_ambient = 0.35;        // uniform sky irradiance, unitless
+  double sky_radiance = 0.9;        // what a ray that misses everything sees, unitless
+  bool shadows = true;              // occlusion rays towards the sun
+  double shadow_offset_m = 2e-3;    // shadow rays start this far off the surface, metres
+  std::string Check() const;        // empty when valid
+};
+
+// Lambertian surfaces lit by a directional sun (optionally shadowed) plus a
+// uniform sky ambient term: L = albedo * (E_sun * max(0, n . s) * V + E_sky).
+class SunSkyIntegrator final : public Integrator {
+ public:
+  explicit SunSkyIntegrator(const SunSkyOptions& options);
+  void Shade(const World& world, const ShadingPoint* points, int count,
+             Rgb* radiance) const override;
+  const Eigen::Vector3f& sun_in_nav() const { return sun_; }
+
+ private:
+  SunSkyOptions options_;
+  Eigen::Vector3f sun_;  // unit vector towards the sun, NED
+};
+
+}  // namespace geoloc::renderer

@@ -1,0 +1,46 @@
+#pragma once
+// Puts the stages together: for every tile of the film (in parallel, TBB),
+// for every sample, the Camera makes the ray, Embree intersects the World in
+// packets of 16, the Integrator shades, the Film accumulates. Every pixel is
+// computed alone, in a fixed order, so the result does not depend on the
+// thread count.
+#include <string>
+#include <vector>
+
+#include "geoloc/renderer/camera.h"
+#include "geoloc/renderer/film.h"
+#include "geoloc/renderer/integrator.h"
+#include "geoloc/renderer/world.h"
+
+namespace geoloc::renderer {
+
+struct RenderOptions {
+  int threads = 0;            // worker threads (0 = all cores)
+  int tile_px = 16;           // tile edge, pixels
+  bool packets = true;        // Embree ray packets of 16 (false: one ray at a time)
+  std::string Check() const;  // empty when valid
+};
+
+class Renderer {
+ public:
+  // The stages must outlive the renderer.
+  Renderer(const World& world, const Camera& camera, const Integrator& integrator,
+           RenderOptions options = {});
+
+  // `sample_poses` holds one pose per sample index (all the same without
+  // motion blur), or a single pose for all samples.
+  Film Render(const std::vector<CameraPose>& sample_poses) const;
+
+  // The bare Embree loop: the same primary rays, tiles and threads, nothing
+  // but intersection (rtcIntersect1 or rtcIntersect16). Returns the number of
+  // rays that hit, so the work cannot be optimised away.
+  long long TraceOnly(const CameraPose& pose, bool packets) const;
+
+ private:
+  const World& world_;
+  const Camera& camera_;
+  const Integrator& integrator_;
+  RenderOptions options_;
+};
+
+}  // namespace geoloc::renderer

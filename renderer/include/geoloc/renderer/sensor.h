@@ -1,0 +1,29 @@
+#pragma once
+// Sensor stage: a film's linear radiance -> exposure -> Poisson-Gaussian
+// noise -> gamma -> 8-bit pixels. Noise is drawn from a generator seeded by
+// (seed, frame index, row), so an image does not depend on how many threads
+// made it.
+#include <cstdint>
+#include <string>
+
+#include "geoloc/renderer/film.h"
+#include "geoloc/renderer/image_io.h"
+
+namespace geoloc::renderer {
+
+struct SensorOptions {
+  double exposure = 1.0;            // linear gain, radiance -> [0, 1] full scale, unitless
+  double gamma = 1.0;               // encoded = linear^(1/gamma), unitless
+  double electrons_at_white = 0.0;  // Poisson photo-electrons at full scale; 0 = no shot noise
+  double read_noise_e = 0.0;        // Gaussian read noise, electrons rms
+  std::uint64_t seed = 1;           // noise seed
+  bool rgb = false;                 // 3 channels; else grey (Rec. 709 luminance)
+  int threads = 0;                  // rows in parallel (0 = all cores); does not change the result
+
+  // Empty when valid.
+  std::string Check() const;
+};
+
+ImageU8 Develop(const Film& film, const SensorOptions& options, std::uint64_t frame_index);
+
+}  // namespace geoloc::renderer

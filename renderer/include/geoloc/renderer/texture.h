@@ -1,0 +1,74 @@
+#pragma once
+// Mip-mapped textures with footprint filtering: a sample averages the
+// texture over the pixel's footprint (from ray differentials), anisotropic
+// along the footprint's long axis, so that textures do not alias at range.
+//
+// Texture coordinates (u, v): u to the right, v down the image, [0, 1]
+// across the whole image; texel (i, j) of level 0 covers
+// [i, i + 1] / width x [j, j + 1] / height.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace geoloc::renderer {
+
+struct Rgb {
+  float r = 0.0f;  // linear, unitless
+  float g = 0.0f;
+  float b = 0.0f;
+  Rgb() = default;
+  constexpr Rgb(float r_, float g_, float b_) : r(r_), g(g_), b(b_) {}
+  explicit constexpr Rgb(float grey) : r(grey), g(grey), b(grey) {}
+  Rgb operator+(const Rgb& o) const { return {r + o.r, g + o.g, b + o.b}; }
+  Rgb operator*(const Rgb& o) const { return {r * o.r, g * o.g, b * o.b}; }
+  Rgb operator*(float s) const { return {r * s, g * s, b * s}; }
+  Rgb& operator+=(const Rgb& o) {
+    r += o.r;
+    g += o.g;
+    b += o.b;
+    return *this;
+  }
+  float Luminance() const { return 0.2126f * r + 0.7152f * g + 0.0722f * b; }
+};
+
+enum class TextureWrap { kRepeat, kClamp };
+
+// sRGB transfer function, encoded [0, 1] -> linear [0, 1].
+float SrgbToLinear(float encoded);
+
+class MipTexture {
+ public:
+  // `linear` holds width * height texels, row 0 at the top. The mip chain
+  // halves while both sizes are even (2x2 box averages, exact for
+  // power-of-two blocks), so odd-sized images filter less well at range.
+  MipTexture(int width, int height, std::vector<Rgb> linear, TextureWrap wrap);
+
+  int width() const { return levels_[0].width; }
+  int height() const { return levels_[0].height; }
+  int level_count() const { return static_cast<int>(levels_.size()); }
+
+  // Filtered value at (u, v) for a footprint whose axes are the texture
+  // coordinate differentials (du/dx, dv/dx) and (du/dy, dv/dy) of one sample.
+  Rgb Sample(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const;
+  // Bilinear value at one level (no footprint).
+  Rgb Bilinear(int level, float u, float v) const;
+
+ private:
+  struct Level {
+    int width = 0;
+    int height = 0;
+    std::vector<Rgb> texels;
+  };
+  Rgb Trilinear(float lod, float u, float v) const;
+
+  std::vector<Level> levels_;
+  TextureWrap wrap_;
+};
+
+// Reads an image file (PNG, JPEG, EXR, ... through OpenImageIO). 8- and
+// 16-bit files are taken as sRGB-encoded and linearised; float files as
+// linear. Grey images give r = g = b. Throws std::runtime_error naming the
+// file when it cannot be read.
+MipTexture LoadTexture(const std::string& path, TextureWrap wrap);
+
+}  // namespace geoloc::renderer

@@ -1,0 +1,118 @@
+#pragma once
+// The renderable world of a scenario (`world:` block): the ground (a flat
+// textured plane or a glTF terrain), AprilTag quads and extra glTF models,
+// each an Embree triangle geometry of one committed Embree scene.
+// Intersection is Embree's.
+//
+// Tags lie flat, face up, at their centre; `size_m` is the edge of the black
+// border square (the quad the detector finds); the whole printed tag with its
+// white margin is total_width / width_at_border times larger. With yaw 0 the
+// printed image's top edge faces north and its right edge east. The tag
+// surface is lifted kTagLiftM above its `down_m` so that it never shares a
+// plane with the ground; the tag positions reported here (and in the
+// sidecar) are those of the rendered, lifted surface.
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "geoloc/renderer/embree_device.h"
+#include "geoloc/renderer/texture.h"
+#include "geoloc/scenes/scenario.h"
+
+struct RTCSceneTy;
+
+namespace geoloc::renderer {
+
+constexpr double kTagLiftM = 0.001;               // tag surface above its down_m, metres
+constexpr int kTagTexelsPerCell = 32;             // tag texture resolution, texels per code cell
+constexpr double kGroundPlaneHalfSizeM = 4000.0;  // the plane spans +-this around the origin, m
+
+// Thrown for a world that cannot be built; the message names the scenario
+// file and the field ("FILE: world.tags[2].id: ...").
+class WorldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One triangle's texture mapping.
+struct SurfaceTriangle {
+  float uv0[2];        // texture coordinates at vertex 0
+  float duv1[2];       // uv1 - uv0
+  float duv2[2];       // uv2 - uv0
+  float duv_dp[2][3];  // d(u, v) / d(position in nav) within the triangle's plane, 1/m
+};
+
+// What an Embree geometry is made of.
+struct Surface {
+  std::shared_ptr<const MipTexture> texture;  // base colour, nullptr = uniform
+  Rgb factor{1.0f};                           // multiplies the texture (or is the albedo)
+  int tag_index = -1;                         // index into World::tags(), -1 = not a tag
+  std::vector<SurfaceTriangle> triangles;     // by Embree primID
+};
+
+struct TagInstance {
+  scenes::TagSpec spec;
+  int index = 0;                  // in world.tags
+  int total_width_cells = 0;      // printed tag, cells across
+  int width_at_border_cells = 0;  // detected quad, cells across
+  Eigen::Vector3d centre_in_nav;  // rendered surface, NED m
+  Eigen::Vector3d right_in_nav;   // unit, printed image's +x
+  Eigen::Vector3d down_in_nav;    // unit, printed image's +y (towards its bottom edge)
+  // The detected quad's corners in AprilTag's detection order (p[0..3]):
+  // printed bottom-left, bottom-right, top-right, top-left.
+  std::array<Eigen::Vector3d, 4> corners_in_nav;
+};
+
+struct RayHit {
+  bool hit = false;
+  float t = 0.0f;  // ray parameter at the hit
+  unsigned geom_id = 0;
+  unsigned prim_id = 0;
+  float u = 0.0f, v = 0.0f;                      // Embree barycentrics
+  Eigen::Vector3f ng = Eigen::Vector3f::Zero();  // geometric normal, unnormalised
+};
+
+class World {
+ public:
+  // Loads every file the world names, relative to the scenario file's
+  // directory. Throws WorldError naming the file and the field.
+  World(const EmbreeDevice& device, const scenes::Scenario& scenario);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  RTCSceneTy* scene() const { return scene_; }
+  const Surface& surface(unsigned geom_id) const { return surfaces_[geom_id]; }
+  const std::vector<TagInstance>& tags() const { return tags_; }
+  size_t triangle_count() const { return triangle_count_; }
+
+  // One ray (not the fast path; for tests and the sidecar's visibility).
+  RayHit Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  // Whether anything lies on the segment origin + t direction, t in (0, t_max).
+  bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                double t_max) const;
+
+  // Albedo at a hit for a footprint (dP/dx, dP/dy in nav metres).
+  Rgb Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) const;
+
+ private:
+  void AddMesh(const std::vector<Eigen::Vector3d>& positions,
+               const std::vector<Eigen::Vector2f>& uvs, const std::vector<std::uint32_t>& indices,
+               std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index);
+
+  const EmbreeDevice& device_;
+  RTCSceneTy* scene_ = nullptr;
+  std::vector<Surface> surfaces_;
+  std::vector<TagInstance> tags_;
+  size_t triangle_count_ = 0;
+};
+
+// Resolves a path written in a scenario file: relative paths are taken from
+// the scenario file's directory (the working directory for a scenario built
+// in code).
+std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::string& path);
+
+}  // namespace geoloc::renderer

@@ -1,0 +1,32 @@
+#include "geoloc/renderer/film.h"
+
+#include <stdexcept>
+
+#include "geoloc/renderer/image_io.h"
+
+namespace geoloc::renderer {
+
+Film::Film(int width, int height, int samples_per_pixel)
+    : width_(width), height_(height), spp_(samples_per_pixel) {
+  if (width <= 0 || height <= 0 || samples_per_pixel <= 0) {
+    throw std::invalid_argument("Film: width, height and samples per pixel must be > 0");
+  }
+  const size_t n = static_cast<size_t>(width) * height;
+  sum_.assign(n, Rgb());
+  depth_.assign(n, std::numeric_limits<float>::infinity());
+  tag_.assign(n, -1);
+}
+
+void Film::WriteDepthExr(const std::string& path) const {
+  WriteImageAtomically(path, width_, height_, 1, "float", depth_.data());
+}
+
+void Film::WriteTagMask(const std::string& path) const {
+  std::vector<std::uint16_t> mask(tag_.size());
+  for (size_t i = 0; i < tag_.size(); ++i) {
+    mask[i] = static_cast<std::uint16_t>(tag_[i] < 0 ? 0 : std::min(tag_[i] + 1, 65535));
+  }
+  WriteImageAtomically(path, width_, height_, 1, "uint16", mask.data());
+}
+
+}  // namespace geoloc::renderer

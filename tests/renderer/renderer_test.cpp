@@ -1,0 +1,308 @@
+// The renderer end to end on small images: determinism, sidecars, glTF
+// loading and axes, motion blur, texture filtering and bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/texture.h"
+#include "geoloc/scenes/scenario_loader.h"
+
+namespace geoloc::renderer {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Source(const std::string& rel) { return std::string(GEOLOC_SOURCE_DIR) + "/" + rel; }
+
+// The bundled scenario, made small.
+scenes::Scenario Bundled(std::vector<std::string> extra = {}) {
+  std::vector<std::string> sets = {"camera.width_px=160", "camera.height_px=120"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return scenes::LoadScenario(Source("scenes/tags/overflight_tags.yaml"), sets);
+}
+
+std::string TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("geoloc_renderer_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string WorldErrorOf(const scenes::Scenario& s) {
+  try {
+    ScenarioRenderer r(s, 1);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Renderer, SameSeedSameBytesWithOneAndTwoThreads) {
+  const scenes::Scenario s = Bundled({"render.motion_blur=true", "render.exposure_time_s=0.02"});
+  const std::string dir = TempDir("determinism");
+  std::string bytes[2];
+  for (int threads : {1, 2}) {
+    const ScenarioRenderer r(s, threads);
+    const RenderedFrame frame = r.Render(110);
+    const std::string path = dir + "/t" + std::to_string(threads) + ".png";
+    WritePng(path, frame.image);
+    bytes[threads - 1] = Slurp(path);
+  }
+  EXPECT_FALSE(bytes[0].empty());
+  EXPECT_EQ(bytes[0], bytes[1]);
+  // Another seed gives other noise.
+  const ScenarioRenderer other(Bundled({"render.seed=2"}), 2);
+  const ScenarioRenderer same(Bundled(), 2);
+  EXPECT_NE(other.Render(110).image.pixels, same.Render(110).image.pixels);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Renderer, SidecarCarriesPoseIntrinsicsAndTagPixels) {
+  const scenes::Scenario s = Bundled();
+  const ScenarioRenderer r(s, 2);
+  // Frame 100: t = 25 s, the UAV at north -14 m.
+  const RenderedFrame frame = r.Render(100);
+  const nlohmann::json j = r.Sidecar(frame, {{"image", "frame_000100.png"}});
+  EXPECT_EQ(j["frame"], 100);
+  EXPECT_DOUBLE_EQ(j["time_s"].get<double>(), 25.0);
+  EXPECT_EQ(j["files"]["image"], "frame_000100.png");
+  EXPECT_NEAR(j["pose"]["p_in_nav_m"][0].get<double>(), -100 + 3.44 * 25, 1e-9);
+  EXPECT_NEAR(j["pose"]["p_in_nav_m"][2].get<double>(), -45.0, 1e-9);
+  EXPECT_EQ(j["intrinsics"]["width_px"], 160);
+  EXPECT_DOUBLE_EQ(j["intrinsics"]["distortion"]["k1"].get<double>(), -0.05);
+  ASSERT_EQ(j["tags"].size(), 4u);
+  EXPECT_EQ(j["tags"][0]["role"], "goi");
+  EXPECT_EQ(j["tags"][1]["role"], "target");
+  EXPECT_EQ(j["tags"][3]["family"], "tag25h9");
+  for (const auto& tag : j["tags"]) {
+    const TagProjection p =
+        ProjectTag(r.camera_model(), frame.pose, r.world().tags()[tag["index"].get<int>()]);
+    EXPECT_EQ(tag["in_view"].get<bool>(), p.in_view);
+    if (p.centre.in_front) {
+      EXPECT_DOUBLE_EQ(tag["centre_px"][0].get<double>(), p.centre.px.x());
+      EXPECT_DOUBLE_EQ(tag["centre_px"][1].get<double>(), p.centre.px.y());
+    } else {
+      EXPECT_TRUE(tag["centre_px"].is_null());
+    }
+    ASSERT_EQ(tag["corners_px"].size(), 4u);
+  }
+  // Some frame of the flight has the GOI tag in view, and then the mask shows it.
+  bool seen = false;
+  for (int k = 0; k < FrameCount(s) && !seen; k += 8) {
+    const CameraPose pose = TruthCameraPose(s, FrameTime(s, k));
+    const TagProjection p = ProjectTag(r.camera_model(), pose, r.world().tags()[0]);
+    if (!p.in_view) continue;
+    seen = true;
+    const RenderedFrame f = r.Render(k);
+    const int u = static_cast<int>(std::lround(p.centre.px.x()));
+    const int v = static_cast<int>(std::lround(p.centre.px.y()));
+    EXPECT_EQ(f.film.Tag(u, v), 0) << "frame " << k;
+    EXPECT_NEAR(
+        f.film.Depth(u, v),
+        (pose.R_nav_from_camera.transpose() * (r.world().tags()[0].centre_in_nav - pose.p_in_nav))
+            .z(),
+        0.3);  // the central sample is up to 0.5 px from the projected centre
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(Renderer, WritesDepthAndMaskFiles) {
+  const ScenarioRenderer r(Bundled(), 2);
+  const RenderedFrame frame = r.Render(50);
+  const std::string dir = TempDir("files");
+  frame.film.WriteDepthExr(dir + "/depth.exr");
+  frame.film.WriteTagMask(dir + "/mask.png");
+  WritePng(dir + "/frame.png", frame.image);
+  const ImageU8 back = ReadImageU8(dir + "/frame.png");
+  EXPECT_EQ(back.pixels, frame.image.pixels);
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/depth.exr") > 0);
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/mask.png") > 0);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr(".tmp.")));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Renderer, MotionBlurSpreadsTheSamplesAlongTheTrack) {
+  const scenes::Scenario s = Bundled({"render.motion_blur=true", "render.exposure_time_s=0.1"});
+  const std::vector<CameraPose> poses = SamplePoses(s, 100);
+  ASSERT_EQ(poses.size(), 4u);
+  double lo = 1e9, hi = -1e9;
+  for (const CameraPose& p : poses) {
+    lo = std::min(lo, p.p_in_nav.x());
+    hi = std::max(hi, p.p_in_nav.x());
+  }
+  // Four time slots over 0.1 s at 3.44 m/s: centres span 3/4 of 0.344 m.
+  EXPECT_NEAR(hi - lo, 0.75 * 0.344, 1e-9);
+  const ScenarioRenderer blurred(s, 2);
+  const ScenarioRenderer sharp(Bundled(), 2);
+  EXPECT_NE(blurred.Render(100).image.pixels, sharp.Render(100).image.pixels);
+}
+
+TEST(Texture, FootprintFilteringAveragesAtRange) {
+  // A 64 x 64 checkerboard of 1-texel squares: a footprint of many texels sees the mean.
+  std::vector<Rgb> texels(64 * 64);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) texels[y * 64 + x] = Rgb(((x + y) % 2) ? 1.0f : 0.0f);
+  }
+  const MipTexture t(64, 64, texels, TextureWrap::kRepeat);
+  EXPECT_EQ(t.level_count(), 7);
+  for (float u : {0.1f, 0.37f, 0.8f}) {
+    EXPECT_NEAR(t.Sample(u, 0.3f, 8.0f / 64, 0.0f, 0.0f, 8.0f / 64).r, 0.5f, 1e-3);
+    // Anisotropic: long along u, 1.5 texels along v (this Nyquist-rate checker is the
+    // worst case for the -0.5 level-of-detail bias).
+    EXPECT_NEAR(t.Sample(u, 0.3f, 16.0f / 64, 0.0f, 0.0f, 1.5f / 64).r, 0.5f, 0.1);
+  }
+  // A tiny footprint sees the texel itself.
+  EXPECT_NEAR(t.Sample((3 + 0.5f) / 64, (4 + 0.5f) / 64, 1e-4f, 0, 0, 1e-4f).r, 1.0f, 1e-4);
+}
+
+// A one-quad glTF: a 2 m square at glTF y = +3 (3 m up), normal +y.
+void WriteQuadGltf(const std::string& path, const std::string& image_uri) {
+  const char* kBuffer =  // 4 VEC3 positions, 4 VEC2 uvs, 6 ushort indices (base64)
+      "AACAvwAAQEAAAIA/AACAPwAAQEAAAIA/AACAPwAAQEAAAIC/AACAvwAAQEAAAIC/AAAAAAAAgD8AAIA/AACAPwAAgD8A"
+      "AAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA=";
+  std::ofstream out(path);
+  out << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2,
+                              "material": 0}]}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1])"
+      << (image_uri.empty() ? "" : R"(, "baseColorTexture": {"index": 0})") << "}}],"
+      << (image_uri.empty()
+              ? ""
+              : R"("textures": [{"source": 0}], "images": [{"uri": ")" + image_uri + R"("}],)")
+      << R"("buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,)"
+      << kBuffer << R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                  {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                  {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                 "min": [-1, 3, -1], "max": [1, 3, 1]},
+                {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+}
+
+TEST(World, GltfModelsAreConvertedFromYUpAndPlaced) {
+  const std::string dir = TempDir("gltf");
+  WriteQuadGltf(dir + "/quad.gltf", "");
+  scenes::Scenario s = Bundled();
+  s.source_path = dir + "/scenario.yaml";  // model paths resolve against this
+  s.world.tags.clear();
+  s.world.models.clear();
+  s.world.ground.texture = Source("assets/ground_clutter.png");
+  scenes::ModelSpec m;
+  m.gltf = "quad.gltf";
+  m.p_in_nav = Eigen::Vector3d(10, 20, 0);
+  m.scale = 2.0;
+  s.world.models.push_back(m);
+  EmbreeDevice device;
+  const World world(device, s);
+  // glTF +y (up) is -down: the quad, scaled by 2, lies at down = -6, 4 m across.
+  const RayHit hit = world.Intersect(Eigen::Vector3d(10, 20, -50), Eigen::Vector3d(0, 0, 1));
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.t, 44.0, 1e-4);
+  EXPECT_EQ(world.surface(hit.geom_id).tag_index, -1);
+  EXPECT_NEAR(world.surface(hit.geom_id).factor.r, 0.5f, 1e-6);
+  const RayHit beside = world.Intersect(Eigen::Vector3d(10, 22.5, -50), Eigen::Vector3d(0, 0, 1));
+  ASSERT_TRUE(beside.hit);
+  EXPECT_NEAR(beside.t, 50.0, 1e-3);  // the ground
+  std::filesystem::remove_all(dir);
+}
+
+TEST(World, BundledCrateLoadsWithItsTexture) {
+  const ScenarioRenderer r(Bundled(), 1);
+  const auto& m = r.scenario().world.models[0];
+  // The crate's top (1.2 m) seen from straight above its centre.
+  const RayHit hit =
+      r.world().Intersect(m.p_in_nav + Eigen::Vector3d(0, 0, -20), Eigen::Vector3d(0, 0, 1));
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.t, 20.0 - 1.2, 1e-4);
+  EXPECT_TRUE(r.world().surface(hit.geom_id).texture != nullptr);
+}
+
+TEST(World, BadInputNamesTheFileAndTheField) {
+  const std::string dir = TempDir("bad");
+  scenes::Scenario s = Bundled();
+  s.source_path = dir + "/scenario.yaml";
+  s.world.models.clear();
+  s.world.ground.texture = "nope.png";
+  std::string e = WorldErrorOf(s);
+  EXPECT_THAT(e, HasSubstr(dir + "/scenario.yaml: world.ground.texture:"));
+  EXPECT_THAT(e, HasSubstr("nope.png"));
+
+  s = Bundled();
+  s.source_path = dir + "/scenario.yaml";
+  s.world.ground.texture = Source("assets/ground_clutter.png");
+  s.world.models[0].gltf = "broken.gltf";
+  std::ofstream(dir + "/broken.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [ oops";
+  e = WorldErrorOf(s);
+  EXPECT_THAT(e, HasSubstr("scenario.yaml: world.models[0].gltf:"));
+  EXPECT_THAT(e, HasSubstr("broken.gltf"));
+
+  WriteQuadGltf(dir + "/no_image.gltf", "missing.png");
+  s.world.models[0].gltf = "no_image.gltf";
+  e = WorldErrorOf(s);
+  EXPECT_THAT(e, HasSubstr("world.models[0].gltf:"));
+  EXPECT_THAT(e, HasSubstr("missing.png"));
+
+  s = Bundled();
+  s.world.tags[2].family = "tag36h12";
+  e = WorldErrorOf(s);
+  EXPECT_THAT(e, HasSubstr("overflight_tags.yaml: world.tags[2].family: unknown AprilTag family "
+                           "'tag36h12' (known: tag16h5,"));
+
+  s = Bundled();
+  s.world.tags[3].id = 35;  // tag25h9 has 35 codes
+  e = WorldErrorOf(s);
+  EXPECT_THAT(
+      e, HasSubstr("world.tags[3].id: id 35 is outside tag25h9, whose 35 codes are ids 0..34"));
+
+  s = Bundled();
+  s.world.tags[1].size_m = 0.0;
+  EXPECT_THAT(WorldErrorOf(s), HasSubstr("world.tags[1].size_m must be > 0 (got 0)"));
+  s = Bundled();
+  s.camera.intrinsics.fx_px = -3.0;
+  EXPECT_THAT(WorldErrorOf(s), HasSubstr("camera.fx_px must be finite and > 0 (got -3)"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Renderer, DetectsTheBundledScenariosTagsWhereTheSidecarSaysTheyAre) {
+  const scenes::Scenario s = Bundled({"camera.width_px=640", "camera.height_px=480"});
+  const ScenarioRenderer r(s, 2);
+  harness::AprilTagDetectorOptions o;
+  o.families = {"tag36h11", "tag25h9"};
+  harness::AprilTagDetector detector(o);
+  int matched = 0;
+  for (int k : {10, 60, 110}) {
+    const RenderedFrame f = r.Render(k);
+    const auto found = detector.Detect(f.image.pixels.data(), f.image.width, f.image.height);
+    for (const auto& d : found) {
+      for (const TagInstance& t : r.world().tags()) {
+        if (t.spec.id != d.id || t.spec.family != d.family) continue;
+        const TagProjection p = ProjectTag(r.camera_model(), f.pose, t);
+        ASSERT_TRUE(p.in_view) << "frame " << k << " tag " << t.index;
+        EXPECT_LT((d.centre_px - p.centre.px).norm(), 0.3) << "frame " << k << " tag " << t.index;
+        ++matched;
+      }
+    }
+  }
+  EXPECT_GE(matched, 2);
+}
+
+}  // namespace
+}  // namespace geoloc::renderer
