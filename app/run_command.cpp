@@ -16,6 +16,7 @@
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/run_outputs.h"
+#include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
@@ -58,8 +59,8 @@ int Run(const RunArgs& a) {
   std::unique_ptr<harness::ObservationSource> source;
   harness::RenderedObservationSource* rendered = nullptr;
   if (mode == "rendered") {
-    harness::RenderedSourceOptions options;
-    options.render_threads = a.threads;
+    const harness::RenderedSourceOptions options =
+        harness::RenderedSourceOptionsFor(scenario, a.threads);
     auto r = std::make_unique<harness::RenderedObservationSource>(scenario, a.seed, 0, options);
     rendered = r.get();
     source = std::move(r);

@@ -13,6 +13,7 @@ add_library(geoloc_harness
   src/run_outputs.cpp
   src/rendered_source.cpp
   src/detection_stats.cpp
+  src/source_config.cpp
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness

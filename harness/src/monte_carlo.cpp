@@ -11,6 +11,7 @@
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
 
 namespace geoloc::harness {
@@ -127,8 +128,8 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
 
   std::vector<RunResult> runs(options.runs);
   if (options.mode == "rendered") {
-    RenderedSourceOptions render_options;
-    render_options.render_threads = options.threads;
+    const RenderedSourceOptions render_options =
+        RenderedSourceOptionsFor(scenario, options.threads);
     for (int i = 0; i < options.runs; ++i) {
       RenderedObservationSource source(scenario, options.seed, static_cast<std::uint64_t>(i),
                                        render_options);

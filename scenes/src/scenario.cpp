@@ -225,6 +225,11 @@ std::string Scenario::Check() const {
       AtLeast("estimator.fixed_point_max_iterations", estimator.fixed_point_max_iterations, 1),
       Finite("estimator.initial_yaw_bias_deg", estimator.initial_yaw_bias_deg),
       Finite("estimator.terrain_height_error_m", estimator.terrain_height_error_m),
+      InRange("detector.quad_decimate", detector.quad_decimate, 1.0, 16.0),
+      InRange("detector.quad_sigma", detector.quad_sigma, 0.0, 10.0),
+      NonNegative("detector.decode_sharpening", detector.decode_sharpening),
+      InRange("detector.max_hamming", detector.max_hamming, 0, 3),
+      AtLeast("detector.threads", detector.threads, 1),
   });
   if (!p.empty()) return p;
   p = CheckWorld(*this);

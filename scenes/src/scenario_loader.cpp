@@ -520,7 +520,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   }
   const Block top(ctx, root, "", root.Mark(),
                   {"name", "maneuver", "geodetic_origin", "camera", "flight", "sensors", "goi",
-                   "target", "estimator", "world", "render"});
+                   "target", "estimator", "world", "render", "renderer", "detector"});
   Scenario s;
   top.String("name", &s.name);
   top.Require("maneuver");
@@ -596,6 +596,19 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   if (top.Has("world")) {
     s.has_world = true;
     ReadWorld(top.Child("world", {"ground", "tags", "models"}), &s.world);
+  }
+  top.Enum<RendererBackend>(
+      "renderer", {{"embree", RendererBackend::kEmbree}, {"osmesa", RendererBackend::kOsmesa}},
+      &s.renderer);
+  if (top.Has("detector")) {
+    const Block d = top.Child("detector", {"quad_decimate", "quad_sigma", "refine_edges",
+                                           "decode_sharpening", "max_hamming", "threads"});
+    d.Double("quad_decimate", &s.detector.quad_decimate);
+    d.Double("quad_sigma", &s.detector.quad_sigma);
+    d.Bool("refine_edges", &s.detector.refine_edges);
+    d.Double("decode_sharpening", &s.detector.decode_sharpening);
+    d.Int("max_hamming", &s.detector.max_hamming);
+    d.Int("threads", &s.detector.threads);
   }
   if (top.Has("render")) {
     s.has_render = true;

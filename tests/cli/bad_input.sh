@@ -48,5 +48,8 @@ sed -e 's#\.\./\.\./assets/#'"$src"'/assets/#g' -e 's/id: 0, size_m: 1.5/id: 999
 expect_failure tag_id_outside_family "99999" "$work/out5" -- \
   run "$work/bad_id.yaml" --out "$work/out5"
 
+expect_failure detector_out_of_range "detector.quad_decimate must be in [1, 16]" "$work/out6" -- \
+  run "$src/scenes/tags/overflight_tags.yaml" --out "$work/out6" --set detector.quad_decimate=0.5
+
 echo "$((cases - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

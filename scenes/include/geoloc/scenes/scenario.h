@@ -113,6 +113,18 @@ struct EstimatorSpec {
 enum class GroundKind { kPlane, kGltf };
 enum class TagRole { kGoi, kTarget, kClutter };
 enum class RenderOutput { kGrey, kRgb };
+enum class RendererBackend { kEmbree, kOsmesa };
+
+// The AprilTag detector of the rendered mode (`detector:`); the families
+// come from world.tags. Defaults are AprilTag 3's, but for full resolution.
+struct DetectorSpec {
+  double quad_decimate = 1.0;       // decimation before quad finding, >= 1 (1 = full resolution)
+  double quad_sigma = 0.0;          // Gaussian blur before quad finding, pixels, >= 0
+  bool refine_edges = true;         // snap quad edges to strong gradients
+  double decode_sharpening = 0.25;  // sharpening of the decoded bits, >= 0
+  int max_hamming = 0;              // detections needing more corrected bits are rejected, [0, 3]
+  int threads = 1;                  // detector threads, >= 1 (rendering runs beside it)
+};
 
 struct GroundSpec {
   GroundKind kind = GroundKind::kPlane;
@@ -184,6 +196,8 @@ struct Scenario {
   EstimatorSpec estimator;
   bool has_world = false;  // the file has a `world:` block
   WorldSpec world;
+  RendererBackend renderer = RendererBackend::kEmbree;  // rendered mode's image backend
+  DetectorSpec detector;
   bool has_render = false;  // the file has a `render:` block
   RenderSpec render;
 
