@@ -267,23 +267,33 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   return out;
 }
 
+namespace {
+
+// EstimateJoint from the paper's calibration, or the paper's failure.
+JointEstimate FromPaper(CalibrationResult paper, const char* maneuver,
+                        const std::vector<Bearing>& bearings,
+                        const Eigen::Matrix3d& R_body_from_camera, const MeasurementNoise& noise,
+                        const JointEstimatorOptions& options) {
+  JointEstimate out;
+  if (paper.status != Status::kOk) {
+    out.status = paper.status;
+    out.message = std::string("joint estimator, ") + maneuver + " initialisation: " + paper.message;
+  } else {
+    out = EstimateJoint(bearings, R_body_from_camera, noise, paper.calibration, options);
+  }
+  out.paper = std::move(paper);
+  return out;
+}
+
+}  // namespace
+
 JointEstimate CalibrateJointOverflight(const std::vector<Bearing>& bearings,
                                        const Eigen::Matrix3d& R_body_from_camera,
                                        const MeasurementNoise& noise,
                                        const OverflightCalibrationOptions& paper_options,
                                        const JointEstimatorOptions& options) {
-  CalibrationResult paper = CalibrateOverflight(bearings, R_body_from_camera, noise, paper_options);
-  if (paper.status != Status::kOk) {
-    JointEstimate out;
-    out.status = paper.status;
-    out.message = "joint estimator, overflight initialisation: " + paper.message;
-    out.paper = std::move(paper);
-    return out;
-  }
-  JointEstimate out =
-      EstimateJoint(bearings, R_body_from_camera, noise, paper.calibration, options);
-  out.paper = std::move(paper);
-  return out;
+  return FromPaper(CalibrateOverflight(bearings, R_body_from_camera, noise, paper_options),
+                   "overflight", bearings, R_body_from_camera, noise, options);
 }
 
 JointEstimate CalibrateJointLoiter(const std::vector<Bearing>& bearings,
@@ -291,18 +301,8 @@ JointEstimate CalibrateJointLoiter(const std::vector<Bearing>& bearings,
                                    const MeasurementNoise& noise,
                                    const LoiterCalibrationOptions& paper_options,
                                    const JointEstimatorOptions& options) {
-  CalibrationResult paper = CalibrateLoiter(bearings, R_body_from_camera, noise, paper_options);
-  if (paper.status != Status::kOk) {
-    JointEstimate out;
-    out.status = paper.status;
-    out.message = "joint estimator, loiter initialisation: " + paper.message;
-    out.paper = std::move(paper);
-    return out;
-  }
-  JointEstimate out =
-      EstimateJoint(bearings, R_body_from_camera, noise, paper.calibration, options);
-  out.paper = std::move(paper);
-  return out;
+  return FromPaper(CalibrateLoiter(bearings, R_body_from_camera, noise, paper_options), "loiter",
+                   bearings, R_body_from_camera, noise, options);
 }
 
 }  // namespace geoloc::estimator

@@ -72,6 +72,17 @@ void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalib
   m.yaw_bias_error_deg = m.yaw_bias_deg - scenario.sensors.yaw_bias_deg;
 }
 
+// Scores a non-calibrating method's target fix (or its failure).
+void ScoreFix(const scenes::Scenario& scenario, const estimator::TargetFix& fix, MethodResult& m) {
+  if (fix.status != estimator::Status::kOk) {
+    Fail(m, estimator::StatusName(fix.status), fix.message);
+    return;
+  }
+  m.ok = true;
+  m.target_in_nav = fix.p_in_nav;
+  m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
+}
+
 bool NeedShot(const Observations& obs, MethodResult& m) {
   if (obs.target_in_view) return true;
   Fail(m, "target_not_in_view",
@@ -86,16 +97,10 @@ MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations&
   MethodResult m;
   m.name = "usual";
   if (!NeedShot(obs, m)) return m;
-  const Eigen::Vector3d& target = scenario.target.p_in_nav;
-  const estimator::TargetFix fix =
-      estimator::LocateTargetUsualApproach(obs.target_bearing, R_body_from_camera, target.z());
-  if (fix.status != estimator::Status::kOk) {
-    Fail(m, estimator::StatusName(fix.status), fix.message);
-    return m;
-  }
-  m.ok = true;
-  m.target_in_nav = fix.p_in_nav;
-  m.target_error_ned_m = fix.p_in_nav - target;
+  ScoreFix(scenario,
+           estimator::LocateTargetUsualApproach(obs.target_bearing, R_body_from_camera,
+                                                scenario.target.p_in_nav.z()),
+           m);
   return m;
 }
 
@@ -109,16 +114,11 @@ MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observation
   if (!NeedShot(obs, m)) return m;
   estimator::TerrainRayCastOptions o;
   o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
-  const estimator::TargetFix fix =
+  ScoreFix(
+      scenario,
       estimator::LocateTargetOnTerrain(obs.target_bearing, R_body_from_camera,
-                                       estimator::FlatTerrain(scenario.target.p_in_nav.z()), o);
-  if (fix.status != estimator::Status::kOk) {
-    Fail(m, estimator::StatusName(fix.status), fix.message);
-    return m;
-  }
-  m.ok = true;
-  m.target_in_nav = fix.p_in_nav;
-  m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
+                                       estimator::FlatTerrain(scenario.target.p_in_nav.z()), o),
+      m);
   return m;
 }
 
