@@ -3,10 +3,29 @@
 // function that runs it once parsed. One file per command.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace geoloc::app {
 
 using CommandRunner = std::function<int()>;
+
+// The scenario overrides every command takes: --set path=value (any field)
+// and --renderer (the image backend, `renderer:` in the file).
+struct ScenarioOverrides {
+  std::vector<std::string> sets;
+  std::string renderer;  // "" = the scenario's
+  void AddTo(CLI::App* cmd) {
+    cmd->add_option("--set", sets, "Override a scenario field: path.to.key=value")->take_all();
+    cmd->add_option("--renderer", renderer, "Image backend (overrides the scenario's renderer:)")
+        ->check(CLI::IsMember({"embree", "osmesa"}));
+  }
+  std::vector<std::string> All() const {
+    std::vector<std::string> all = sets;
+    if (!renderer.empty()) all.push_back("renderer=" + renderer);
+    return all;
+  }
+};
 
 // `geoloc montecarlo`: the synthetic Monte Carlo (Tables II-V).
 CommandRunner AddMonteCarloCommand(CLI::App& app);

@@ -14,12 +14,12 @@ namespace {
 
 struct MonteCarloArgs {
   std::string scenario_path, json_path, csv_path;
-  std::vector<std::string> sets;
+  ScenarioOverrides overrides;
   harness::MonteCarloOptions options;
 };
 
 int Run(const MonteCarloArgs& a) {
-  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.sets);
+  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
   if (const std::string bad = a.options.Check(); !bad.empty()) {
     std::cerr << "geoloc montecarlo: " << bad << "\n";
     return 2;
@@ -64,7 +64,7 @@ CommandRunner AddMonteCarloCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--json", args->json_path, "Write the figures as JSON to this file");
   cmd->add_option("--csv", args->csv_path, "Write one line per run (errors, outcome) to this file");
-  cmd->add_option("--set", args->sets, "Override a scenario field: path.to.key=value")->take_all();
+  args->overrides.AddTo(cmd);
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
 }
 

@@ -21,7 +21,7 @@ struct RenderArgs {
   std::string frames;  // "A:B" (half-open), "A" or "" for all
   std::string out_dir;
   int threads = 0;
-  std::vector<std::string> sets;
+  ScenarioOverrides overrides;
 };
 
 // Parses "A:B" / "A" / "A:" / ":B" against [0, count). Returns an error or "".
@@ -64,7 +64,7 @@ std::string FrameName(const char* prefix, int frame, const char* extension) {
 }
 
 int Run(const RenderArgs& a) {
-  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.sets);
+  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
   if (!scenario.has_world) {
     std::cerr << "geoloc render: " << a.scenario_path
               << ": no world: block; add world: {ground: ..., tags: [...]} "
@@ -84,13 +84,17 @@ int Run(const RenderArgs& a) {
     return 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const renderer::ScenarioRenderer r(scenario, a.threads);
+  const std::unique_ptr<renderer::FrameRenderer> backend =
+      renderer::MakeFrameRenderer(scenario, a.threads);
+  const renderer::FrameRenderer& r = *backend;
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "scene: " << r.world().triangle_count() << " triangles, " << r.world().tags().size()
-            << " tags; ray tables " << r.camera().window().width << "x"
-            << r.camera().window().height << "x" << scenario.render.spp << " (" << setup_ms
-            << " ms)\n";
+            << " tags; "
+            << (scenario.renderer == scenes::RendererBackend::kOsmesa ? "osmesa" : "embree")
+            << " backend, " << r.camera_model().intrinsics().width_px << "x"
+            << r.camera_model().intrinsics().height_px << "x" << scenario.render.spp
+            << " samples (set-up " << setup_ms << " ms)\n";
   const std::filesystem::path dir(a.out_dir);
   for (int k = first; k < last; ++k) {
     const renderer::RenderedFrame frame = r.Render(k);
@@ -134,7 +138,7 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--threads", args->threads, "Rendering threads (0 = all cores)")
       ->capture_default_str();
-  cmd->add_option("--set", args->sets, "Override a scenario field: path.to.key=value")->take_all();
+  args->overrides.AddTo(cmd);
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
 }
 

@@ -26,7 +26,7 @@ namespace {
 
 struct RunArgs {
   std::string scenario_path, out_dir, mode = "auto";
-  std::vector<std::string> sets;
+  ScenarioOverrides overrides;
   std::uint64_t seed = 1;
   bool save_frames = false;
   int threads = 0;
@@ -53,7 +53,7 @@ class Progress {
 };
 
 int Run(const RunArgs& a) {
-  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.sets);
+  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
   const std::string mode =
       a.mode == "auto" ? (scenario.has_world ? "rendered" : "synthetic") : a.mode;
   std::unique_ptr<harness::ObservationSource> source;
@@ -166,7 +166,7 @@ CommandRunner AddRunCommand(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "Render threads (0 = all cores)")
       ->capture_default_str();
   cmd->add_flag("--save-frames", args->save_frames, "Also write the rendered frames as PNG");
-  cmd->add_option("--set", args->sets, "Override a scenario field: path.to.key=value")->take_all();
+  args->overrides.AddTo(cmd);
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
 }
 

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "geoloc/harness/apriltag_detector.h"
 #include "geoloc/renderer/scenario_renderer.h"
@@ -26,7 +27,8 @@ namespace {
 
 using geoloc::renderer::ScenarioRenderer;
 
-constexpr int kFrame = 100;  // the UAV 14 m before the GOI; tags and crate in view
+constexpr int kFrame = 100;      // the UAV 14 m before the GOI; the tags ahead
+constexpr int kCrateFrame = 70;  // the crate and its shadow in view (shadow rays traced)
 
 const geoloc::scenes::Scenario& Scenario(int spp) {
   static std::map<int, geoloc::scenes::Scenario> cache;
@@ -54,7 +56,8 @@ void BM_Render(benchmark::State& state) {
   const int spp = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const ScenarioRenderer& r = RendererFor(spp, threads);
-  const auto poses = geoloc::renderer::SamplePoses(r.scenario(), kFrame);
+  const auto poses =
+      geoloc::renderer::SamplePoses(r.scenario(), state.range(2) != 0 ? kCrateFrame : kFrame);
   double ms = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -68,8 +71,9 @@ void BM_Render(benchmark::State& state) {
   state.counters["ms/frame"] = ms / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Render)
-    ->ArgsProduct({{1, 4}, {1, 2}})
-    ->ArgNames({"spp", "threads"})
+    ->ArgsProduct({{1, 4}, {1, 2}, {0}})
+    ->Args({1, 2, 1})
+    ->ArgNames({"spp", "threads", "crate"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -104,6 +108,43 @@ void BM_BareEmbree(benchmark::State& state) {
 BENCHMARK(BM_BareEmbree)
     ->ArgsProduct({{1, 16}, {1, 2}})
     ->ArgNames({"packet", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Camera set-up (the ray table) at 640 x 480 with the bundled lens
+// (distortion on): the TabulatedCamera (pixel centres undistorted in
+// parallel chunks, sub-samples interpolated), and for comparison the former
+// way, one NormalizedFromPixels call over every sample position.
+void BM_CameraSetup(benchmark::State& state) {
+  const int spp = static_cast<int>(state.range(0));
+  const bool direct = state.range(1) != 0;
+  auto s = geoloc::scenes::LoadScenario(
+      std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml",
+      {"render.spp=" + std::to_string(spp)});
+  const geoloc::scenes::CameraModel model(s.camera.intrinsics);
+  const int w = model.intrinsics().width_px, h = model.intrinsics().height_px;
+  for (auto _ : state) {
+    if (!direct) {
+      const geoloc::renderer::TabulatedCamera camera(model, spp);
+      benchmark::DoNotOptimize(camera.Ray(w / 2, h / 2, 0));
+      continue;
+    }
+    const int n = static_cast<int>(std::lround(std::sqrt(spp)));
+    std::vector<Eigen::Vector2d> pixels;
+    pixels.reserve(static_cast<size_t>(w) * h * spp);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int k = 0; k < spp; ++k) {
+          pixels.emplace_back(x + ((k % n) + 0.5) / n - 0.5, y + ((k / n) + 0.5) / n - 0.5);
+        }
+      }
+    }
+    benchmark::DoNotOptimize(model.NormalizedFromPixels(pixels));
+  }
+}
+BENCHMARK(BM_CameraSetup)
+    ->ArgsProduct({{1, 4}, {0, 1}})
+    ->ArgNames({"spp", "direct"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -172,7 +213,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const auto it = rates_.find(name);
       return it == rates_.end() ? 0.0 : static_cast<double>(it->second);
     };
-    const double render = get("BM_Render/spp:1/threads:2/real_time");
+    const double render = get("BM_Render/spp:1/threads:2/crate:0/real_time");
     for (const char* bare : {"BM_BareEmbree/packet:1/threads:2/real_time",
                              "BM_BareEmbree/packet:16/threads:2/real_time"}) {
       if (render > 0 && get(bare) > 0) {

@@ -4,9 +4,12 @@ add_library(geoloc_renderer
   src/camera.cpp
   src/embree_device.cpp
   src/film.cpp
+  src/frame_renderer.cpp
   src/gltf_model.cpp
   src/image_io.cpp
   src/integrator.cpp
+  src/osmesa_context.cpp
+  src/osmesa_renderer.cpp
   src/renderer.cpp
   src/scenario_renderer.cpp
   src/sensor.cpp

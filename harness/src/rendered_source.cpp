@@ -69,7 +69,7 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
       options_.detector.families.push_back(t.family);
     }
   }
-  renderer_ = std::make_unique<renderer::ScenarioRenderer>(scenario_, options_.render_threads);
+  renderer_ = renderer::MakeFrameRenderer(scenario_, options_.render_threads);
   detector_ = std::make_unique<AprilTagDetector>(options_.detector);
   last_frame_ = std::make_unique<renderer::RenderedFrame>();
 }

@@ -1,5 +1,9 @@
 #include "geoloc/renderer/camera.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -34,47 +38,80 @@ TabulatedCamera::TabulatedCamera(const scenes::CameraModel& model, int spp, Pixe
 
   const int fw = window_.width;
   const int fh = window_.height;
-  // Pixel centres of the window plus a one-pixel ring, for the differentials.
-  std::vector<Eigen::Vector2d> pixels;
-  pixels.reserve(static_cast<size_t>(fw + 2) * (fh + 2) + static_cast<size_t>(fw) * fh * spp);
-  for (int y = -1; y <= fh; ++y) {
-    for (int x = -1; x <= fw; ++x) {
-      pixels.emplace_back(window_.x0 + x, window_.y0 + y);
+  // Pixel centres of the window plus a ring of kRing pixels (differentials
+  // and the cubic interpolation's stencil), undistorted in parallel chunks
+  // of rows (one NormalizedFromPixels call each; every point is independent,
+  // so the table does not depend on the chunking).
+  constexpr int kRing = 2;
+  const int gw = fw + 2 * kRing;
+  const int gh = fh + 2 * kRing;
+  std::vector<Eigen::Vector2d> xy(static_cast<size_t>(gw) * gh);
+  tbb::parallel_for(tbb::blocked_range<int>(0, gh, 16), [&](const tbb::blocked_range<int>& r) {
+    std::vector<Eigen::Vector2d> pixels;
+    pixels.reserve(static_cast<size_t>(r.size()) * gw);
+    for (int gy = r.begin(); gy < r.end(); ++gy) {
+      for (int gx = 0; gx < gw; ++gx) {
+        pixels.emplace_back(window_.x0 + gx - kRing, window_.y0 + gy - kRing);
+      }
     }
+    const std::vector<Eigen::Vector2d> out = model.NormalizedFromPixels(pixels);
+    std::copy(out.begin(), out.end(), xy.begin() + static_cast<std::ptrdiff_t>(r.begin()) * gw);
+  });
+  const auto centre = [&](int x, int y) -> const Eigen::Vector2d& {
+    return xy[static_cast<size_t>(y + kRing) * gw + (x + kRing)];
+  };
+  // Per sample: the 4-point Lagrange weights (nodes -1, 0, 1, 2 around the
+  // pixel at or left of / above the sample) along x and y.
+  struct Stencil {
+    int base_x = 0, base_y = 0;  // the stencil's node 0, relative to the pixel
+    double wx[4] = {}, wy[4] = {};
+  };
+  const auto lagrange = [](double t, double* w) {
+    w[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
+    w[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
+    w[2] = -(t + 1.0) * t * (t - 2.0) / 2.0;
+    w[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
+  };
+  std::vector<Stencil> stencils(spp);
+  for (int s = 0; s < spp; ++s) {
+    const Eigen::Vector2d o = SampleOffset(s);
+    Stencil& st = stencils[s];
+    st.base_x = o.x() < 0.0 ? -1 : 0;
+    st.base_y = o.y() < 0.0 ? -1 : 0;
+    lagrange(o.x() - st.base_x, st.wx);
+    lagrange(o.y() - st.base_y, st.wy);
   }
-  const size_t sample_start = pixels.size();
-  if (spp > 1) {
-    for (int y = 0; y < fh; ++y) {
+  rays_.resize(static_cast<size_t>(fw) * fh * spp);
+  const double stratum = 1.0 / n_;
+  tbb::parallel_for(tbb::blocked_range<int>(0, fh, 16), [&](const tbb::blocked_range<int>& r) {
+    for (int y = r.begin(); y < r.end(); ++y) {
       for (int x = 0; x < fw; ++x) {
+        const Eigen::Vector2d d_du = 0.5 * (centre(x + 1, y) - centre(x - 1, y)) * stratum;
+        const Eigen::Vector2d d_dv = 0.5 * (centre(x, y + 1) - centre(x, y - 1)) * stratum;
         for (int s = 0; s < spp; ++s) {
-          pixels.push_back(Eigen::Vector2d(window_.x0 + x, window_.y0 + y) + SampleOffset(s));
+          Eigen::Vector2d p = centre(x, y);
+          if (spp > 1) {
+            const Stencil& st = stencils[s];
+            p.setZero();
+            for (int j = 0; j < 4; ++j) {
+              Eigen::Vector2d row = Eigen::Vector2d::Zero();
+              for (int i = 0; i < 4; ++i) {
+                row += st.wx[i] * centre(x + st.base_x - 1 + i, y + st.base_y - 1 + j);
+              }
+              p += st.wy[j] * row;
+            }
+          }
+          CameraRay& ray = rays_[(static_cast<size_t>(s) * fh + y) * fw + x];
+          ray.x = static_cast<float>(p.x());
+          ray.y = static_cast<float>(p.y());
+          ray.dx_du = static_cast<float>(d_du.x());
+          ray.dy_du = static_cast<float>(d_du.y());
+          ray.dx_dv = static_cast<float>(d_dv.x());
+          ray.dy_dv = static_cast<float>(d_dv.y());
         }
       }
     }
-  }
-  const std::vector<Eigen::Vector2d> xy = model.NormalizedFromPixels(pixels);
-  const auto centre = [&](int x, int y) -> const Eigen::Vector2d& {
-    return xy[static_cast<size_t>(y + 1) * (fw + 2) + (x + 1)];
-  };
-  rays_.resize(static_cast<size_t>(fw) * fh * spp);
-  const double stratum = 1.0 / n_;
-  for (int y = 0; y < fh; ++y) {
-    for (int x = 0; x < fw; ++x) {
-      const Eigen::Vector2d d_du = 0.5 * (centre(x + 1, y) - centre(x - 1, y)) * stratum;
-      const Eigen::Vector2d d_dv = 0.5 * (centre(x, y + 1) - centre(x, y - 1)) * stratum;
-      for (int s = 0; s < spp; ++s) {
-        const size_t i = (static_cast<size_t>(y) * fw + x) * spp + s;
-        const Eigen::Vector2d& p = spp == 1 ? centre(x, y) : xy[sample_start + i];
-        CameraRay& r = rays_[i];
-        r.x = static_cast<float>(p.x());
-        r.y = static_cast<float>(p.y());
-        r.dx_du = static_cast<float>(d_du.x());
-        r.dy_du = static_cast<float>(d_du.y());
-        r.dx_dv = static_cast<float>(d_dv.x());
-        r.dy_dv = static_cast<float>(d_dv.y());
-      }
-    }
-  }
+  });
 }
 
 Eigen::Vector2d TabulatedCamera::SampleOffset(int sample) const {

@@ -6,13 +6,17 @@
 
 namespace geoloc::renderer {
 
-Film::Film(int width, int height, int samples_per_pixel)
-    : width_(width), height_(height), spp_(samples_per_pixel) {
+Film::Film(int width, int height, int samples_per_pixel, bool grey)
+    : width_(width), height_(height), spp_(samples_per_pixel), grey_(grey) {
   if (width <= 0 || height <= 0 || samples_per_pixel <= 0) {
     throw std::invalid_argument("Film: width, height and samples per pixel must be > 0");
   }
   const size_t n = static_cast<size_t>(width) * height;
-  sum_.assign(n, Rgb());
+  if (grey_) {
+    grey_sum_.assign(n, 0.0f);
+  } else {
+    sum_.assign(n, Rgb());
+  }
   depth_.assign(n, std::numeric_limits<float>::infinity());
   tag_.assign(n, -1);
 }

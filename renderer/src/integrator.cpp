@@ -2,13 +2,15 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace geoloc::renderer {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-}
+constexpr float kBoundsPadM = 0.01f;  // the shadow casters' bounds, widened by this, metres
+}  // namespace
 
 std::string SunSkyOptions::Check() const {
   if (!std::isfinite(sun_azimuth_deg)) return "sun_azimuth_deg must be finite";
@@ -35,6 +37,7 @@ SunSkyIntegrator::SunSkyIntegrator(const SunSkyOptions& options) : options_(opti
   sun_ = Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
                          static_cast<float>(std::cos(el) * std::sin(az)),
                          static_cast<float>(-std::sin(el)));
+  for (int c = 0; c < 3; ++c) sun_inv_[c] = sun_[c] != 0.0f ? 1.0f / sun_[c] : 0.0f;
 }
 
 void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int count,
@@ -47,17 +50,42 @@ void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int
     cosine[i] = points[i].hit ? points[i].normal.dot(sun_) : 0.0f;
     lit[i] = cosine[i] > 0.0f && e_sun > 0.0f;
   }
-  if (options_.shadows) {
+  // Shadow rays go only to what can cast a shadow (World::shadow_scene, which
+  // leaves out the flat ground and its tags: exact when the rays start more
+  // than kTagLiftM off the surface), and only where the ray towards the sun
+  // passes through that scene's bounds.
+  const bool cull = options_.shadow_offset_m > kTagLiftM;
+  RTCSceneTy* const scene = cull ? world.shadow_scene() : world.scene();
+  if (options_.shadows && scene) {
     alignas(64) int valid[kPacketSize];
     alignas(64) RTCRay16 rays;
     bool any = false;
     const float offset = static_cast<float>(options_.shadow_offset_m);
+    const Eigen::Vector3f& lo = world.shadow_lower();
+    const Eigen::Vector3f& hi = world.shadow_upper();
     for (int i = 0; i < kPacketSize; ++i) {
-      valid[i] = (i < count && lit[i]) ? -1 : 0;
-      any = any || valid[i];
-      const Eigen::Vector3f o =
-          i < count ? Eigen::Vector3f(points[i].p_in_nav + offset * points[i].normal)
-                    : Eigen::Vector3f::Zero();
+      const bool on = i < count && lit[i];
+      const Eigen::Vector3f o = on ? Eigen::Vector3f(points[i].p_in_nav + offset * points[i].normal)
+                                   : Eigen::Vector3f::Zero();
+      bool need = on;
+      if (need && cull) {  // slab test of o + t sun, t >= 0, against the bounds
+        float t0 = 0.0f, t1 = INFINITY;
+        for (int c = 0; c < 3 && need; ++c) {
+          if (sun_[c] == 0.0f) {
+            need = o[c] >= lo[c] - kBoundsPadM && o[c] <= hi[c] + kBoundsPadM;
+            continue;
+          }
+          const float inv = sun_inv_[c];
+          float a = (lo[c] - kBoundsPadM - o[c]) * inv;
+          float b = (hi[c] + kBoundsPadM - o[c]) * inv;
+          if (a > b) std::swap(a, b);
+          t0 = std::max(t0, a);
+          t1 = std::min(t1, b);
+          need = t0 <= t1;
+        }
+      }
+      valid[i] = need ? -1 : 0;
+      any = any || need;
       rays.org_x[i] = o.x();
       rays.org_y[i] = o.y();
       rays.org_z[i] = o.z();
@@ -74,7 +102,7 @@ void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int
     if (any) {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
-      rtcOccluded16(valid, world.scene(), &context, &rays);
+      rtcOccluded16(valid, scene, &context, &rays);
       for (int i = 0; i < count; ++i) {
         if (valid[i] && rays.tfar[i] < 0.0f) lit[i] = false;
       }

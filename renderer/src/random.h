@@ -34,11 +34,20 @@ class Random {
     return (static_cast<double>(Next() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
   }
 
-  // Standard normal (Box-Muller, one value per call).
+  // Standard normal (Box-Muller: each pair of uniforms gives two values,
+  // the second kept for the next call).
   double Gaussian() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     const double u1 = Uniform();
     const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 6.283185307179586 * u2;
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return r * std::cos(a);
   }
 
   // Poisson with mean `lambda`: exact (Knuth) below 30, normal approximation
@@ -67,6 +76,8 @@ class Random {
   }
   static std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 }  // namespace geoloc::renderer

@@ -2,7 +2,7 @@
 
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
-#include <tbb/blocked_range2d.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
@@ -66,7 +66,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
   for (int s = 0; s < spp; ++s) poses.emplace_back(sample_poses[sample_poses.size() == 1 ? 0 : s]);
   const int width = camera_.window().width;
   const int height = camera_.window().height;
-  Film film(width, height, spp);
+  Film film(width, height, spp, world_.grey());
   const int central = camera_.central_sample();
   const bool packets = options_.packets;
 
@@ -80,15 +80,20 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
     ShadingPoint points[kPacketSize];
     Rgb radiance[kPacketSize];
     float ddx[kPacketSize][3], ddy[kPacketSize][3], dir[kPacketSize][3];
-    for (int s = 0; s < spp; ++s) {
-      const PoseF& pose = poses[s];
-      for (int y = ty0; y < ty1; ++y) {
-        for (int x0 = tx0; x0 < tx1; x0 += kPacketSize) {
-          const int count = std::min(kPacketSize, tx1 - x0);
+    Rgb sum[kPacketSize];
+    for (int y = ty0; y < ty1; ++y) {
+      for (int x0 = tx0; x0 < tx1; x0 += kPacketSize) {
+        const int count = std::min(kPacketSize, tx1 - x0);
+        // The pixel's samples in order s = 0 .. spp-1, summed here and added
+        // to the film once.
+        for (int i = 0; i < kPacketSize; ++i) sum[i] = Rgb();
+        for (int s = 0; s < spp; ++s) {
+          const PoseF& pose = poses[s];
+          const CameraRay* row = camera_.Row(y, s);
           for (int i = 0; i < kPacketSize; ++i) {
             const bool on = i < count;
             valid[i] = on ? -1 : 0;
-            const CameraRay& ray = camera_.Ray(on ? x0 + i : x0, y, s);
+            const CameraRay& ray = row[on ? x0 + i : x0];
             pose.Rotate(ray.x, ray.y, 1.0f, dir[i]);
             pose.Rotate(ray.dx_du, ray.dy_du, 0.0f, ddx[i]);
             pose.Rotate(ray.dx_dv, ray.dy_dv, 0.0f, ddy[i]);
@@ -152,7 +157,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
           }
           integrator_.Shade(world_, points, count, radiance);
           for (int i = 0; i < count; ++i) {
-            film.Add(x0 + i, y, radiance[i]);
+            sum[i] += radiance[i];
             if (s == central) {
               const bool hit = points[i].hit;
               film.SetCentral(x0 + i, y, hit ? rh.ray.tfar[i] : INFINITY,
@@ -160,6 +165,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
             }
           }
         }
+        for (int i = 0; i < count; ++i) film.Add(x0 + i, y, sum[i]);
       }
     }
   };
@@ -168,10 +174,8 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
   tbb::task_arena arena(ThreadCount(options_.threads));
   arena.execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range2d<int>(0, height, tile, 0, width, tile),
-        [&](const tbb::blocked_range2d<int>& r) {
-          render_tile(r.cols().begin(), r.cols().end(), r.rows().begin(), r.rows().end());
-        },
+        tbb::blocked_range<int>(0, height, tile),
+        [&](const tbb::blocked_range<int>& r) { render_tile(0, width, r.begin(), r.end()); },
         tbb::simple_partitioner());
   });
   return film;
@@ -187,8 +191,8 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
   long long hits = 0;
   arena.execute([&] {
     hits = tbb::parallel_reduce(
-        tbb::blocked_range2d<int>(0, height, tile, 0, width, tile), 0LL,
-        [&](const tbb::blocked_range2d<int>& r, long long acc) {
+        tbb::blocked_range<int>(0, height, tile), 0LL,
+        [&](const tbb::blocked_range<int>& rows, long long acc) {
           SetFlushToZero();
           RTCIntersectContext context;
           rtcInitIntersectContext(&context);
@@ -196,8 +200,8 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
           alignas(64) RTCRayHit16 rh;
           alignas(64) int valid[kPacketSize];
           for (int s = 0; s < spp; ++s) {
-            for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
-              for (int x = r.cols().begin(); x < r.cols().end(); x += packets ? kPacketSize : 1) {
+            for (int y = rows.begin(); y < rows.end(); ++y) {
+              for (int x = 0; x < width; x += packets ? kPacketSize : 1) {
                 if (!packets) {
                   const CameraRay& ray = camera_.Ray(x, y, s);
                   RTCRayHit one;
@@ -221,10 +225,11 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
                   acc += one.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                   continue;
                 }
-                const int count = std::min(kPacketSize, r.cols().end() - x);
+                const int count = std::min(kPacketSize, width - x);
+                const CameraRay* row = camera_.Row(y, s);
                 for (int i = 0; i < kPacketSize; ++i) {
                   valid[i] = i < count ? -1 : 0;
-                  const CameraRay& ray = camera_.Ray(i < count ? x + i : x, y, s);
+                  const CameraRay& ray = row[i < count ? x + i : x];
                   float d[3];
                   pose.Rotate(ray.x, ray.y, 1.0f, d);
                   rh.ray.org_x[i] = pose.o[0];

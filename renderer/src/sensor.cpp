@@ -36,6 +36,8 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
   const float inv_gamma = static_cast<float>(1.0 / o.gamma);
   const double full_well = o.electrons_at_white;
   const bool noisy = full_well > 0.0;
+  const double read_variance = o.read_noise_e * o.read_noise_e;
+  const bool linear_output = o.gamma == 1.0;  // no std::pow per pixel
 
   const auto develop_rows = [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
@@ -44,15 +46,21 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
       for (int x = 0; x < image.width; ++x) {
         const Rgb m = film.Mean(x, y);
         float values[3] = {m.r, m.g, m.b};
-        if (!o.rgb) values[0] = m.Luminance();
+        if (!o.rgb) values[0] = film.grey() ? m.r : m.Luminance();
         for (int c = 0; c < image.channels; ++c) {
           float linear = std::max(0.0f, values[c] * exposure);
           if (noisy) {
+            // Poisson(mean) + N(0, read noise); above a mean of 30, where the
+            // Poisson is its normal approximation, the sum is one normal draw.
+            const double mean = std::min(linear, 4.0f) * full_well;
             const double electrons =
-                rng.Poisson(std::min(linear, 4.0f) * full_well) + o.read_noise_e * rng.Gaussian();
+                mean >= 30.0
+                    ? std::max(0.0, mean + std::sqrt(mean + read_variance) * rng.Gaussian())
+                    : rng.Poisson(mean) + o.read_noise_e * rng.Gaussian();
             linear = static_cast<float>(electrons / full_well);
           }
-          const float encoded = std::pow(std::clamp(linear, 0.0f, 1.0f), inv_gamma);
+          const float clamped = std::clamp(linear, 0.0f, 1.0f);
+          const float encoded = linear_output ? clamped : std::pow(clamped, inv_gamma);
           *out++ = static_cast<std::uint8_t>(std::lround(encoded * 255.0f));
         }
       }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace geoloc::renderer {
@@ -15,6 +16,19 @@ constexpr int kMaxAnisotropy = 8;  // taps along the footprint's long axis, at m
 // filter of the footprint's width (1/12 of its square), so edges are as sharp
 // as pixel-area integration makes them, without aliasing.
 constexpr float kLodBias = -0.5f;
+
+// log2(x) for x > 1 to about 0.005 (exponent bits plus a quadratic in the
+// mantissa): the level of detail needs no more, and std::log2 costs more
+// than the texel fetches.
+float FastLog2(float x) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int exponent = static_cast<int>((bits >> 23) & 255u) - 127;
+  bits = (bits & 0x007FFFFFu) | 0x3F800000u;
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  return static_cast<float>(exponent) + (-0.34484843f * m + 2.02466578f) * m - 0.67487759f;
+}
 
 int Wrap(int i, int n, TextureWrap wrap) {
   if (wrap == TextureWrap::kClamp) return std::clamp(i, 0, n - 1);
@@ -29,97 +43,192 @@ float SrgbToLinear(float c) {
 }
 
 MipTexture::MipTexture(int width, int height, std::vector<Rgb> linear, TextureWrap wrap)
-    : wrap_(wrap) {
+    : wrap_(wrap), channels_(3) {
   if (width <= 0 || height <= 0 || linear.size() != static_cast<size_t>(width) * height) {
     throw std::invalid_argument("MipTexture: texel count does not match the size");
   }
-  levels_.push_back(Level{width, height, std::move(linear)});
+  Level base;
+  base.width = width;
+  base.height = height;
+  base.texels.resize(3 * linear.size());
+  for (size_t i = 0; i < linear.size(); ++i) {
+    base.texels[3 * i] = linear[i].r;
+    base.texels[3 * i + 1] = linear[i].g;
+    base.texels[3 * i + 2] = linear[i].b;
+  }
+  levels_.push_back(std::move(base));
+  BuildChain();
+}
+
+MipTexture::MipTexture(int width, int height, std::vector<float> grey, TextureWrap wrap)
+    : wrap_(wrap), channels_(1) {
+  if (width <= 0 || height <= 0 || grey.size() != static_cast<size_t>(width) * height) {
+    throw std::invalid_argument("MipTexture: texel count does not match the size");
+  }
+  Level base;
+  base.width = width;
+  base.height = height;
+  base.texels = std::move(grey);
+  levels_.push_back(std::move(base));
+  BuildChain();
+}
+
+MipTexture MipTexture::GreyScaled(const Rgb& factor) const {
+  const Level& base = levels_[0];
+  const size_t n = static_cast<size_t>(base.width) * base.height;
+  std::vector<float> grey(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float* t = &base.texels[i * channels_];
+    grey[i] = channels_ == 1 ? (Rgb(t[0]) * factor).Luminance()
+                             : (Rgb(t[0], t[1], t[2]) * factor).Luminance();
+  }
+  return MipTexture(base.width, base.height, std::move(grey), wrap_);
+}
+
+void MipTexture::BuildChain() {
+  const int c = channels_;
   while (levels_.back().width % 2 == 0 && levels_.back().height % 2 == 0) {
     const Level& fine = levels_.back();
     Level coarse;
     coarse.width = fine.width / 2;
     coarse.height = fine.height / 2;
-    coarse.texels.resize(static_cast<size_t>(coarse.width) * coarse.height);
+    coarse.texels.resize(static_cast<size_t>(coarse.width) * coarse.height * c);
     for (int y = 0; y < coarse.height; ++y) {
       for (int x = 0; x < coarse.width; ++x) {
-        const auto at = [&](int dx, int dy) {
-          return fine.texels[static_cast<size_t>(2 * y + dy) * fine.width + 2 * x + dx];
+        const auto at = [&](int dx, int dy, int k) {
+          return fine.texels[(static_cast<size_t>(2 * y + dy) * fine.width + 2 * x + dx) * c + k];
         };
-        coarse.texels[static_cast<size_t>(y) * coarse.width + x] =
-            (at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1)) * 0.25f;
+        for (int k = 0; k < c; ++k) {
+          coarse.texels[(static_cast<size_t>(y) * coarse.width + x) * c + k] =
+              (at(0, 0, k) + at(1, 0, k) + at(0, 1, k) + at(1, 1, k)) * 0.25f;
+        }
       }
     }
     levels_.push_back(std::move(coarse));
   }
+  for (Level& level : levels_) {
+    level.fwidth = static_cast<float>(level.width);
+    level.fheight = static_cast<float>(level.height);
+    level.pow2 = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
+  }
+}
+
+template <int kChannels>
+[[gnu::always_inline]] inline void MipTexture::BilinearInto(int level_index, float u, float v,
+                                                            float weight, float* out) const {
+  const Level& level = levels_[level_index];
+  // Texel centres at (i + 0.5) / width.
+  const float x = u * level.fwidth - 0.5f;
+  const float y = v * level.fheight - 0.5f;
+  int ix = static_cast<int>(x);
+  int iy = static_cast<int>(y);
+  if (static_cast<float>(ix) > x) --ix;  // floor
+  if (static_cast<float>(iy) > y) --iy;
+  const float ax = x - static_cast<float>(ix);
+  const float ay = y - static_cast<float>(iy);
+  const int w = level.width;
+  const int h = level.height;
+  int x0, x1, y0, y1;
+  if (wrap_ == TextureWrap::kClamp) {  // left of / above the first texel centre: one texel
+    x0 = std::clamp(ix, 0, w - 1);
+    x1 = std::clamp(ix + 1, 0, w - 1);
+    y0 = std::clamp(iy, 0, h - 1);
+    y1 = std::clamp(iy + 1, 0, h - 1);
+  } else if (level.pow2) {
+    x0 = ix & (w - 1);
+    x1 = (ix + 1) & (w - 1);
+    y0 = iy & (h - 1);
+    y1 = (iy + 1) & (h - 1);
+  } else {
+    x0 = Wrap(ix, w, wrap_);
+    y0 = Wrap(iy, h, wrap_);
+    x1 = x0 + 1 == w ? 0 : x0 + 1;
+    y1 = y0 + 1 == h ? 0 : y0 + 1;
+  }
+  const float* row0 = &level.texels[static_cast<size_t>(y0) * w * kChannels];
+  const float* row1 = &level.texels[static_cast<size_t>(y1) * w * kChannels];
+  const float w00 = (1.0f - ax) * (1.0f - ay) * weight;
+  const float w10 = ax * (1.0f - ay) * weight;
+  const float w01 = (1.0f - ax) * ay * weight;
+  const float w11 = ax * ay * weight;
+  for (int c = 0; c < kChannels; ++c) {
+    out[c] += w00 * row0[x0 * kChannels + c] + w10 * row0[x1 * kChannels + c] +
+              w01 * row1[x0 * kChannels + c] + w11 * row1[x1 * kChannels + c];
+  }
 }
 
 Rgb MipTexture::Bilinear(int level_index, float u, float v) const {
-  const Level& level = levels_[level_index];
-  // Texel centres at (i + 0.5) / width.
-  const float x = u * static_cast<float>(level.width) - 0.5f;
-  const float y = v * static_cast<float>(level.height) - 0.5f;
-  const float fx = std::floor(x);
-  const float fy = std::floor(y);
-  const float ax = x - fx;
-  const float ay = y - fy;
-  const int x0 = Wrap(static_cast<int>(fx), level.width, wrap_);
-  const int y0 = Wrap(static_cast<int>(fy), level.height, wrap_);
-  int x1 = x0 + 1, y1 = y0 + 1;
-  if (x1 == level.width) x1 = wrap_ == TextureWrap::kRepeat ? 0 : x0;
-  if (y1 == level.height) y1 = wrap_ == TextureWrap::kRepeat ? 0 : y0;
-  if (wrap_ == TextureWrap::kClamp) {  // left of / above the first texel centre
-    if (static_cast<int>(fx) < 0) x1 = x0;
-    if (static_cast<int>(fy) < 0) y1 = y0;
+  float out[3] = {0.0f, 0.0f, 0.0f};
+  if (channels_ == 1) {
+    BilinearInto<1>(level_index, u, v, 1.0f, out);
+    return Rgb(out[0]);
   }
-  const Rgb* row0 = &level.texels[static_cast<size_t>(y0) * level.width];
-  const Rgb* row1 = &level.texels[static_cast<size_t>(y1) * level.width];
-  const Rgb top = row0[x0] * (1.0f - ax) + row0[x1] * ax;
-  const Rgb bottom = row1[x0] * (1.0f - ax) + row1[x1] * ax;
-  return top * (1.0f - ay) + bottom * ay;
-}
-
-Rgb MipTexture::Trilinear(float lod, float u, float v) const {
-  const int last = level_count() - 1;
-  if (lod <= 0.0f) return Bilinear(0, u, v);
-  if (lod >= static_cast<float>(last)) return Bilinear(last, u, v);
-  const int fine = static_cast<int>(lod);
-  const float a = lod - static_cast<float>(fine);
-  return Bilinear(fine, u, v) * (1.0f - a) + Bilinear(fine + 1, u, v) * a;
+  BilinearInto<3>(level_index, u, v, 1.0f, out);
+  return Rgb(out[0], out[1], out[2]);
 }
 
 Rgb MipTexture::Sample(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const {
+  return channels_ == 1 ? SampleImpl<1>(u, v, dudx, dvdx, dudy, dvdy)
+                        : SampleImpl<3>(u, v, dudx, dvdx, dudy, dvdy);
+}
+
+template <int kChannels>
+Rgb MipTexture::SampleImpl(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const {
+  float out[3] = {0.0f, 0.0f, 0.0f};
+  const auto result = [&] { return kChannels == 1 ? Rgb(out[0]) : Rgb(out[0], out[1], out[2]); };
   // Footprint axes in level-0 texels.
-  const float w = static_cast<float>(width());
-  const float h = static_cast<float>(height());
+  const float w = levels_[0].fwidth;
+  const float h = levels_[0].fheight;
   const float ax = dudx * w, ay = dvdx * h;
   const float bx = dudy * w, by = dvdy * h;
-  const float la = std::sqrt(ax * ax + ay * ay);
-  const float lb = std::sqrt(bx * bx + by * by);
-  float major = la, minor = lb;
+  const float la2 = ax * ax + ay * ay;
+  const float lb2 = bx * bx + by * by;
+  float major2 = la2, minor2 = lb2;
   float mu = dudx, mv = dvdx;  // major axis in (u, v)
-  if (lb > la) {
-    major = lb;
-    minor = la;
+  if (lb2 > la2) {
+    major2 = lb2;
+    minor2 = la2;
     mu = dudy;
     mv = dvdy;
   }
-  if (!(major > 0.0f) || !std::isfinite(major)) return Trilinear(0.0f, u, v);
+  if (!(major2 > 0.0f) || !std::isfinite(major2)) {
+    BilinearInto<kChannels>(0, u, v, 1.0f, out);
+    return result();
+  }
+  const float major = std::sqrt(major2);
+  const float minor = std::sqrt(minor2);
   int taps = 1;
   if (minor * kMaxAnisotropy < major) {
     taps = kMaxAnisotropy;
   } else if (minor > 0.0f) {
     taps = std::max(1, static_cast<int>(std::ceil(major / minor - 1e-3f)));
   }
-  const float width_texels = std::max(major / static_cast<float>(taps), minor);
-  const float lod = width_texels > 1.0f ? std::log2(width_texels) + kLodBias : 0.0f;
-  if (taps == 1) return Trilinear(lod, u, v);
-  Rgb sum;
-  const float inv = 1.0f / static_cast<float>(taps);
-  for (int i = 0; i < taps; ++i) {
-    const float s = (static_cast<float>(i) + 0.5f) * inv - 0.5f;
-    sum += Trilinear(lod, u + s * mu, v + s * mv);
+  static constexpr float kInvTaps[kMaxAnisotropy + 1] = {
+      1.0f, 1.0f, 1.0f / 2, 1.0f / 3, 1.0f / 4, 1.0f / 5, 1.0f / 6, 1.0f / 7, 1.0f / 8};
+  const float inv = kInvTaps[taps];
+  const float width_texels = std::max(major * inv, minor);
+  const float lod = width_texels > 1.0f ? FastLog2(width_texels) + kLodBias : 0.0f;
+  // Trilinear: the two levels around lod (one at either end of the chain).
+  const int last = level_count() - 1;
+  int fine = 0, coarse = 0;
+  float a = 0.0f;
+  if (lod >= static_cast<float>(last)) {
+    fine = coarse = last;
+  } else if (lod > 0.0f) {
+    fine = static_cast<int>(lod);
+    coarse = fine + 1;
+    a = lod - static_cast<float>(fine);
   }
-  return sum * inv;
+  const float w_fine = (1.0f - a) * inv;
+  const float w_coarse = a * inv;
+  for (int i = 0; i < taps; ++i) {
+    const float s = taps == 1 ? 0.0f : (static_cast<float>(i) + 0.5f) * inv - 0.5f;
+    const float tu = u + s * mu;
+    const float tv = v + s * mv;
+    BilinearInto<kChannels>(fine, tu, tv, w_fine, out);
+    if (w_coarse > 0.0f) BilinearInto<kChannels>(coarse, tu, tv, w_coarse, out);
+  }
+  return result();
 }
 
 MipTexture LoadTexture(const std::string& path, TextureWrap wrap) {

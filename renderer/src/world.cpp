@@ -66,9 +66,9 @@ std::shared_ptr<const MipTexture> TagTexture(const AprilTagFamily& family, int i
                                              const scenes::TagSpec& spec) {
   const std::vector<std::uint8_t> print = family.Render(id, kTagTexelsPerCell);
   const int side = family.total_width() * kTagTexelsPerCell;
-  std::vector<Rgb> texels(print.size());
+  std::vector<float> texels(print.size());  // grey print: one channel
   for (size_t i = 0; i < print.size(); ++i) {
-    texels[i] = Rgb(static_cast<float>(print[i] ? spec.white_albedo : spec.black_albedo));
+    texels[i] = static_cast<float>(print[i] ? spec.white_albedo : spec.black_albedo);
   }
   return std::make_shared<MipTexture>(side, side, std::move(texels), TextureWrap::kClamp);
 }
@@ -92,6 +92,10 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
   if (!scene_) fail("world", "cannot create the Embree scene");
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  shadow_scene_ = rtcNewScene(device_.get());
+  if (!shadow_scene_) fail("world", "cannot create the Embree scene");
+  rtcSetSceneBuildQuality(shadow_scene_, RTC_BUILD_QUALITY_HIGH);
+  grey_ = scenario.render.output == scenes::RenderOutput::kGrey;
 
   const scenes::WorldSpec& w = scenario.world;
   // Ground.
@@ -128,7 +132,7 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
         indices.insert(indices.end(), {a, b, d, a, d, c});
       }
     }
-    AddMesh(positions, uvs, indices, texture, Rgb(static_cast<float>(w.ground.albedo)), -1);
+    AddMesh(positions, uvs, indices, texture, Rgb(static_cast<float>(w.ground.albedo)), -1, false);
   } else {
     GltfModel terrain;
     try {
@@ -138,7 +142,7 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
     }
     for (const GltfPrimitive& p : terrain.primitives) {
       AddMesh(p.positions, p.uvs, p.indices, p.texture >= 0 ? terrain.textures[p.texture] : nullptr,
-              p.base_color, -1);
+              p.base_color, -1, true);
     }
   }
 
@@ -184,8 +188,11 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
                           half_print * (sx * tag.right_in_nav + sy * tag.down_in_nav));
       uvs.emplace_back(static_cast<float>(0.5 * (sx + 1)), static_cast<float>(0.5 * (sy + 1)));
     }
+    // On the plane ground a tag casts no shadow (see World::shadow_scene).
+    const bool on_ground = w.ground.kind == scenes::GroundKind::kPlane &&
+                           std::abs(spec.p_in_nav.z() - w.ground.down_m) <= 1e-6;
     AddMesh(positions, uvs, {0, 1, 2, 0, 2, 3}, TagTexture(*family, spec.id, spec), Rgb(1.0f),
-            static_cast<int>(i));
+            static_cast<int>(i), !on_ground);
     tags_.push_back(tag);
   }
 
@@ -202,24 +209,35 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
     for (GltfPrimitive& p : model.primitives) {
       for (Eigen::Vector3d& v : p.positions) v = spec.p_in_nav + yaw * (spec.scale * v);
       AddMesh(p.positions, p.uvs, p.indices, p.texture >= 0 ? model.textures[p.texture] : nullptr,
-              p.base_color, -1);
+              p.base_color, -1, true);
     }
   }
 
   rtcCommitScene(scene_);
+  rtcCommitScene(shadow_scene_);
+  if (shadow_geometries_ == 0) {
+    rtcReleaseScene(shadow_scene_);
+    shadow_scene_ = nullptr;
+  } else {
+    RTCBounds b;
+    rtcGetSceneBounds(shadow_scene_, &b);
+    shadow_lower_ = Eigen::Vector3f(b.lower_x, b.lower_y, b.lower_z);
+    shadow_upper_ = Eigen::Vector3f(b.upper_x, b.upper_y, b.upper_z);
+  }
   const RTCError error = rtcGetDeviceError(device_.get());
   if (error != RTC_ERROR_NONE) fail("world", "Embree could not build the scene");
 }
 
 World::~World() {
+  if (shadow_scene_) rtcReleaseScene(shadow_scene_);
   if (scene_) rtcReleaseScene(scene_);
 }
 
-void World::AddMesh(const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<Eigen::Vector2f>& uvs,
-                    const std::vector<std::uint32_t>& indices,
-                    std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index) {
-  RTCGeometry geom = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+namespace {
+
+RTCGeometry NewTriangles(RTCDevice device, const std::vector<Eigen::Vector3d>& positions,
+                         const std::vector<std::uint32_t>& indices) {
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), positions.size()));
   for (size_t i = 0; i < positions.size(); ++i) {
@@ -228,22 +246,47 @@ void World::AddMesh(const std::vector<Eigen::Vector3d>& positions,
   const size_t faces = indices.size() / 3;
   unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), faces));
+  for (size_t i = 0; i < 3 * faces; ++i) ib[i] = indices[i];
+  rtcCommitGeometry(geom);
+  return geom;
+}
+
+}  // namespace
+
+void World::AddMesh(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<Eigen::Vector2f>& uvs,
+                    const std::vector<std::uint32_t>& indices,
+                    std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index,
+                    bool casts_shadow) {
+  const size_t faces = indices.size() / 3;
   Surface surface;
+  if (grey_) {  // fold the factor into one-channel texels (or a grey factor)
+    if (texture &&
+        (texture->channels() != 1 || factor.r != 1.0f || factor.g != 1.0f || factor.b != 1.0f)) {
+      texture = std::make_shared<MipTexture>(texture->GreyScaled(factor));
+      factor = Rgb(1.0f);
+    } else if (!texture) {
+      factor = Rgb(factor.Luminance());
+    }
+  }
   surface.texture = std::move(texture);
   surface.factor = factor;
   surface.tag_index = tag_index;
   surface.triangles.reserve(faces);
   for (size_t f = 0; f < faces; ++f) {
     const std::uint32_t a = indices[3 * f], b = indices[3 * f + 1], c = indices[3 * f + 2];
-    ib[3 * f] = a;
-    ib[3 * f + 1] = b;
-    ib[3 * f + 2] = c;
     surface.triangles.push_back(
         MakeTriangle(positions[a], positions[b], positions[c], uvs[a], uvs[b], uvs[c]));
   }
-  rtcCommitGeometry(geom);
+  RTCGeometry geom = NewTriangles(device_.get(), positions, indices);
   const unsigned id = rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);
+  if (casts_shadow) {
+    RTCGeometry shadow = NewTriangles(device_.get(), positions, indices);
+    rtcAttachGeometry(shadow_scene_, shadow);
+    rtcReleaseGeometry(shadow);
+    ++shadow_geometries_;
+  }
   if (surfaces_.size() <= id) surfaces_.resize(id + 1);
   surfaces_[id] = std::move(surface);
   triangle_count_ += faces;

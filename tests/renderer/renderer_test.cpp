@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -139,7 +140,7 @@ TEST(Renderer, WritesDepthAndMaskFiles) {
 
 TEST(Renderer, MotionBlurSpreadsTheSamplesAlongTheTrack) {
   const scenes::Scenario s = Bundled({"render.motion_blur=true", "render.exposure_time_s=0.1"});
-  const std::vector<CameraPose> poses = SamplePoses(s, 100);
+  const std::vector<CameraPose> poses = SamplePoses(s, 70);  // the crate ahead
   ASSERT_EQ(poses.size(), 4u);
   double lo = 1e9, hi = -1e9;
   for (const CameraPose& p : poses) {
@@ -151,6 +152,82 @@ TEST(Renderer, MotionBlurSpreadsTheSamplesAlongTheTrack) {
   const ScenarioRenderer blurred(s, 2);
   const ScenarioRenderer sharp(Bundled(), 2);
   EXPECT_NE(blurred.Render(100).image.pixels, sharp.Render(100).image.pixels);
+}
+
+// The sub-pixel samples are interpolated from the undistorted pixel centres:
+// they must match the model's own undistortion of each sample position to
+// the table's float resolution (one ulp, or 1e-9 near zero), under strong
+// distortion too.
+TEST(Camera, InterpolatedSamplesMatchTheModelsUndistortion) {
+  scenes::CameraIntrinsics k = scenes::CameraIntrinsics::FromFieldOfView(96, 72, 60.0, true);
+  k.distortion = {-0.3, 0.08, 0.002, -0.001, 0.0};
+  const scenes::CameraModel model(k);
+  for (int spp : {4, 9}) {
+    const TabulatedCamera camera(model, spp, PixelWindow{10, 6, 70, 50});
+    std::vector<Eigen::Vector2d> pixels;
+    for (int y = 0; y < 50; ++y) {
+      for (int x = 0; x < 70; ++x) {
+        for (int s = 0; s < spp; ++s) {
+          pixels.push_back(Eigen::Vector2d(10 + x, 6 + y) + camera.SampleOffset(s));
+        }
+      }
+    }
+    const std::vector<Eigen::Vector2d> direct = model.NormalizedFromPixels(pixels);
+    const auto ulp = [](float v) { return std::abs(std::nextafter(v, INFINITY) - v); };
+    double worst_px = 0.0;
+    size_t i = 0;
+    for (int y = 0; y < 50; ++y) {
+      for (int x = 0; x < 70; ++x) {
+        for (int s = 0; s < spp; ++s, ++i) {
+          const CameraRay& r = camera.Ray(x, y, s);
+          const float dx = static_cast<float>(direct[i].x());
+          const float dy = static_cast<float>(direct[i].y());
+          ASSERT_LE(std::abs(r.x - dx), ulp(dx) + 1e-9f)
+              << "spp " << spp << " pixel " << x << "," << y;
+          ASSERT_LE(std::abs(r.y - dy), ulp(dy) + 1e-9f)
+              << "spp " << spp << " pixel " << x << "," << y;
+          const Eigen::Vector2d back = model.PixelFromNormalized(Eigen::Vector2d(r.x, r.y));
+          worst_px = std::max(worst_px, (back - pixels[i]).norm());
+        }
+      }
+    }
+    // What the float table itself resolves (a float ray of x ~ 0.6 at f ~ 83 px).
+    EXPECT_LT(worst_px, 2e-5) << "spp " << spp;
+  }
+}
+
+// Shadow rays go only to what can cast a shadow, and only where the ray
+// towards the sun meets its bounds: the image must equal the one traced
+// against the whole scene (a shadow offset under kTagLiftM turns the culling
+// off), the crate's shadow included.
+TEST(Integrator, CulledShadowRaysGiveTheSameImage) {
+  const scenes::Scenario s =
+      Bundled({"render.spp=1", "camera.width_px=320", "camera.height_px=240"});
+  const ScenarioRenderer r(s, 2);
+  ASSERT_NE(r.world().shadow_scene(), nullptr);  // the crate
+  SunSkyOptions culled = SunSkyOptionsFor(s.render);
+  SunSkyOptions full = culled;
+  full.shadow_offset_m = 0.5 * kTagLiftM;
+  SunSkyOptions none = culled;
+  none.shadows = false;
+  const std::vector<CameraPose> poses = SamplePoses(s, 70);  // the crate ahead
+  const auto film = [&](const SunSkyOptions& o) {
+    const SunSkyIntegrator integrator(o);
+    return Renderer(r.world(), r.camera(), integrator, RenderOptions{2}).Render(poses);
+  };
+  const Film a = film(culled), b = film(full), c = film(none);
+  int differ = 0, shadowed = 0;
+  for (int y = 0; y < a.height(); ++y) {
+    for (int x = 0; x < a.width(); ++x) {
+      differ += std::abs(a.Mean(x, y).r - b.Mean(x, y).r) > 1e-4f;
+      shadowed += a.Mean(x, y).r < c.Mean(x, y).r - 1e-3f;
+    }
+  }
+  EXPECT_GT(shadowed, 20);                           // the crate's shadow is there
+  EXPECT_LE(differ, a.width() * a.height() / 1000);  // shadow-edge pixels at most
+  scenes::Scenario flat = s;
+  flat.world.models.clear();
+  EXPECT_EQ(ScenarioRenderer(flat, 1).world().shadow_scene(), nullptr);
 }
 
 TEST(Texture, FootprintFilteringAveragesAtRange) {

@@ -14,6 +14,7 @@
 #include "geoloc/harness/apriltag_detector.h"
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/renderer/scenario_renderer.h"
 
 namespace geoloc::harness {
@@ -51,14 +52,14 @@ class RenderedObservationSource : public ObservationSource {
   // The last frame rendered (for --save-frames), and its stats.
   const renderer::RenderedFrame& last_frame() const { return *last_frame_; }
   const RenderedFrameStats& last_stats() const { return last_stats_; }
-  const renderer::ScenarioRenderer& renderer() const { return *renderer_; }
+  const renderer::FrameRenderer& renderer() const { return *renderer_; }
 
  private:
   PointSighting Sight(int tag_index, const std::vector<AprilTagDetection>& detections) const;
 
   scenes::Scenario scenario_;  // a copy: the render seed is set per run
   RenderedSourceOptions options_;
-  std::unique_ptr<renderer::ScenarioRenderer> renderer_;
+  std::unique_ptr<renderer::FrameRenderer> renderer_;
   std::unique_ptr<AprilTagDetector> detector_;
   NavTimeline nav_;
   int frame_count_ = 0;

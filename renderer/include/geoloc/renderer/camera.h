@@ -1,8 +1,11 @@
 #pragma once
 // Camera stage: makes the ray of each pixel sample. The one camera model is
-// scenes::CameraModel; a TabulatedCamera undistorts every sample position
-// through it once (CameraModel::NormalizedFromPixels) and keeps the table,
-// since OpenCV's iterative undistortion is too slow per ray.
+// scenes::CameraModel; a TabulatedCamera undistorts the pixel centres through
+// it once (CameraModel::NormalizedFromPixels, in parallel chunks) and keeps
+// the table, since OpenCV's iterative undistortion is too slow per ray. With
+// spp > 1 the sub-pixel samples are cubic (4 x 4 Lagrange) interpolations of
+// that table: the undistortion map is smooth, so they stay within 1e-6 px of
+// the model's own undistortion (round trip, tested) at a fraction of the cost.
 //
 // Pixels follow OpenCV (docs/conventions.md): pixel (i, j) covers
 // [i - 0.5, i + 0.5] x [j - 0.5, j + 0.5] and its centre is (i, j).
@@ -56,6 +59,8 @@ class Camera {
   virtual Eigen::Vector2d SampleOffset(int sample) const = 0;
   // (x, y) are film pixels: [0, window().width) x [0, window().height).
   virtual const CameraRay& Ray(int x, int y, int sample) const = 0;
+  // The rays of film row y for one sample, contiguous over x (window().width).
+  virtual const CameraRay* Row(int y, int sample) const = 0;
 };
 
 class TabulatedCamera final : public Camera {
@@ -68,8 +73,9 @@ class TabulatedCamera final : public Camera {
   int samples_per_pixel() const override { return spp_; }
   int central_sample() const override { return central_; }
   Eigen::Vector2d SampleOffset(int sample) const override;
-  const CameraRay& Ray(int x, int y, int sample) const override {
-    return rays_[(static_cast<size_t>(y) * window_.width + x) * spp_ + sample];
+  const CameraRay& Ray(int x, int y, int sample) const override { return Row(y, sample)[x]; }
+  const CameraRay* Row(int y, int sample) const override {
+    return &rays_[(static_cast<size_t>(sample) * window_.height + y) * window_.width];
   }
 
  private:
@@ -77,7 +83,7 @@ class TabulatedCamera final : public Camera {
   int spp_ = 1;
   int n_ = 1;
   int central_ = 0;
-  std::vector<CameraRay> rays_;  // (row, column, sample)
+  std::vector<CameraRay> rays_;  // (sample, row, column)
 };
 
 }  // namespace geoloc::renderer

@@ -14,13 +14,22 @@ namespace geoloc::renderer {
 class Film {
  public:
   Film() = default;  // empty
-  Film(int width, int height, int samples_per_pixel);
+  // `grey`: one channel is kept (the radiance's r; for grey renders, whose
+  // radiance has r = g = b), a third of the memory traffic.
+  Film(int width, int height, int samples_per_pixel, bool grey = false);
 
   int width() const { return width_; }
   int height() const { return height_; }
   int samples_per_pixel() const { return spp_; }
+  bool grey() const { return grey_; }
 
-  void Add(int x, int y, const Rgb& radiance) { sum_[Index(x, y)] += radiance; }
+  void Add(int x, int y, const Rgb& radiance) {
+    if (grey_) {
+      grey_sum_[Index(x, y)] += radiance.r;
+    } else {
+      sum_[Index(x, y)] += radiance;
+    }
+  }
   // Depth (camera-frame z, metres; +inf for sky) and tag (index into
   // World::tags(), -1 = none) of the pixel's central sample.
   void SetCentral(int x, int y, float depth_m, int tag_index) {
@@ -29,7 +38,10 @@ class Film {
   }
 
   // Mean linear radiance of the pixel's samples.
-  Rgb Mean(int x, int y) const { return sum_[Index(x, y)] * (1.0f / static_cast<float>(spp_)); }
+  Rgb Mean(int x, int y) const {
+    const float inv = 1.0f / static_cast<float>(spp_);
+    return grey_ ? Rgb(grey_sum_[Index(x, y)] * inv) : sum_[Index(x, y)] * inv;
+  }
   float Depth(int x, int y) const { return depth_[Index(x, y)]; }
   int Tag(int x, int y) const { return tag_[Index(x, y)]; }
 
@@ -43,7 +55,9 @@ class Film {
   int width_ = 0;
   int height_ = 0;
   int spp_ = 1;
-  std::vector<Rgb> sum_;
+  bool grey_ = false;
+  std::vector<Rgb> sum_;         // RGB films
+  std::vector<float> grey_sum_;  // grey films
   std::vector<float> depth_;
   std::vector<int> tag_;
 };

@@ -49,7 +49,8 @@ class SunSkyIntegrator final : public Integrator {
 
  private:
   SunSkyOptions options_;
-  Eigen::Vector3f sun_;  // unit vector towards the sun, NED
+  Eigen::Vector3f sun_;    // unit vector towards the sun, NED
+  float sun_inv_[3] = {};  // 1 / sun_ per axis (0 where sun_ is 0)
 };
 
 }  // namespace geoloc::renderer

@@ -1,5 +1,6 @@
 #pragma once
-// Puts the stages together: for every tile of the film (in parallel, TBB),
+// Puts the stages together: for every band of rows of the film (in
+// parallel, TBB; whole rows keep the camera table and the film sequential),
 // for every sample, the Camera makes the ray, Embree intersects the World in
 // packets of 16, the Integrator shades, the Film accumulates. Every pixel is
 // computed alone, in a fixed order, so the result does not depend on the
@@ -16,7 +17,7 @@ namespace geoloc::renderer {
 
 struct RenderOptions {
   int threads = 0;            // worker threads (0 = all cores)
-  int tile_px = 16;           // tile edge, pixels
+  int tile_px = 16;           // rows per task (bands the width of the film), pixels
   bool packets = true;        // Embree ray packets of 16 (false: one ray at a time)
   std::string Check() const;  // empty when valid
 };

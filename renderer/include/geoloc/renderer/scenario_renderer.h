@@ -16,6 +16,7 @@
 #include "geoloc/renderer/camera.h"
 #include "geoloc/renderer/embree_device.h"
 #include "geoloc/renderer/film.h"
+#include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/renderer/integrator.h"
 #include "geoloc/renderer/renderer.h"
@@ -55,20 +56,10 @@ TagProjection ProjectTag(const scenes::CameraModel& camera, const CameraPose& po
 SunSkyOptions SunSkyOptionsFor(const scenes::RenderSpec& render);
 SensorOptions SensorOptionsFor(const scenes::RenderSpec& render);
 
-struct RenderedFrame {
-  int frame = 0;
-  double time_s = 0.0;
-  CameraPose pose;  // at the frame time (mid-exposure)
-  Film film;
-  ImageU8 image;
-  double render_ms = 0.0;   // tracing and shading
-  double develop_ms = 0.0;  // sensor model
-};
-
 // Everything to render one scenario: the Embree device, the world, the
 // camera's ray tables, the integrator. Throws WorldError / ScenarioError
 // style messages (naming the file and field) for bad input.
-class ScenarioRenderer {
+class ScenarioRenderer final : public FrameRenderer {
  public:
   // `threads` 0 = all cores. `window` renders part of the image. Runs
   // Scenario::Check() first.
@@ -76,20 +67,21 @@ class ScenarioRenderer {
                             PixelWindow window = {});
 
   const scenes::Scenario& scenario() const { return scenario_; }
-  const World& world() const { return *world_; }
-  const scenes::CameraModel& camera_model() const { return model_; }
+  const World& world() const override { return *world_; }
+  const scenes::CameraModel& camera_model() const override { return model_; }
   const TabulatedCamera& camera() const { return *camera_; }
   const Renderer& renderer() const { return *renderer_; }
 
-  RenderedFrame Render(int frame) const;
+  RenderedFrame Render(int frame) const override;
   // The same at a given pose (no motion blur); `frame` seeds the noise.
-  RenderedFrame RenderAt(const CameraPose& pose, int frame) const;
+  RenderedFrame RenderAt(const CameraPose& pose, int frame) const override;
 
   // The frame's sidecar: pose, intrinsics, each tag's analytic pixels and
   // whether it is in view (docs/renderer.md). `files` maps a role
   // ("image", "depth", "mask") to a file name.
-  nlohmann::json Sidecar(const RenderedFrame& frame,
-                         const std::vector<std::pair<std::string, std::string>>& files) const;
+  nlohmann::json Sidecar(
+      const RenderedFrame& frame,
+      const std::vector<std::pair<std::string, std::string>>& files) const override;
 
  private:
   scenes::Scenario scenario_;

@@ -42,9 +42,16 @@ class MipTexture {
   // halves while both sizes are even (2x2 box averages, exact for
   // power-of-two blocks), so odd-sized images filter less well at range.
   MipTexture(int width, int height, std::vector<Rgb> linear, TextureWrap wrap);
+  // One-channel texture (grey texels; Sample and Bilinear return r = g = b).
+  MipTexture(int width, int height, std::vector<float> grey, TextureWrap wrap);
+
+  // The one-channel texture of Rec. 709 luminance(factor * texel): what a
+  // grey render sees, at a third of the texel traffic.
+  MipTexture GreyScaled(const Rgb& factor) const;
 
   int width() const { return levels_[0].width; }
   int height() const { return levels_[0].height; }
+  int channels() const { return channels_; }  // 1 (grey) or 3 (RGB)
   int level_count() const { return static_cast<int>(levels_.size()); }
 
   // Filtered value at (u, v) for a footprint whose axes are the texture
@@ -57,12 +64,20 @@ class MipTexture {
   struct Level {
     int width = 0;
     int height = 0;
-    std::vector<Rgb> texels;
+    float fwidth = 0.0f;  // width as float
+    float fheight = 0.0f;
+    bool pow2 = false;          // both sizes powers of two (wrap by masking)
+    std::vector<float> texels;  // channels_ floats per texel, row-major
   };
-  Rgb Trilinear(float lod, float u, float v) const;
+  void BuildChain();
+  template <int kChannels>
+  void BilinearInto(int level, float u, float v, float weight, float* out) const;
+  template <int kChannels>
+  Rgb SampleImpl(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const;
 
   std::vector<Level> levels_;
   TextureWrap wrap_;
+  int channels_ = 3;
 };
 
 // Reads an image file (PNG, JPEG, EXR, ... through OpenImageIO). 8- and

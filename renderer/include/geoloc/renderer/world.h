@@ -13,6 +13,7 @@
 // sidecar) are those of the rendered, lifted surface.
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -85,6 +86,17 @@ class World {
   World& operator=(const World&) = delete;
 
   RTCSceneTy* scene() const { return scene_; }
+  // What can cast a shadow: every geometry but the plane ground and the tags
+  // lying on it (flat, face up, within kTagLiftM of the ground: they can only
+  // shadow what lies less than kTagLiftM above them). nullptr when nothing
+  // can; then no shadow ray is needed.
+  RTCSceneTy* shadow_scene() const { return shadow_scene_; }
+  // Axis-aligned bounds of shadow_scene(), NED metres (empty when none).
+  const Eigen::Vector3f& shadow_lower() const { return shadow_lower_; }
+  const Eigen::Vector3f& shadow_upper() const { return shadow_upper_; }
+  // Grey render (render.output grey): every texture holds one channel, the
+  // luminance of factor * texel, and every factor is 1 (or the luminance).
+  bool grey() const { return grey_; }
   const Surface& surface(unsigned geom_id) const { return surfaces_[geom_id]; }
   const std::vector<TagInstance>& tags() const { return tags_; }
   size_t triangle_count() const { return triangle_count_; }
@@ -101,10 +113,16 @@ class World {
  private:
   void AddMesh(const std::vector<Eigen::Vector3d>& positions,
                const std::vector<Eigen::Vector2f>& uvs, const std::vector<std::uint32_t>& indices,
-               std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index);
+               std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index,
+               bool casts_shadow);
 
   const EmbreeDevice& device_;
   RTCSceneTy* scene_ = nullptr;
+  RTCSceneTy* shadow_scene_ = nullptr;
+  int shadow_geometries_ = 0;
+  Eigen::Vector3f shadow_lower_ = Eigen::Vector3f::Constant(INFINITY);
+  Eigen::Vector3f shadow_upper_ = Eigen::Vector3f::Constant(-INFINITY);
+  bool grey_ = false;
   std::vector<Surface> surfaces_;
   std::vector<TagInstance> tags_;
   size_t triangle_count_ = 0;

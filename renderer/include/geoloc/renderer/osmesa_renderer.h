@@ -1,0 +1,80 @@
+#pragma once
+// The second image backend: the scenario's world rasterised with OSMesa
+// (Mesa's headless software GL, llvmpipe), cross-checking the Embree ray
+// tracer (docs/renderer.md, "OSMesa backend"). The same scene (the World's
+// triangles, textures and tag images), the same camera model, the same
+// sample positions, the same SunSky shading (without shadows) and the same
+// sensor stage (Develop) as ScenarioRenderer; the sidecar is the Embree
+// backend's, with "renderer": "osmesa".
+//
+// Image formation: an undistorted pinhole image is rasterised (fixed-function
+// GL, float colour buffer, mip-mapped float textures with trilinear and
+// anisotropic filtering) and every film sample is looked up in it. Without
+// lens distortion the pinhole image is the film at n x n times its size
+// (spp = n * n) with each pixel at one sample stratum's centre, so a sample
+// is one pinhole pixel; with distortion the pinhole image covers the
+// undistorted positions of all samples (from the ray table that
+// CameraModel::NormalizedFromPixels made) at `distortion_oversample` pinhole
+// pixels per sample pitch, and a sample is a bilinear lookup (OpenCV's
+// remap, INTER_LINEAR, with a map from the camera model).
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geoloc/renderer/frame_renderer.h"
+#include "geoloc/renderer/osmesa_context.h"
+#include "geoloc/renderer/scenario_renderer.h"
+
+namespace geoloc::renderer {
+
+struct OsmesaOptions {
+  int llvmpipe_threads = 0;  // LP_NUM_THREADS before the context (0 = the renderer's threads)
+  double distortion_oversample = 1.5;  // pinhole pixels per sample pitch when the lens distorts
+  int max_tile_px = 4096;              // the pinhole image is drawn in tiles of at most this
+  float max_anisotropy = 16.0f;        // texture anisotropy, capped by the driver (1 = trilinear)
+  std::string Check() const;           // empty when valid
+};
+
+class OsmesaScenarioRenderer final : public FrameRenderer {
+ public:
+  // `threads` 0 = all cores (CPU stages and, unless options say otherwise,
+  // llvmpipe). `window` renders part of the image. Throws WorldError for a
+  // bad scenario and OsmesaError when no OSMesa context can be made.
+  explicit OsmesaScenarioRenderer(const scenes::Scenario& scenario, int threads = 0,
+                                  PixelWindow window = {}, OsmesaOptions options = {});
+  ~OsmesaScenarioRenderer() override;
+
+  const scenes::Scenario& scenario() const { return reference_.scenario(); }
+  const World& world() const override { return reference_.world(); }
+  const scenes::CameraModel& camera_model() const override { return reference_.camera_model(); }
+  const TabulatedCamera& camera() const { return reference_.camera(); }
+  const OsmesaContext& context() const { return *context_; }
+  // Whether the scenario asks for sun shadows, which this backend does not draw.
+  bool shadows_dropped() const { return reference_.scenario().render.shadows; }
+
+  RenderedFrame Render(int frame) const override;
+  RenderedFrame RenderAt(const CameraPose& pose, int frame) const override;
+
+  // ScenarioRenderer's sidecar (the same truth), with "renderer": "osmesa".
+  nlohmann::json Sidecar(
+      const RenderedFrame& frame,
+      const std::vector<std::pair<std::string, std::string>>& files) const override;
+
+ private:
+  struct Scene;
+  struct View;
+  RenderedFrame Finish(std::vector<CameraPose> poses, const CameraPose& pose, int frame) const;
+  Film RenderFilm(const std::vector<CameraPose>& sample_poses) const;
+
+  ScenarioRenderer reference_;  // world, ray tables, sidecar (never traces)
+  int threads_;
+  OsmesaOptions options_;
+  std::unique_ptr<OsmesaContext> context_;
+  std::unique_ptr<Scene> scene_;
+  mutable std::mutex mutex_;  // one GL context: one frame at a time
+};
+
+}  // namespace geoloc::renderer
