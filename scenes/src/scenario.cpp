@@ -229,7 +229,14 @@ std::string Scenario::Check() const {
       InRange("detector.quad_sigma", detector.quad_sigma, 0.0, 10.0),
       NonNegative("detector.decode_sharpening", detector.decode_sharpening),
       InRange("detector.max_hamming", detector.max_hamming, 0, 3),
-      AtLeast("detector.threads", detector.threads, 1),
+      // AprilTag 3.3's worker pool crashed intermittently with 2 threads in
+      // our tests (TagDetection, ~50% of runs); rendering of the next frame
+      // already runs beside the detector.
+      detector.threads == 1
+          ? std::string()
+          : "detector.threads must be 1 (got " + std::to_string(detector.threads) +
+                "): AprilTag 3.3's multi-threaded detection crashed intermittently here; the "
+                "next frame renders beside the detector instead",
   });
   if (!p.empty()) return p;
   p = CheckWorld(*this);

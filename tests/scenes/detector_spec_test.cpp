@@ -32,7 +32,8 @@ void ExpectError(const std::vector<std::string>& sets, const std::string& fragme
 TEST(DetectorSpec, OutOfRangeSettingsAreClearErrors) {
   ExpectError({"detector.quad_decimate=0.5"}, "detector.quad_decimate must be in [1, 16]");
   ExpectError({"detector.max_hamming=4"}, "detector.max_hamming must be in [0, 3]");
-  ExpectError({"detector.threads=0"}, "detector.threads must be >= 1");
+  ExpectError({"detector.threads=0"}, "detector.threads must be 1");
+  ExpectError({"detector.threads=2"}, "crashed intermittently");
   ExpectError({"detector.quad_decimat=2"}, "did you mean 'quad_decimate'");
   ExpectError({"renderer=vulkan"}, "allowed: embree, osmesa");
 }

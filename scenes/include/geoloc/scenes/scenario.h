@@ -123,7 +123,7 @@ struct DetectorSpec {
   bool refine_edges = true;         // snap quad edges to strong gradients
   double decode_sharpening = 0.25;  // sharpening of the decoded bits, >= 0
   int max_hamming = 0;              // detections needing more corrected bits are rejected, [0, 3]
-  int threads = 2;                  // detector threads, >= 1 (rendering runs beside it)
+  int threads = 1;                  // detector threads; only 1 (see scenario.cpp)
 };
 
 struct GroundSpec {
