@@ -84,6 +84,16 @@ std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::str
 }
 
 World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : device_(device) {
+  // A constructor that throws runs no destructor: release what Build made.
+  try {
+    Build(scenario);
+  } catch (...) {
+    Release();
+    throw;
+  }
+}
+
+void World::Build(const scenes::Scenario& scenario) {
   const std::string source = SourceOf(scenario);
   const auto fail = [&](const std::string& field, const std::string& message) {
     throw WorldError(source + ": " + field + ": " + message);
@@ -228,9 +238,13 @@ World::World(const EmbreeDevice& device, const scenes::Scenario& scenario) : dev
   if (error != RTC_ERROR_NONE) fail("world", "Embree could not build the scene");
 }
 
-World::~World() {
+World::~World() { Release(); }
+
+void World::Release() {
   if (shadow_scene_) rtcReleaseScene(shadow_scene_);
   if (scene_) rtcReleaseScene(scene_);
+  shadow_scene_ = nullptr;
+  scene_ = nullptr;
 }
 
 namespace {

@@ -111,6 +111,8 @@ class World {
   Rgb Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) const;
 
  private:
+  void Build(const scenes::Scenario& scenario);
+  void Release();
   void AddMesh(const std::vector<Eigen::Vector3d>& positions,
                const std::vector<Eigen::Vector2f>& uvs, const std::vector<std::uint32_t>& indices,
                std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index,
