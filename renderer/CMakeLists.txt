@@ -15,6 +15,7 @@ add_library(geoloc_renderer
   src/sensor.cpp
   src/tag_view.cpp
   src/texture.cpp
+  src/texture_lanes.cpp
   src/world.cpp
 )
 target_include_directories(geoloc_renderer PUBLIC include)

@@ -40,82 +40,131 @@ SunSkyIntegrator::SunSkyIntegrator(const SunSkyOptions& options) : options_(opti
   for (int c = 0; c < 3; ++c) sun_inv_[c] = sun_[c] != 0.0f ? 1.0f / sun_[c] : 0.0f;
 }
 
-void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int count,
-                             Rgb* radiance) const {
-  const float e_sun = static_cast<float>(options_.sun_irradiance);
-  const float e_sky = static_cast<float>(options_.sky_ambient);
-  float cosine[kPacketSize];
-  bool lit[kPacketSize];
+void Integrator::ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits, int count,
+                           float* radiance) const {
+  ShadingPoint points[kPacketSize];
+  Rgb rgb[kPacketSize];
   for (int i = 0; i < count; ++i) {
-    cosine[i] = points[i].hit ? points[i].normal.dot(sun_) : 0.0f;
-    lit[i] = cosine[i] > 0.0f && e_sun > 0.0f;
+    ShadingPoint& sp = points[i];
+    sp.hit = (hits >> i & 1u) != 0;
+    if (!sp.hit) continue;
+    for (int c = 0; c < 3; ++c) {
+      sp.p_in_nav[c] = lanes.p_in_nav[c][i];
+      sp.normal[c] = lanes.normal[c][i];
+    }
+    sp.albedo = Rgb(lanes.albedo[i]);
   }
+  Shade(world, points, count, rgb);
+  for (int i = 0; i < count; ++i) radiance[i] = rgb[i].r;
+}
+
+unsigned SunSkyIntegrator::SunVisible(const World& world, const float (*p)[kPacketSize],
+                                      const float (*n)[kPacketSize], unsigned facing) const {
   // Shadow rays go only to what can cast a shadow (World::shadow_scene, which
   // leaves out the flat ground and its tags: exact when the rays start more
   // than kTagLiftM off the surface), and only where the ray towards the sun
   // passes through that scene's bounds.
   const bool cull = options_.shadow_offset_m > kTagLiftM;
   RTCSceneTy* const scene = cull ? world.shadow_scene() : world.scene();
-  if (options_.shadows && scene) {
-    alignas(64) int valid[kPacketSize];
-    alignas(64) RTCRay16 rays;
-    bool any = false;
-    const float offset = static_cast<float>(options_.shadow_offset_m);
-    const Eigen::Vector3f& lo = world.shadow_lower();
-    const Eigen::Vector3f& hi = world.shadow_upper();
-    for (int i = 0; i < kPacketSize; ++i) {
-      const bool on = i < count && lit[i];
-      const Eigen::Vector3f o = on ? Eigen::Vector3f(points[i].p_in_nav + offset * points[i].normal)
-                                   : Eigen::Vector3f::Zero();
-      bool need = on;
-      if (need && cull) {  // slab test of o + t sun, t >= 0, against the bounds
-        float t0 = 0.0f, t1 = INFINITY;
-        for (int c = 0; c < 3 && need; ++c) {
-          if (sun_[c] == 0.0f) {
-            need = o[c] >= lo[c] - kBoundsPadM && o[c] <= hi[c] + kBoundsPadM;
-            continue;
-          }
-          const float inv = sun_inv_[c];
-          float a = (lo[c] - kBoundsPadM - o[c]) * inv;
-          float b = (hi[c] + kBoundsPadM - o[c]) * inv;
-          if (a > b) std::swap(a, b);
-          t0 = std::max(t0, a);
-          t1 = std::min(t1, b);
-          need = t0 <= t1;
+  if (!options_.shadows || !scene || facing == 0) return facing;
+  alignas(64) int valid[kPacketSize];
+  alignas(64) RTCRay16 rays;
+  const float offset = static_cast<float>(options_.shadow_offset_m);
+  const Eigen::Vector3f& lo = world.shadow_lower();
+  const Eigen::Vector3f& hi = world.shadow_upper();
+  unsigned traced = 0;
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool on = (facing >> i & 1u) != 0;
+    float o[3];
+    for (int c = 0; c < 3; ++c) o[c] = on ? p[c][i] + offset * n[c][i] : 0.0f;
+    bool need = on;
+    if (need && cull) {  // slab test of o + t sun, t >= 0, against the bounds
+      float t0 = 0.0f, t1 = INFINITY;
+      for (int c = 0; c < 3 && need; ++c) {
+        if (sun_[c] == 0.0f) {
+          need = o[c] >= lo[c] - kBoundsPadM && o[c] <= hi[c] + kBoundsPadM;
+          continue;
         }
+        const float inv = sun_inv_[c];
+        float a = (lo[c] - kBoundsPadM - o[c]) * inv;
+        float b = (hi[c] + kBoundsPadM - o[c]) * inv;
+        if (a > b) std::swap(a, b);
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, b);
+        need = t0 <= t1;
       }
-      valid[i] = need ? -1 : 0;
-      any = any || need;
-      rays.org_x[i] = o.x();
-      rays.org_y[i] = o.y();
-      rays.org_z[i] = o.z();
-      rays.dir_x[i] = sun_.x();
-      rays.dir_y[i] = sun_.y();
-      rays.dir_z[i] = sun_.z();
-      rays.tnear[i] = 0.0f;
-      rays.tfar[i] = INFINITY;
-      rays.time[i] = 0.0f;
-      rays.mask[i] = 0xFFFFFFFFu;
-      rays.id[i] = static_cast<unsigned>(i);
-      rays.flags[i] = 0;
     }
-    if (any) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      rtcOccluded16(valid, scene, &context, &rays);
-      for (int i = 0; i < count; ++i) {
-        if (valid[i] && rays.tfar[i] < 0.0f) lit[i] = false;
-      }
+    valid[i] = need ? -1 : 0;
+    if (need) traced |= 1u << i;
+    rays.org_x[i] = o[0];
+    rays.org_y[i] = o[1];
+    rays.org_z[i] = o[2];
+    rays.dir_x[i] = sun_.x();
+    rays.dir_y[i] = sun_.y();
+    rays.dir_z[i] = sun_.z();
+    rays.tnear[i] = 0.0f;
+    rays.tfar[i] = INFINITY;
+    rays.time[i] = 0.0f;
+    rays.mask[i] = 0xFFFFFFFFu;
+    rays.id[i] = static_cast<unsigned>(i);
+    rays.flags[i] = 0;
+  }
+  if (traced == 0) return facing;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  rtcOccluded16(valid, scene, &context, &rays);
+  unsigned visible = facing;
+  for (int i = 0; i < kPacketSize; ++i) {
+    if ((traced >> i & 1u) && rays.tfar[i] < 0.0f) visible &= ~(1u << i);
+  }
+  return visible;
+}
+
+void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int count,
+                             Rgb* radiance) const {
+  const float e_sun = static_cast<float>(options_.sun_irradiance);
+  const float e_sky = static_cast<float>(options_.sky_ambient);
+  alignas(64) float p[3][kPacketSize] = {}, n[3][kPacketSize] = {};
+  float cosine[kPacketSize];
+  unsigned facing = 0;
+  for (int i = 0; i < count; ++i) {
+    cosine[i] = points[i].hit ? points[i].normal.dot(sun_) : 0.0f;
+    if (cosine[i] > 0.0f && e_sun > 0.0f) facing |= 1u << i;
+    for (int c = 0; c < 3; ++c) {
+      p[c][i] = points[i].p_in_nav[c];
+      n[c][i] = points[i].normal[c];
     }
   }
+  const unsigned lit = SunVisible(world, p, n, facing);
   const Rgb sky(static_cast<float>(options_.sky_radiance));
   for (int i = 0; i < count; ++i) {
     if (!points[i].hit) {
       radiance[i] = sky;
       continue;
     }
-    const float irradiance = (lit[i] ? e_sun * cosine[i] : 0.0f) + e_sky;
+    const float irradiance = ((lit >> i & 1u) ? e_sun * cosine[i] : 0.0f) + e_sky;
     radiance[i] = points[i].albedo * irradiance;
+  }
+}
+
+void SunSkyIntegrator::ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits,
+                                 int count, float* radiance) const {
+  const float e_sun = static_cast<float>(options_.sun_irradiance);
+  const float e_sky = static_cast<float>(options_.sky_ambient);
+  const float sky = static_cast<float>(options_.sky_radiance);
+  alignas(64) float cosine[kPacketSize];
+  unsigned facing = 0;
+  for (int i = 0; i < kPacketSize; ++i) {
+    cosine[i] =
+        lanes.normal[0][i] * sun_[0] + lanes.normal[1][i] * sun_[1] + lanes.normal[2][i] * sun_[2];
+  }
+  for (int i = 0; i < count; ++i) {
+    if ((hits >> i & 1u) && cosine[i] > 0.0f && e_sun > 0.0f) facing |= 1u << i;
+  }
+  const unsigned lit = SunVisible(world, lanes.p_in_nav, lanes.normal, facing);
+  for (int i = 0; i < count; ++i) {
+    const float irradiance = ((lit >> i & 1u) ? e_sun * cosine[i] : 0.0f) + e_sky;
+    radiance[i] = (hits >> i & 1u) ? lanes.albedo[i] * irradiance : sky;
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace geoloc::renderer {
@@ -35,6 +36,111 @@ struct PoseF {
     for (int i = 0; i < 3; ++i) out[i] = r[i][0] * x + r[i][1] * y + r[i][2] * z;
   }
 };
+
+// Directions (and, with kDifferentials, their pixel derivatives) of the
+// packet's primary rays in nav, structure of arrays.
+struct PacketRays {
+  alignas(64) float dir[3][kPacketSize];
+  alignas(64) float ddx[3][kPacketSize];
+  alignas(64) float ddy[3][kPacketSize];
+};
+
+// The primary rays of pixels x0 .. x0 + count - 1 of a camera row, into the
+// Embree packet: shared by the renderer and the bare loop, so that both
+// trace the same rays. Lanes past `count` repeat pixel x0 and are invalid.
+template <bool kDifferentials>
+void FillPrimaryRays(const PoseF& pose, const CameraRay* row, int x0, int count, RTCRayHit16& rh,
+                     int* valid, PacketRays& rays) {
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool on = i < count;
+    valid[i] = on ? -1 : 0;
+    const CameraRay& ray = row[on ? x0 + i : x0];
+    float d[3];
+    pose.Rotate(ray.x, ray.y, 1.0f, d);
+    for (int c = 0; c < 3; ++c) rays.dir[c][i] = d[c];
+    if (kDifferentials) {
+      float dx[3], dy[3];
+      pose.Rotate(ray.dx_du, ray.dy_du, 0.0f, dx);
+      pose.Rotate(ray.dx_dv, ray.dy_dv, 0.0f, dy);
+      for (int c = 0; c < 3; ++c) {
+        rays.ddx[c][i] = dx[c];
+        rays.ddy[c][i] = dy[c];
+      }
+    }
+    rh.ray.org_x[i] = pose.o[0];
+    rh.ray.org_y[i] = pose.o[1];
+    rh.ray.org_z[i] = pose.o[2];
+    rh.ray.dir_x[i] = d[0];
+    rh.ray.dir_y[i] = d[1];
+    rh.ray.dir_z[i] = d[2];
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.tfar[i] = INFINITY;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = static_cast<unsigned>(i);
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+}
+
+// Grey fast path, after intersection: the hits of the packet as texture
+// lanes and shading lanes. Returns the mask of lanes that met a surface.
+// Ray differentials (Igehy): dP = t dD - (t dD.n / D.n) D, on the plane of
+// the hit.
+__attribute__((target_clones("avx2", "default"))) unsigned PacketHits(const PoseF& pose,
+                                                                      const RTCRayHit16& rh,
+                                                                      const PacketRays& rays,
+                                                                      int count, HitLanes& hits,
+                                                                      ShadingLanes& shading) {
+  unsigned mask = 0;
+  for (int i = 0; i < count; ++i) {
+    if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) mask |= 1u << i;
+  }
+  // Local copies, unconditional loads and selects only, so that the loop
+  // vectorises (GCC does not vectorise reads of Embree's packet structs).
+  alignas(64) float tfar[kPacketSize], ng[3][kPacketSize];
+  alignas(64) unsigned geom[kPacketSize];
+  std::memcpy(tfar, rh.ray.tfar, sizeof tfar);
+  std::memcpy(ng[0], rh.hit.Ng_x, sizeof ng[0]);
+  std::memcpy(ng[1], rh.hit.Ng_y, sizeof ng[1]);
+  std::memcpy(ng[2], rh.hit.Ng_z, sizeof ng[2]);
+  std::memcpy(geom, rh.hit.geomID, sizeof geom);
+  std::memcpy(hits.geom_id, rh.hit.geomID, sizeof hits.geom_id);
+  std::memcpy(hits.prim_id, rh.hit.primID, sizeof hits.prim_id);
+  std::memcpy(hits.u, rh.hit.u, sizeof hits.u);
+  std::memcpy(hits.v, rh.hit.v, sizeof hits.v);
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool on = (geom[i] != RTC_INVALID_GEOMETRY_ID) & (i < count);
+    const float t = on ? tfar[i] : 0.0f;
+    float n[3] = {ng[0][i], ng[1][i], ng[2][i]};
+    const float len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    const float inv_len = 1.0f / std::sqrt(on & (len2 > 0.0f) ? len2 : 1.0f);
+    float dn = 0.0f, nx = 0.0f, ny = 0.0f;
+    for (int c = 0; c < 3; ++c) n[c] *= inv_len;
+    for (int c = 0; c < 3; ++c) dn += rays.dir[c][i] * n[c];
+    const float sign = dn > 0.0f ? -1.0f : 1.0f;  // face the incoming ray
+    dn *= sign;
+    for (int c = 0; c < 3; ++c) {
+      n[c] *= sign;
+      nx += rays.ddx[c][i] * n[c];
+      ny += rays.ddy[c][i] * n[c];
+    }
+    const bool oblique = dn != 0.0f;
+    const float inv_dn = 1.0f / (oblique ? dn : 1.0f);
+    const float kx = oblique ? t * nx * inv_dn : 0.0f;
+    const float ky = oblique ? t * ny * inv_dn : 0.0f;
+    for (int c = 0; c < 3; ++c) {
+      shading.normal[c][i] = n[c];
+      shading.p_in_nav[c][i] = pose.o[c] + t * rays.dir[c][i];
+      hits.dpdx[c][i] = t * rays.ddx[c][i] - kx * rays.dir[c][i];
+      hits.dpdy[c][i] = t * rays.ddy[c][i] - ky * rays.dir[c][i];
+    }
+  }
+  return mask;
+}
+
+static_assert(kPacketSize == kTextureLanes, "a packet of hits is a packet of texture lanes");
 
 int ThreadCount(int requested) {
   return requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
@@ -69,6 +175,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
   Film film(width, height, spp, world_.grey());
   const int central = camera_.central_sample();
   const bool packets = options_.packets;
+  const bool grey = world_.grey();
 
   const auto render_tile = [&](int tx0, int tx1, int ty0, int ty1) {
     SetFlushToZero();
@@ -77,9 +184,12 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[kPacketSize];
+    PacketRays rays;
+    HitLanes hits;
+    ShadingLanes shading;
     ShadingPoint points[kPacketSize];
     Rgb radiance[kPacketSize];
-    float ddx[kPacketSize][3], ddy[kPacketSize][3], dir[kPacketSize][3];
+    alignas(64) float grey_radiance[kPacketSize];
     Rgb sum[kPacketSize];
     for (int y = ty0; y < ty1; ++y) {
       for (int x0 = tx0; x0 < tx1; x0 += kPacketSize) {
@@ -89,29 +199,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
         for (int i = 0; i < kPacketSize; ++i) sum[i] = Rgb();
         for (int s = 0; s < spp; ++s) {
           const PoseF& pose = poses[s];
-          const CameraRay* row = camera_.Row(y, s);
-          for (int i = 0; i < kPacketSize; ++i) {
-            const bool on = i < count;
-            valid[i] = on ? -1 : 0;
-            const CameraRay& ray = row[on ? x0 + i : x0];
-            pose.Rotate(ray.x, ray.y, 1.0f, dir[i]);
-            pose.Rotate(ray.dx_du, ray.dy_du, 0.0f, ddx[i]);
-            pose.Rotate(ray.dx_dv, ray.dy_dv, 0.0f, ddy[i]);
-            rh.ray.org_x[i] = pose.o[0];
-            rh.ray.org_y[i] = pose.o[1];
-            rh.ray.org_z[i] = pose.o[2];
-            rh.ray.dir_x[i] = dir[i][0];
-            rh.ray.dir_y[i] = dir[i][1];
-            rh.ray.dir_z[i] = dir[i][2];
-            rh.ray.tnear[i] = 0.0f;
-            rh.ray.tfar[i] = INFINITY;
-            rh.ray.time[i] = 0.0f;
-            rh.ray.mask[i] = 0xFFFFFFFFu;
-            rh.ray.id[i] = static_cast<unsigned>(i);
-            rh.ray.flags[i] = 0;
-            rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-          }
+          FillPrimaryRays<true>(pose, camera_.Row(y, s), x0, count, rh, valid, rays);
           if (packets) {
             rtcIntersect16(valid, world_.scene(), &context, &rh);
           } else {
@@ -123,43 +211,51 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
               rtcCopyHitToHitN(RTCRayHitN_HitN(rhn, kPacketSize), &one.hit, kPacketSize, i);
             }
           }
-          for (int i = 0; i < count; ++i) {
-            ShadingPoint& sp = points[i];
-            sp.hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-            if (!sp.hit) continue;
-            RayHit hit;
-            hit.hit = true;
-            hit.t = rh.ray.tfar[i];
-            hit.geom_id = rh.hit.geomID[i];
-            hit.prim_id = rh.hit.primID[i];
-            hit.u = rh.hit.u[i];
-            hit.v = rh.hit.v[i];
-            const Eigen::Map<const Eigen::Vector3f> d(dir[i]);
-            Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
-            n.normalize();
-            float dn = d.dot(n);
-            if (dn > 0.0f) {
-              n = -n;
-              dn = -dn;
+          if (grey) {  // structure of arrays throughout, textures a packet at a time
+            const unsigned hit_lanes = PacketHits(pose, rh, rays, count, hits, shading);
+            if (hit_lanes != 0) world_.GreyAlbedo(hits, hit_lanes, shading.albedo);
+            integrator_.ShadeGrey(world_, shading, hit_lanes, count, grey_radiance);
+            for (int i = 0; i < count; ++i) sum[i].r += grey_radiance[i];
+          } else {
+            for (int i = 0; i < count; ++i) {
+              ShadingPoint& sp = points[i];
+              sp.hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+              if (!sp.hit) continue;
+              RayHit hit;
+              hit.hit = true;
+              hit.t = rh.ray.tfar[i];
+              hit.geom_id = rh.hit.geomID[i];
+              hit.prim_id = rh.hit.primID[i];
+              hit.u = rh.hit.u[i];
+              hit.v = rh.hit.v[i];
+              const Eigen::Vector3f d(rays.dir[0][i], rays.dir[1][i], rays.dir[2][i]);
+              Eigen::Vector3f n(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
+              n.normalize();
+              float dn = d.dot(n);
+              if (dn > 0.0f) {
+                n = -n;
+                dn = -dn;
+              }
+              sp.normal = n;
+              sp.p_in_nav = Eigen::Map<const Eigen::Vector3f>(pose.o) + hit.t * d;
+              // Ray differentials (Igehy): dP = t dD - (t dD.n / D.n) D.
+              float dpdx[3], dpdy[3];
+              const Eigen::Vector3f dx(rays.ddx[0][i], rays.ddx[1][i], rays.ddx[2][i]);
+              const Eigen::Vector3f dy(rays.ddy[0][i], rays.ddy[1][i], rays.ddy[2][i]);
+              const float kx = dn != 0.0f ? hit.t * dx.dot(n) / dn : 0.0f;
+              const float ky = dn != 0.0f ? hit.t * dy.dot(n) / dn : 0.0f;
+              for (int c = 0; c < 3; ++c) {
+                dpdx[c] = hit.t * dx[c] - kx * d[c];
+                dpdy[c] = hit.t * dy[c] - ky * d[c];
+              }
+              sp.albedo = world_.Albedo(hit, dpdx, dpdy);
             }
-            sp.normal = n;
-            sp.p_in_nav = Eigen::Map<const Eigen::Vector3f>(pose.o) + hit.t * d;
-            // Ray differentials (Igehy): dP = t dD - (t dD.n / D.n) D.
-            float dpdx[3], dpdy[3];
-            const Eigen::Map<const Eigen::Vector3f> dx(ddx[i]), dy(ddy[i]);
-            const float kx = dn != 0.0f ? hit.t * dx.dot(n) / dn : 0.0f;
-            const float ky = dn != 0.0f ? hit.t * dy.dot(n) / dn : 0.0f;
-            for (int c = 0; c < 3; ++c) {
-              dpdx[c] = hit.t * ddx[i][c] - kx * dir[i][c];
-              dpdy[c] = hit.t * ddy[i][c] - ky * dir[i][c];
-            }
-            sp.albedo = world_.Albedo(hit, dpdx, dpdy);
+            integrator_.Shade(world_, points, count, radiance);
+            for (int i = 0; i < count; ++i) sum[i] += radiance[i];
           }
-          integrator_.Shade(world_, points, count, radiance);
-          for (int i = 0; i < count; ++i) {
-            sum[i] += radiance[i];
-            if (s == central) {
-              const bool hit = points[i].hit;
+          if (s == central) {
+            for (int i = 0; i < count; ++i) {
+              const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
               film.SetCentral(x0 + i, y, hit ? rh.ray.tfar[i] : INFINITY,
                               hit ? world_.surface(rh.hit.geomID[i]).tag_index : -1);
             }
@@ -199,6 +295,7 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
           context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
           alignas(64) RTCRayHit16 rh;
           alignas(64) int valid[kPacketSize];
+          PacketRays rays;
           for (int s = 0; s < spp; ++s) {
             for (int y = rows.begin(); y < rows.end(); ++y) {
               for (int x = 0; x < width; x += packets ? kPacketSize : 1) {
@@ -226,27 +323,7 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
                   continue;
                 }
                 const int count = std::min(kPacketSize, width - x);
-                const CameraRay* row = camera_.Row(y, s);
-                for (int i = 0; i < kPacketSize; ++i) {
-                  valid[i] = i < count ? -1 : 0;
-                  const CameraRay& ray = row[i < count ? x + i : x];
-                  float d[3];
-                  pose.Rotate(ray.x, ray.y, 1.0f, d);
-                  rh.ray.org_x[i] = pose.o[0];
-                  rh.ray.org_y[i] = pose.o[1];
-                  rh.ray.org_z[i] = pose.o[2];
-                  rh.ray.dir_x[i] = d[0];
-                  rh.ray.dir_y[i] = d[1];
-                  rh.ray.dir_z[i] = d[2];
-                  rh.ray.tnear[i] = 0.0f;
-                  rh.ray.tfar[i] = INFINITY;
-                  rh.ray.time[i] = 0.0f;
-                  rh.ray.mask[i] = 0xFFFFFFFFu;
-                  rh.ray.id[i] = static_cast<unsigned>(i);
-                  rh.ray.flags[i] = 0;
-                  rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-                  rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-                }
+                FillPrimaryRays<false>(pose, camera_.Row(y, s), x, count, rh, valid, rays);
                 rtcIntersect16(valid, world_.scene(), &context, &rh);
                 for (int i = 0; i < count; ++i) acc += rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
               }

@@ -7,28 +7,15 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "texture_filter.h"
+
 namespace geoloc::renderer {
 namespace {
 
-constexpr int kMaxAnisotropy = 8;  // taps along the footprint's long axis, at most
-// Level of detail = log2(footprint in texels) + kLodBias. A bilinear tap is a
-// tent of half-width one texel; -0.5 gives the tent the variance of a box
-// filter of the footprint's width (1/12 of its square), so edges are as sharp
-// as pixel-area integration makes them, without aliasing.
-constexpr float kLodBias = -0.5f;
-
-// log2(x) for x > 1 to about 0.005 (exponent bits plus a quadratic in the
-// mantissa): the level of detail needs no more, and std::log2 costs more
-// than the texel fetches.
-float FastLog2(float x) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  const int exponent = static_cast<int>((bits >> 23) & 255u) - 127;
-  bits = (bits & 0x007FFFFFu) | 0x3F800000u;
-  float m;
-  std::memcpy(&m, &bits, sizeof m);
-  return static_cast<float>(exponent) + (-0.34484843f * m + 2.02466578f) * m - 0.67487759f;
-}
+using texture_filter::FastLog2;
+using texture_filter::kLodBias;
+using texture_filter::kMaxAnisotropy;
+using texture_filter::kTapSlack;
 
 int Wrap(int i, int n, TextureWrap wrap) {
   if (wrap == TextureWrap::kClamp) return std::clamp(i, 0, n - 1);
@@ -50,13 +37,13 @@ MipTexture::MipTexture(int width, int height, std::vector<Rgb> linear, TextureWr
   Level base;
   base.width = width;
   base.height = height;
-  base.texels.resize(3 * linear.size());
+  texels_.resize(3 * linear.size());
   for (size_t i = 0; i < linear.size(); ++i) {
-    base.texels[3 * i] = linear[i].r;
-    base.texels[3 * i + 1] = linear[i].g;
-    base.texels[3 * i + 2] = linear[i].b;
+    texels_[3 * i] = linear[i].r;
+    texels_[3 * i + 1] = linear[i].g;
+    texels_[3 * i + 2] = linear[i].b;
   }
-  levels_.push_back(std::move(base));
+  levels_.push_back(base);
   BuildChain();
 }
 
@@ -68,8 +55,8 @@ MipTexture::MipTexture(int width, int height, std::vector<float> grey, TextureWr
   Level base;
   base.width = width;
   base.height = height;
-  base.texels = std::move(grey);
-  levels_.push_back(std::move(base));
+  texels_ = std::move(grey);
+  levels_.push_back(base);
   BuildChain();
 }
 
@@ -78,7 +65,7 @@ MipTexture MipTexture::GreyScaled(const Rgb& factor) const {
   const size_t n = static_cast<size_t>(base.width) * base.height;
   std::vector<float> grey(n);
   for (size_t i = 0; i < n; ++i) {
-    const float* t = &base.texels[i * channels_];
+    const float* t = &texels_[i * channels_];
     grey[i] = channels_ == 1 ? (Rgb(t[0]) * factor).Luminance()
                              : (Rgb(t[0], t[1], t[2]) * factor).Luminance();
   }
@@ -88,23 +75,26 @@ MipTexture MipTexture::GreyScaled(const Rgb& factor) const {
 void MipTexture::BuildChain() {
   const int c = channels_;
   while (levels_.back().width % 2 == 0 && levels_.back().height % 2 == 0) {
-    const Level& fine = levels_.back();
+    const Level fine = levels_.back();
     Level coarse;
     coarse.width = fine.width / 2;
     coarse.height = fine.height / 2;
-    coarse.texels.resize(static_cast<size_t>(coarse.width) * coarse.height * c);
+    coarse.offset = texels_.size();
+    texels_.resize(coarse.offset + static_cast<size_t>(coarse.width) * coarse.height * c);
+    const float* in = texels_.data() + fine.offset;
+    float* out = texels_.data() + coarse.offset;
     for (int y = 0; y < coarse.height; ++y) {
       for (int x = 0; x < coarse.width; ++x) {
         const auto at = [&](int dx, int dy, int k) {
-          return fine.texels[(static_cast<size_t>(2 * y + dy) * fine.width + 2 * x + dx) * c + k];
+          return in[(static_cast<size_t>(2 * y + dy) * fine.width + 2 * x + dx) * c + k];
         };
         for (int k = 0; k < c; ++k) {
-          coarse.texels[(static_cast<size_t>(y) * coarse.width + x) * c + k] =
+          out[(static_cast<size_t>(y) * coarse.width + x) * c + k] =
               (at(0, 0, k) + at(1, 0, k) + at(0, 1, k) + at(1, 1, k)) * 0.25f;
         }
       }
     }
-    levels_.push_back(std::move(coarse));
+    levels_.push_back(coarse);
   }
   for (Level& level : levels_) {
     level.fwidth = static_cast<float>(level.width);
@@ -145,8 +135,9 @@ template <int kChannels>
     x1 = x0 + 1 == w ? 0 : x0 + 1;
     y1 = y0 + 1 == h ? 0 : y0 + 1;
   }
-  const float* row0 = &level.texels[static_cast<size_t>(y0) * w * kChannels];
-  const float* row1 = &level.texels[static_cast<size_t>(y1) * w * kChannels];
+  const float* texels = LevelTexels(level_index);
+  const float* row0 = texels + static_cast<size_t>(y0) * w * kChannels;
+  const float* row1 = texels + static_cast<size_t>(y1) * w * kChannels;
   const float w00 = (1.0f - ax) * (1.0f - ay) * weight;
   const float w10 = ax * (1.0f - ay) * weight;
   const float w01 = (1.0f - ax) * ay * weight;
@@ -191,7 +182,7 @@ Rgb MipTexture::SampleImpl(float u, float v, float dudx, float dvdx, float dudy,
     mu = dudy;
     mv = dvdy;
   }
-  if (!(major2 > 0.0f) || !std::isfinite(major2)) {
+  if (!(major2 > 0.0f) || !std::isfinite(major2) || !(minor2 >= 0.0f)) {
     BilinearInto<kChannels>(0, u, v, 1.0f, out);
     return result();
   }
@@ -201,7 +192,7 @@ Rgb MipTexture::SampleImpl(float u, float v, float dudx, float dvdx, float dudy,
   if (minor * kMaxAnisotropy < major) {
     taps = kMaxAnisotropy;
   } else if (minor > 0.0f) {
-    taps = std::max(1, static_cast<int>(std::ceil(major / minor - 1e-3f)));
+    taps = std::max(1, static_cast<int>(std::ceil(major / minor - kTapSlack)));
   }
   static constexpr float kInvTaps[kMaxAnisotropy + 1] = {
       1.0f, 1.0f, 1.0f / 2, 1.0f / 3, 1.0f / 4, 1.0f / 5, 1.0f / 6, 1.0f / 7, 1.0f / 8};

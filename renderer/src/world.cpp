@@ -364,4 +364,53 @@ Rgb World::Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) c
   return s.texture->Sample(u, v, d(0, dpdx), d(1, dpdx), d(0, dpdy), d(1, dpdy)) * s.factor;
 }
 
+void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo) const {
+  if (!grey_) throw std::logic_error("World::GreyAlbedo: the world is not grey");
+  while (lanes != 0) {
+    // The lanes on the same geometry as the first one left.
+    const unsigned geom = hits.geom_id[__builtin_ctz(lanes)];
+    unsigned same = 0;
+    for (int l = 0; l < kTextureLanes; ++l) {
+      if ((lanes >> l & 1u) && hits.geom_id[l] == geom) same |= 1u << l;
+    }
+    lanes &= ~same;
+    const Surface& s = surfaces_[geom];
+    if (!s.texture) {
+      for (int l = 0; l < kTextureLanes; ++l) {
+        if (same >> l & 1u) albedo[l] = s.factor.r;
+      }
+      continue;
+    }
+    TextureLanes packet;
+    int lane_of[kTextureLanes];
+    int n = 0;
+    for (int l = 0; l < kTextureLanes; ++l) {
+      if (!(same >> l & 1u)) continue;
+      const SurfaceTriangle& tri = s.triangles[hits.prim_id[l]];
+      const auto d = [&](int r, const float(*dp)[kTextureLanes]) {
+        return tri.duv_dp[r][0] * dp[0][l] + tri.duv_dp[r][1] * dp[1][l] +
+               tri.duv_dp[r][2] * dp[2][l];
+      };
+      packet.u[n] = tri.uv0[0] + hits.u[l] * tri.duv1[0] + hits.v[l] * tri.duv2[0];
+      packet.v[n] = tri.uv0[1] + hits.u[l] * tri.duv1[1] + hits.v[l] * tri.duv2[1];
+      packet.dudx[n] = d(0, hits.dpdx);
+      packet.dvdx[n] = d(1, hits.dpdx);
+      packet.dudy[n] = d(0, hits.dpdy);
+      packet.dvdy[n] = d(1, hits.dpdy);
+      lane_of[n++] = l;
+    }
+    for (int k = n; k < kTextureLanes; ++k) {  // unused lanes repeat the first
+      packet.u[k] = packet.u[0];
+      packet.v[k] = packet.v[0];
+      packet.dudx[k] = packet.dudx[0];
+      packet.dvdx[k] = packet.dvdx[0];
+      packet.dudy[k] = packet.dudy[0];
+      packet.dvdy[k] = packet.dvdy[0];
+    }
+    alignas(64) float out[kTextureLanes];
+    s.texture->SampleGrey(packet, out);
+    for (int k = 0; k < n; ++k) albedo[lane_of[k]] = out[k] * s.factor.r;
+  }
+}
+
 }  // namespace geoloc::renderer

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -246,6 +247,57 @@ TEST(Texture, FootprintFilteringAveragesAtRange) {
   }
   // A tiny footprint sees the texel itself.
   EXPECT_NEAR(t.Sample((3 + 0.5f) / 64, (4 + 0.5f) / 64, 1e-4f, 0, 0, 1e-4f).r, 1.0f, 1e-4);
+}
+
+// The packet filter is the scalar filter, lane by lane, and its AVX2 and
+// portable kernels agree to the bit: random footprints
+// (isotropic to beyond the anisotropy cap, some degenerate), coordinates far
+// outside [0, 1], both wrap modes and a non-power-of-two texture.
+TEST(Texture, SampleGreyMatchesSampleLaneByLane) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (const auto& [w, h] : {std::pair{64, 32}, std::pair{48, 40}}) {
+    std::vector<float> grey(static_cast<size_t>(w) * h);
+    for (float& g : grey) g = unit(rng);
+    for (TextureWrap wrap : {TextureWrap::kRepeat, TextureWrap::kClamp}) {
+      const MipTexture t(w, h, grey, wrap);
+      int compared = 0;
+      for (int packet = 0; packet < 200; ++packet) {
+        TextureLanes lanes;
+        for (int l = 0; l < kTextureLanes; ++l) {
+          lanes.u[l] = 6.0f * unit(rng) - 3.0f;
+          lanes.v[l] = 6.0f * unit(rng) - 3.0f;
+          const float scale = std::pow(10.0f, 4.0f * unit(rng) - 3.5f);  // 3e-4 .. 3 of the side
+          const float angle = 6.2831853f * unit(rng);
+          const float stretch = std::pow(2.0f, 5.0f * unit(rng));  // up to 32: past the cap of 8
+          lanes.dudx[l] = scale * std::cos(angle);
+          lanes.dvdx[l] = scale * std::sin(angle);
+          lanes.dudy[l] = -scale / stretch * std::sin(angle);
+          lanes.dvdy[l] = scale / stretch * std::cos(angle);
+          if (l == 3) lanes.dudx[l] = lanes.dvdx[l] = lanes.dudy[l] = lanes.dvdy[l] = 0.0f;
+          if (l == 5) lanes.dudx[l] = INFINITY;
+        }
+        float out[kTextureLanes], portable[kTextureLanes];
+        t.SampleGrey(lanes, out);
+        t.SampleGrey(lanes, portable, TextureKernel::kPortable);
+        for (int l = 0; l < kTextureLanes; ++l) {
+          // The CPU's kernel (AVX2 where it has it) gives the portable bits.
+          ASSERT_EQ(out[l], portable[l]) << "lane " << l;
+          const float expected = t.Sample(lanes.u[l], lanes.v[l], lanes.dudx[l], lanes.dvdx[l],
+                                          lanes.dudy[l], lanes.dvdy[l])
+                                     .r;
+          ASSERT_NEAR(out[l], expected, 2e-5f)
+              << w << "x" << h << " wrap " << static_cast<int>(wrap) << " lane " << l << " u "
+              << lanes.u[l] << " v " << lanes.v[l];
+          ++compared;
+        }
+      }
+      EXPECT_EQ(compared, 200 * kTextureLanes);
+    }
+  }
+  const MipTexture rgb(2, 2, std::vector<Rgb>(4, Rgb(0.5f)), TextureWrap::kRepeat);
+  float out[kTextureLanes];
+  EXPECT_THROW(rgb.SampleGrey(TextureLanes{}, out), std::logic_error);
 }
 
 // A one-quad glTF: a 2 m square at glTF y = +3 (3 m up), normal +y.

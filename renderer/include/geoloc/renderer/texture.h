@@ -33,6 +33,20 @@ struct Rgb {
 
 enum class TextureWrap { kRepeat, kClamp };
 
+constexpr int kTextureLanes = 16;               // samples per SampleGrey call (one Embree packet)
+enum class TextureKernel { kAuto, kPortable };  // kAuto: the AVX2 kernel where the CPU has it
+
+// Up to kTextureLanes texture samples in structure-of-arrays form: the
+// coordinates and the footprint axes of Sample(), one entry per lane.
+struct TextureLanes {
+  alignas(64) float u[kTextureLanes];
+  alignas(64) float v[kTextureLanes];
+  alignas(64) float dudx[kTextureLanes];
+  alignas(64) float dvdx[kTextureLanes];
+  alignas(64) float dudy[kTextureLanes];
+  alignas(64) float dvdy[kTextureLanes];
+};
+
 // sRGB transfer function, encoded [0, 1] -> linear [0, 1].
 float SrgbToLinear(float encoded);
 
@@ -60,15 +74,23 @@ class MipTexture {
   // Bilinear value at one level (no footprint).
   Rgb Bilinear(int level, float u, float v) const;
 
+  // The filter of Sample() for all kTextureLanes lanes of a one-channel
+  // texture at once (AVX2 where the CPU has it, else a portable kernel; the
+  // two give the same bits). Callers fill unused lanes with a copy of a used
+  // one. Throws std::logic_error for a three-channel texture.
+  void SampleGrey(const TextureLanes& lanes, float* out,
+                  TextureKernel kernel = TextureKernel::kAuto) const;
+
  private:
   struct Level {
     int width = 0;
     int height = 0;
     float fwidth = 0.0f;  // width as float
     float fheight = 0.0f;
-    bool pow2 = false;          // both sizes powers of two (wrap by masking)
-    std::vector<float> texels;  // channels_ floats per texel, row-major
+    bool pow2 = false;  // both sizes powers of two (wrap by masking)
+    size_t offset = 0;  // first float of the level in texels_
   };
+  const float* LevelTexels(int level) const { return texels_.data() + levels_[level].offset; }
   void BuildChain();
   template <int kChannels>
   void BilinearInto(int level, float u, float v, float weight, float* out) const;
@@ -76,6 +98,7 @@ class MipTexture {
   Rgb SampleImpl(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const;
 
   std::vector<Level> levels_;
+  std::vector<float> texels_;  // every level, channels_ floats per texel, row-major
   TextureWrap wrap_;
   int channels_ = 3;
 };

@@ -76,6 +76,17 @@ struct RayHit {
   Eigen::Vector3f ng = Eigen::Vector3f::Zero();  // geometric normal, unnormalised
 };
 
+// Up to kTextureLanes primary hits in structure-of-arrays form, for
+// World::GreyAlbedo.
+struct HitLanes {
+  unsigned geom_id[kTextureLanes];
+  unsigned prim_id[kTextureLanes];
+  float u[kTextureLanes];  // Embree barycentrics
+  float v[kTextureLanes];
+  float dpdx[3][kTextureLanes];  // footprint axes on the surface, nav metres
+  float dpdy[3][kTextureLanes];
+};
+
 class World {
  public:
   // Loads every file the world names, relative to the scenario file's
@@ -109,6 +120,10 @@ class World {
 
   // Albedo at a hit for a footprint (dP/dx, dP/dy in nav metres).
   Rgb Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) const;
+  // Grey worlds: Albedo(...).r of the lanes whose bit is set in `lanes`,
+  // filtered a packet at a time (one MipTexture::SampleGrey per texture among
+  // them). Other lanes of `albedo` are left alone.
+  void GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo) const;
 
  private:
   void Build(const scenes::Scenario& scenario);

@@ -1,0 +1,376 @@
+// MipTexture::SampleGrey: the footprint filter of MipTexture::Sample for a
+// packet of kTextureLanes samples, lane-parallel: selects and masked weights
+// instead of lane-dependent branches. Two kernels: a portable one (loops over
+// the lanes) and an AVX2 one (8 lanes a register, texel reads as gathers),
+// chosen at run time. Both perform the same IEEE operations in the same
+// order with no FMA contraction, so they give the same bits on every CPU.
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "geoloc/renderer/texture.h"
+#include "texture_filter.h"
+
+namespace geoloc::renderer {
+namespace {
+
+using texture_filter::FastLog2;
+using texture_filter::kLodBias;
+using texture_filter::kMaxAnisotropy;
+using texture_filter::kTapSlack;
+
+constexpr int kLanes = kTextureLanes;
+constexpr int kMaxLevels = 32;  // mip levels looked at (a 2^31-texel side has 32)
+
+constexpr float kMaxFloat = 3.4028235e38f;
+constexpr float kCoordLimit = 1e6f;  // |u|, |v| beyond this are clamped (the wrap needs ints)
+
+// floor and ceil for |x| < 2^31 without libm calls or branches (the baseline
+// x86-64 has no rounding instruction), so that the loops vectorise.
+[[gnu::always_inline]] inline float FloorF(float x) {
+  const float t = static_cast<float>(static_cast<int>(x));
+  return t > x ? t - 1.0f : t;
+}
+[[gnu::always_inline]] inline float CeilF(float x) { return -FloorF(-x); }
+// By value (std::min and friends return references, which keeps GCC from
+// turning them into vector selects).
+template <typename T>
+[[gnu::always_inline]] inline T Min(T a, T b) {
+  return b < a ? b : a;
+}
+template <typename T>
+[[gnu::always_inline]] inline T Max(T a, T b) {
+  return a < b ? b : a;
+}
+template <typename T>
+[[gnu::always_inline]] inline T Clamp(T x, T lo, T hi) {
+  return Min(Max(x, lo), hi);
+}
+
+struct LevelTable {
+  float fwidth[kMaxLevels];   // texels across, as float
+  float fheight[kMaxLevels];  // texels down, as float
+  int width[kMaxLevels];
+  int height[kMaxLevels];
+  int offset[kMaxLevels];  // first texel of the level
+  int count = 0;
+};
+
+// One bilinear tap per lane at that lane's level, `weight` times, added to
+// `acc`. Texel centres at (i + 0.5) / width, as in MipTexture::BilinearInto.
+template <bool repeat>
+[[gnu::always_inline]] inline void BilinearLanes(const LevelTable& t, const float* texels,
+                                                 const int* level, const float* u, const float* v,
+                                                 const float* weight, float* acc) {
+  for (int l = 0; l < kLanes; ++l) {
+    const int k = level[l];
+    const float fw = t.fwidth[k];
+    const float fh = t.fheight[k];
+    const int w = t.width[k];
+    const int h = t.height[k];
+    // Repeat: wrap the coordinate into [0, 1) first (texel -1 is texel w-1).
+    const float uc = Clamp(u[l], -kCoordLimit, kCoordLimit);
+    const float vc = Clamp(v[l], -kCoordLimit, kCoordLimit);
+    const float uu = repeat ? uc - FloorF(uc) : uc;
+    const float vv = repeat ? vc - FloorF(vc) : vc;
+    // Clamped to a range whose integer conversion is defined; outside it a
+    // clamped texture reads its edge texel either way.
+    const float x = Clamp(uu * fw - 0.5f, -2.0f, fw + 1.0f);
+    const float y = Clamp(vv * fh - 0.5f, -2.0f, fh + 1.0f);
+    const float xf = FloorF(x);
+    const float yf = FloorF(y);
+    const float ax = x - xf;
+    const float ay = y - yf;
+    const int ix = static_cast<int>(xf);
+    const int iy = static_cast<int>(yf);
+    // Repeat: texel -1 is texel w - 1 and texel w is texel 0. Clamp: the edge.
+    const int cx0 = Clamp(ix, 0, w - 1), cx1 = Clamp(ix + 1, 0, w - 1);
+    const int cy0 = Clamp(iy, 0, h - 1), cy1 = Clamp(iy + 1, 0, h - 1);
+    const int x0 = repeat ? (ix < 0 ? w - 1 : ix) : cx0;
+    const int x1 = repeat ? (ix + 1 >= w ? 0 : ix + 1) : cx1;
+    const int y0 = repeat ? (iy < 0 ? h - 1 : iy) : cy0;
+    const int y1 = repeat ? (iy + 1 >= h ? 0 : iy + 1) : cy1;
+    const int row0 = t.offset[k] + y0 * w;
+    const int row1 = t.offset[k] + y1 * w;
+    const float w00 = (1.0f - ax) * (1.0f - ay) * weight[l];
+    const float w10 = ax * (1.0f - ay) * weight[l];
+    const float w01 = (1.0f - ax) * ay * weight[l];
+    const float w11 = ax * ay * weight[l];
+    acc[l] += w00 * texels[row0 + x0] + w10 * texels[row0 + x1] + w01 * texels[row1 + x0] +
+              w11 * texels[row1 + x1];
+  }
+}
+
+// The portable kernel: the reference the AVX2 kernel matches bit for bit.
+void SampleGreyPortable(const LevelTable& t, const float* texels, bool repeat,
+                        const TextureLanes& in, float* out) {
+  alignas(64) float mu[kLanes], mv[kLanes], inv[kLanes], w_fine[kLanes], w_coarse[kLanes];
+  alignas(64) int taps[kLanes], fine[kLanes], coarse[kLanes];
+  const float w0 = t.fwidth[0];
+  const float h0 = t.fheight[0];
+  const int last = t.count - 1;
+  for (int l = 0; l < kLanes; ++l) {
+    // Footprint axes in level-0 texels; the longer one is the major axis.
+    const float ax = in.dudx[l] * w0, ay = in.dvdx[l] * h0;
+    const float bx = in.dudy[l] * w0, by = in.dvdy[l] * h0;
+    const float la2 = ax * ax + ay * ay;
+    const float lb2 = bx * bx + by * by;
+    const bool swap = lb2 > la2;
+    const float major2 = swap ? lb2 : la2;
+    const float minor2 = swap ? la2 : lb2;
+    // No usable footprint (zero, inf or NaN): one bilinear tap at level 0.
+    const bool ok = (major2 > 0.0f) & (major2 <= kMaxFloat) & (minor2 >= 0.0f);
+    const float major = std::sqrt(ok ? major2 : 1.0f);
+    const float minor = std::sqrt(ok ? minor2 : 1.0f);
+    mu[l] = ok ? (swap ? in.dudy[l] : in.dudx[l]) : 0.0f;
+    mv[l] = ok ? (swap ? in.dvdy[l] : in.dvdx[l]) : 0.0f;
+    // minor > 0 wherever minor * kMaxAnisotropy >= major > 0.
+    const float ratio = major / Max(minor, 1e-30f);
+    const int by_ratio =
+        Clamp(static_cast<int>(CeilF(Min(ratio, 9.0f) - kTapSlack)), 1, kMaxAnisotropy);
+    const int n = !ok ? 1 : (minor * kMaxAnisotropy < major ? kMaxAnisotropy : by_ratio);
+    taps[l] = n;
+    const float inv_n = 1.0f / static_cast<float>(n);
+    inv[l] = inv_n;
+    const float width_texels = Max(major * inv_n, minor);
+    const float lod = ok & (width_texels > 1.0f) ? FastLog2(width_texels) + kLodBias : 0.0f;
+    // Trilinear: the two levels around lod (one at either end of the chain).
+    const bool top = lod >= static_cast<float>(last);
+    const bool inside = !top & (lod > 0.0f);
+    const int f = top ? last : (inside ? static_cast<int>(lod) : 0);
+    fine[l] = f;
+    coarse[l] = inside ? f + 1 : f;
+    const float a = inside ? lod - static_cast<float>(f) : 0.0f;
+    w_fine[l] = (1.0f - a) * inv_n;
+    w_coarse[l] = a * inv_n;
+  }
+  int max_taps = 1;
+  for (int l = 0; l < kLanes; ++l) max_taps = Max(max_taps, taps[l]);
+  alignas(64) float acc[kLanes] = {};
+  alignas(64) float tu[kLanes], tv[kLanes], wf[kLanes], wc[kLanes];
+  for (int i = 0; i < max_taps; ++i) {
+    for (int l = 0; l < kLanes; ++l) {
+      const bool active = i < taps[l];
+      const float s = taps[l] == 1 ? 0.0f : (static_cast<float>(i) + 0.5f) * inv[l] - 0.5f;
+      tu[l] = in.u[l] + s * mu[l];
+      tv[l] = in.v[l] + s * mv[l];
+      wf[l] = active ? w_fine[l] : 0.0f;
+      wc[l] = active ? w_coarse[l] : 0.0f;
+    }
+    if (repeat) {
+      BilinearLanes<true>(t, texels, fine, tu, tv, wf, acc);
+      BilinearLanes<true>(t, texels, coarse, tu, tv, wc, acc);
+    } else {
+      BilinearLanes<false>(t, texels, fine, tu, tv, wf, acc);
+      BilinearLanes<false>(t, texels, coarse, tu, tv, wc, acc);
+    }
+  }
+  for (int l = 0; l < kLanes; ++l) out[l] = acc[l];
+}
+
+// The AVX2 kernel, lanes [base, base + 8) of the packet: SampleGreyPortable
+// step for step.
+struct Lanes8 {
+  __m256 fine_w, coarse_w, mu, mv, inv, u, v;
+  __m256i taps, fine, coarse;
+};
+
+// Each lane's level: its sizes and where its texels start.
+struct Level8 {
+  __m256 fw, fh;
+  __m256i w, h, off;
+};
+
+__attribute__((target("avx2"))) inline Level8 GatherLevel8(const LevelTable& t, __m256i level) {
+  return {_mm256_i32gather_ps(t.fwidth, level, 4), _mm256_i32gather_ps(t.fheight, level, 4),
+          _mm256_i32gather_epi32(t.width, level, 4), _mm256_i32gather_epi32(t.height, level, 4),
+          _mm256_i32gather_epi32(t.offset, level, 4)};
+}
+
+__attribute__((target("avx2"))) inline __m256 Bilinear8(const Level8& level, const float* texels,
+                                                        bool repeat, __m256 u, __m256 v,
+                                                        __m256 weight, __m256 acc) {
+  const __m256 fw = level.fw;
+  const __m256 fh = level.fh;
+  const __m256i w = level.w;
+  const __m256i h = level.h;
+  const __m256i off = level.off;
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 half = _mm256_set1_ps(0.5f);
+  const __m256 limit = _mm256_set1_ps(kCoordLimit);
+  __m256 uu = _mm256_min_ps(_mm256_max_ps(u, _mm256_sub_ps(_mm256_setzero_ps(), limit)), limit);
+  __m256 vv = _mm256_min_ps(_mm256_max_ps(v, _mm256_sub_ps(_mm256_setzero_ps(), limit)), limit);
+  if (repeat) {
+    uu = _mm256_sub_ps(uu, _mm256_floor_ps(uu));
+    vv = _mm256_sub_ps(vv, _mm256_floor_ps(vv));
+  }
+  const __m256 x = _mm256_min_ps(
+      _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(uu, fw), half), _mm256_set1_ps(-2.0f)),
+      _mm256_add_ps(fw, one));
+  const __m256 y = _mm256_min_ps(
+      _mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(vv, fh), half), _mm256_set1_ps(-2.0f)),
+      _mm256_add_ps(fh, one));
+  const __m256 xf = _mm256_floor_ps(x);
+  const __m256 yf = _mm256_floor_ps(y);
+  const __m256 ax = _mm256_sub_ps(x, xf);
+  const __m256 ay = _mm256_sub_ps(y, yf);
+  const __m256i ix = _mm256_cvttps_epi32(xf);
+  const __m256i iy = _mm256_cvttps_epi32(yf);
+  const __m256i ione = _mm256_set1_epi32(1);
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i ix1 = _mm256_add_epi32(ix, ione);
+  const __m256i iy1 = _mm256_add_epi32(iy, ione);
+  const __m256i wm1 = _mm256_sub_epi32(w, ione);
+  const __m256i hm1 = _mm256_sub_epi32(h, ione);
+  __m256i x0, x1, y0, y1;
+  if (repeat) {  // texel -1 is texel w - 1, texel w is texel 0
+    x0 = _mm256_blendv_epi8(ix, wm1, _mm256_cmpgt_epi32(zero, ix));
+    x1 = _mm256_blendv_epi8(ix1, zero, _mm256_cmpgt_epi32(ix1, wm1));
+    y0 = _mm256_blendv_epi8(iy, hm1, _mm256_cmpgt_epi32(zero, iy));
+    y1 = _mm256_blendv_epi8(iy1, zero, _mm256_cmpgt_epi32(iy1, hm1));
+  } else {
+    x0 = _mm256_min_epi32(_mm256_max_epi32(ix, zero), wm1);
+    x1 = _mm256_min_epi32(_mm256_max_epi32(ix1, zero), wm1);
+    y0 = _mm256_min_epi32(_mm256_max_epi32(iy, zero), hm1);
+    y1 = _mm256_min_epi32(_mm256_max_epi32(iy1, zero), hm1);
+  }
+  const __m256i row0 = _mm256_add_epi32(off, _mm256_mullo_epi32(y0, w));
+  const __m256i row1 = _mm256_add_epi32(off, _mm256_mullo_epi32(y1, w));
+  const __m256 t00 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row0, x0), 4);
+  const __m256 t10 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row0, x1), 4);
+  const __m256 t01 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row1, x0), 4);
+  const __m256 t11 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row1, x1), 4);
+  const __m256 bx = _mm256_sub_ps(one, ax);
+  const __m256 by = _mm256_sub_ps(one, ay);
+  const __m256 w00 = _mm256_mul_ps(_mm256_mul_ps(bx, by), weight);
+  const __m256 w10 = _mm256_mul_ps(_mm256_mul_ps(ax, by), weight);
+  const __m256 w01 = _mm256_mul_ps(_mm256_mul_ps(bx, ay), weight);
+  const __m256 w11 = _mm256_mul_ps(_mm256_mul_ps(ax, ay), weight);
+  __m256 sum = _mm256_add_ps(_mm256_mul_ps(w00, t00), _mm256_mul_ps(w10, t10));
+  sum = _mm256_add_ps(sum, _mm256_mul_ps(w01, t01));
+  sum = _mm256_add_ps(sum, _mm256_mul_ps(w11, t11));
+  return _mm256_add_ps(acc, sum);
+}
+
+__attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const float* texels,
+                                                     bool repeat, const TextureLanes& in, int base,
+                                                     float* out) {
+  const __m256 dudx = _mm256_loadu_ps(in.dudx + base);
+  const __m256 dvdx = _mm256_loadu_ps(in.dvdx + base);
+  const __m256 dudy = _mm256_loadu_ps(in.dudy + base);
+  const __m256 dvdy = _mm256_loadu_ps(in.dvdy + base);
+  const __m256 u = _mm256_loadu_ps(in.u + base);
+  const __m256 v = _mm256_loadu_ps(in.v + base);
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 w0 = _mm256_set1_ps(t.fwidth[0]);
+  const __m256 h0 = _mm256_set1_ps(t.fheight[0]);
+  const __m256 ax = _mm256_mul_ps(dudx, w0), ay = _mm256_mul_ps(dvdx, h0);
+  const __m256 bx = _mm256_mul_ps(dudy, w0), by = _mm256_mul_ps(dvdy, h0);
+  const __m256 la2 = _mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(ay, ay));
+  const __m256 lb2 = _mm256_add_ps(_mm256_mul_ps(bx, bx), _mm256_mul_ps(by, by));
+  const __m256 swap = _mm256_cmp_ps(lb2, la2, _CMP_GT_OQ);
+  const __m256 major2 = _mm256_blendv_ps(la2, lb2, swap);
+  const __m256 minor2 = _mm256_blendv_ps(lb2, la2, swap);
+  const __m256 ok =
+      _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(major2, zero, _CMP_GT_OQ),
+                                  _mm256_cmp_ps(major2, _mm256_set1_ps(kMaxFloat), _CMP_LE_OQ)),
+                    _mm256_cmp_ps(minor2, zero, _CMP_GE_OQ));
+  const __m256 major = _mm256_sqrt_ps(_mm256_blendv_ps(one, major2, ok));
+  const __m256 minor = _mm256_sqrt_ps(_mm256_blendv_ps(one, minor2, ok));
+  const __m256 mu = _mm256_and_ps(ok, _mm256_blendv_ps(dudx, dudy, swap));
+  const __m256 mv = _mm256_and_ps(ok, _mm256_blendv_ps(dvdx, dvdy, swap));
+  const __m256 ratio = _mm256_div_ps(major, _mm256_max_ps(minor, _mm256_set1_ps(1e-30f)));
+  const __m256i ione = _mm256_set1_epi32(1);
+  const __m256i imax = _mm256_set1_epi32(kMaxAnisotropy);
+  const __m256i by_ratio = _mm256_min_epi32(
+      _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_ceil_ps(_mm256_sub_ps(
+                           _mm256_min_ps(ratio, _mm256_set1_ps(9.0f)), _mm256_set1_ps(kTapSlack)))),
+                       ione),
+      imax);
+  const __m256 capped = _mm256_cmp_ps(
+      _mm256_mul_ps(minor, _mm256_set1_ps(static_cast<float>(kMaxAnisotropy))), major, _CMP_LT_OQ);
+  __m256i n = _mm256_blendv_epi8(by_ratio, imax, _mm256_castps_si256(capped));
+  n = _mm256_blendv_epi8(ione, n, _mm256_castps_si256(ok));
+  const __m256 nf = _mm256_cvtepi32_ps(n);
+  const __m256 inv = _mm256_div_ps(one, nf);
+  const __m256 width_texels = _mm256_max_ps(_mm256_mul_ps(major, inv), minor);
+  // FastLog2, lane-parallel.
+  const __m256i bits = _mm256_castps_si256(width_texels);
+  const __m256 exponent = _mm256_cvtepi32_ps(
+      _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(255)),
+                       _mm256_set1_epi32(127)));
+  const __m256 m = _mm256_castsi256_ps(_mm256_or_si256(
+      _mm256_and_si256(bits, _mm256_set1_epi32(0x007FFFFF)), _mm256_set1_epi32(0x3F800000)));
+  __m256 poly =
+      _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(-0.34484843f), m), _mm256_set1_ps(2.02466578f));
+  poly = _mm256_mul_ps(poly, m);
+  const __m256 log2w = _mm256_sub_ps(_mm256_add_ps(exponent, poly), _mm256_set1_ps(0.67487759f));
+  const __m256 use_lod = _mm256_and_ps(ok, _mm256_cmp_ps(width_texels, one, _CMP_GT_OQ));
+  const __m256 lod = _mm256_and_ps(use_lod, _mm256_add_ps(log2w, _mm256_set1_ps(kLodBias)));
+  const __m256 lastf = _mm256_set1_ps(static_cast<float>(t.count - 1));
+  const __m256 top = _mm256_cmp_ps(lod, lastf, _CMP_GE_OQ);
+  const __m256 inside = _mm256_andnot_ps(top, _mm256_cmp_ps(lod, zero, _CMP_GT_OQ));
+  const __m256i lodi = _mm256_and_si256(_mm256_castps_si256(inside), _mm256_cvttps_epi32(lod));
+  const __m256i fine =
+      _mm256_blendv_epi8(lodi, _mm256_set1_epi32(t.count - 1), _mm256_castps_si256(top));
+  const __m256i coarse =
+      _mm256_add_epi32(fine, _mm256_and_si256(_mm256_castps_si256(inside), ione));
+  const __m256 a = _mm256_and_ps(inside, _mm256_sub_ps(lod, _mm256_cvtepi32_ps(fine)));
+  const __m256 w_fine = _mm256_mul_ps(_mm256_sub_ps(one, a), inv);
+  const __m256 w_coarse = _mm256_mul_ps(a, inv);
+  alignas(32) int taps[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(taps), n);
+  int max_taps = 1;
+  for (int l = 0; l < 8; ++l) max_taps = std::max(max_taps, taps[l]);
+  const __m256 single = _mm256_castsi256_ps(_mm256_cmpeq_epi32(n, ione));
+  const Level8 fine_level = GatherLevel8(t, fine);
+  const Level8 coarse_level = GatherLevel8(t, coarse);
+  __m256 acc = _mm256_setzero_ps();
+  for (int i = 0; i < max_taps; ++i) {
+    const __m256 active = _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, _mm256_set1_epi32(i)));
+    const __m256 s = _mm256_andnot_ps(
+        single, _mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(static_cast<float>(i) + 0.5f), inv),
+                              _mm256_set1_ps(0.5f)));
+    const __m256 tu = _mm256_add_ps(u, _mm256_mul_ps(s, mu));
+    const __m256 tv = _mm256_add_ps(v, _mm256_mul_ps(s, mv));
+    acc = Bilinear8(fine_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_fine), acc);
+    acc = Bilinear8(coarse_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
+  }
+  _mm256_storeu_ps(out + base, acc);
+}
+
+bool CpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+}  // namespace
+
+void MipTexture::SampleGrey(const TextureLanes& lanes, float* out, TextureKernel kernel) const {
+  if (channels_ != 1) throw std::logic_error("MipTexture::SampleGrey: the texture has 3 channels");
+  if (texels_.size() > static_cast<size_t>(INT32_MAX)) {
+    throw std::length_error("MipTexture::SampleGrey: more than 2^31 texels");
+  }
+  LevelTable table;
+  table.count = std::min(level_count(), kMaxLevels);
+  for (int k = 0; k < table.count; ++k) {
+    const Level& level = levels_[k];
+    table.fwidth[k] = level.fwidth;
+    table.fheight[k] = level.fheight;
+    table.width[k] = level.width;
+    table.height[k] = level.height;
+    table.offset[k] = static_cast<int>(level.offset);
+  }
+  const bool repeat = wrap_ == TextureWrap::kRepeat;
+  if (kernel == TextureKernel::kAuto && CpuHasAvx2()) {
+    SampleGrey8Avx2(table, texels_.data(), repeat, lanes, 0, out);
+    SampleGrey8Avx2(table, texels_.data(), repeat, lanes, 8, out);
+    return;
+  }
+  SampleGreyPortable(table, texels_.data(), repeat, lanes, out);
+}
+
+}  // namespace geoloc::renderer
