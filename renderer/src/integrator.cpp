@@ -72,6 +72,37 @@ unsigned SunSkyIntegrator::SunVisible(const World& world, const float (*p)[kPack
   const float offset = static_cast<float>(options_.shadow_offset_m);
   const Eigen::Vector3f& lo = world.shadow_lower();
   const Eigen::Vector3f& hi = world.shadow_upper();
+  if (cull) {
+    // The whole packet first: the shadow rays from a box P of origins can
+    // meet the casters' box B only if the ray t sun, t >= 0, meets the
+    // Minkowski difference B - P. Most packets are far from every caster.
+    float p_lo[3] = {INFINITY, INFINITY, INFINITY}, p_hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < kPacketSize; ++i) {
+      if (!(facing >> i & 1u)) continue;
+      for (int c = 0; c < 3; ++c) {
+        const float o = p[c][i] + offset * n[c][i];
+        p_lo[c] = std::min(p_lo[c], o);
+        p_hi[c] = std::max(p_hi[c], o);
+      }
+    }
+    float t0 = 0.0f, t1 = INFINITY;
+    bool meets = true;
+    for (int c = 0; c < 3 && meets; ++c) {
+      const float lo_c = lo[c] - kBoundsPadM - p_hi[c];
+      const float hi_c = hi[c] + kBoundsPadM - p_lo[c];
+      if (sun_[c] == 0.0f) {
+        meets = lo_c <= 0.0f && hi_c >= 0.0f;
+        continue;
+      }
+      float a = lo_c * sun_inv_[c];
+      float b = hi_c * sun_inv_[c];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+      meets = t0 <= t1;
+    }
+    if (!meets) return facing;
+  }
   unsigned traced = 0;
   for (int i = 0; i < kPacketSize; ++i) {
     const bool on = (facing >> i & 1u) != 0;

@@ -1,6 +1,7 @@
 #include "geoloc/renderer/renderer.h"
 
 #include <embree3/rtcore.h>
+#include <immintrin.h>
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -12,6 +13,8 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "cpu_features.h"
 
 namespace geoloc::renderer {
 namespace {
@@ -48,9 +51,10 @@ struct PacketRays {
 // The primary rays of pixels x0 .. x0 + count - 1 of a camera row, into the
 // Embree packet: shared by the renderer and the bare loop, so that both
 // trace the same rays. Lanes past `count` repeat pixel x0 and are invalid.
+// The portable kernel; FillPrimaryRays8Avx2 gives its bits.
 template <bool kDifferentials>
-void FillPrimaryRays(const PoseF& pose, const CameraRay* row, int x0, int count, RTCRayHit16& rh,
-                     int* valid, PacketRays& rays) {
+void FillPrimaryRaysPortable(const PoseF& pose, const CameraRay* row, int x0, int count,
+                             RTCRayHit16& rh, int* valid, PacketRays& rays) {
   for (int i = 0; i < kPacketSize; ++i) {
     const bool on = i < count;
     valid[i] = on ? -1 : 0;
@@ -84,21 +88,82 @@ void FillPrimaryRays(const PoseF& pose, const CameraRay* row, int x0, int count,
   }
 }
 
+// R (x, y, z) for 8 lanes, row by row in PoseF::Rotate's order.
+__attribute__((target("avx2"))) inline void Rotate8(const PoseF& pose, __m256 x, __m256 y,
+                                                    bool unit_z, float* out0, float* out1,
+                                                    float* out2) {
+  float* out[3] = {out0, out1, out2};
+  for (int i = 0; i < 3; ++i) {
+    __m256 r = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(pose.r[i][0]), x),
+                             _mm256_mul_ps(_mm256_set1_ps(pose.r[i][1]), y));
+    // r[i][2] * z: z = 1 (a direction) or 0 (a differential), as the portable kernel multiplies.
+    r = _mm256_add_ps(r, _mm256_set1_ps(pose.r[i][2] * (unit_z ? 1.0f : 0.0f)));
+    _mm256_store_ps(out[i], r);
+  }
+}
+
+template <bool kDifferentials>
+__attribute__((target("avx2"))) void FillPrimaryRays8Avx2(const PoseF& pose, const CameraRay* row,
+                                                          int x0, int count, int base,
+                                                          RTCRayHit16& rh, int* valid,
+                                                          PacketRays& rays) {
+  static_assert(sizeof(CameraRay) == 6 * sizeof(float), "CameraRay is six floats");
+  const __m256i lane =
+      _mm256_add_epi32(_mm256_set1_epi32(base), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  const __m256i on = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), lane);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(valid + base), on);
+  // Float offsets of each lane's CameraRay from pixel x0 (0 for unused lanes).
+  const __m256i index = _mm256_and_si256(on, _mm256_mullo_epi32(lane, _mm256_set1_epi32(6)));
+  const float* first = &row[x0].x;
+  const __m256 x = _mm256_i32gather_ps(first, index, 4);
+  const __m256 y = _mm256_i32gather_ps(first + 1, index, 4);
+  Rotate8(pose, x, y, true, rays.dir[0] + base, rays.dir[1] + base, rays.dir[2] + base);
+  if (kDifferentials) {
+    Rotate8(pose, _mm256_i32gather_ps(first + 2, index, 4),
+            _mm256_i32gather_ps(first + 3, index, 4), false, rays.ddx[0] + base, rays.ddx[1] + base,
+            rays.ddx[2] + base);
+    Rotate8(pose, _mm256_i32gather_ps(first + 4, index, 4),
+            _mm256_i32gather_ps(first + 5, index, 4), false, rays.ddy[0] + base, rays.ddy[1] + base,
+            rays.ddy[2] + base);
+  }
+  _mm256_storeu_ps(rh.ray.org_x + base, _mm256_set1_ps(pose.o[0]));
+  _mm256_storeu_ps(rh.ray.org_y + base, _mm256_set1_ps(pose.o[1]));
+  _mm256_storeu_ps(rh.ray.org_z + base, _mm256_set1_ps(pose.o[2]));
+  _mm256_storeu_ps(rh.ray.dir_x + base, _mm256_load_ps(rays.dir[0] + base));
+  _mm256_storeu_ps(rh.ray.dir_y + base, _mm256_load_ps(rays.dir[1] + base));
+  _mm256_storeu_ps(rh.ray.dir_z + base, _mm256_load_ps(rays.dir[2] + base));
+  _mm256_storeu_ps(rh.ray.tnear + base, _mm256_setzero_ps());
+  _mm256_storeu_ps(rh.ray.tfar + base, _mm256_set1_ps(INFINITY));
+  _mm256_storeu_ps(rh.ray.time + base, _mm256_setzero_ps());
+  const __m256i ones = _mm256_set1_epi32(-1);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(rh.ray.mask + base), ones);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(rh.ray.id + base), lane);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(rh.ray.flags + base), _mm256_setzero_si256());
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(rh.hit.geomID + base), ones);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(rh.hit.instID[0] + base), ones);
+}
+
+template <bool kDifferentials>
+void FillPrimaryRays(const PoseF& pose, const CameraRay* row, int x0, int count, bool simd,
+                     RTCRayHit16& rh, int* valid, PacketRays& rays) {
+  if (!simd || !CpuHasAvx2()) {
+    FillPrimaryRaysPortable<kDifferentials>(pose, row, x0, count, rh, valid, rays);
+    return;
+  }
+  FillPrimaryRays8Avx2<kDifferentials>(pose, row, x0, count, 0, rh, valid, rays);
+  FillPrimaryRays8Avx2<kDifferentials>(pose, row, x0, count, 8, rh, valid, rays);
+}
+
 // Grey fast path, after intersection: the hits of the packet as texture
 // lanes and shading lanes. Returns the mask of lanes that met a surface.
 // Ray differentials (Igehy): dP = t dD - (t dD.n / D.n) D, on the plane of
 // the hit.
-__attribute__((target_clones("avx2", "default"))) unsigned PacketHits(const PoseF& pose,
-                                                                      const RTCRayHit16& rh,
-                                                                      const PacketRays& rays,
-                                                                      int count, HitLanes& hits,
-                                                                      ShadingLanes& shading) {
+unsigned PacketHitsPortable(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& rays,
+                            int count, HitLanes& hits, ShadingLanes& shading) {
   unsigned mask = 0;
   for (int i = 0; i < count; ++i) {
     if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) mask |= 1u << i;
   }
-  // Local copies, unconditional loads and selects only, so that the loop
-  // vectorises (GCC does not vectorise reads of Embree's packet structs).
   alignas(64) float tfar[kPacketSize], ng[3][kPacketSize];
   alignas(64) unsigned geom[kPacketSize];
   std::memcpy(tfar, rh.ray.tfar, sizeof tfar);
@@ -113,30 +178,117 @@ __attribute__((target_clones("avx2", "default"))) unsigned PacketHits(const Pose
   for (int i = 0; i < kPacketSize; ++i) {
     const bool on = (geom[i] != RTC_INVALID_GEOMETRY_ID) & (i < count);
     const float t = on ? tfar[i] : 0.0f;
-    float n[3] = {ng[0][i], ng[1][i], ng[2][i]};
-    const float len2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    const float d0 = rays.dir[0][i], d1 = rays.dir[1][i], d2 = rays.dir[2][i];
+    const float gx = ng[0][i], gy = ng[1][i], gz = ng[2][i];
+    const float len2 = gx * gx + gy * gy + gz * gz;
     const float inv_len = 1.0f / std::sqrt(on & (len2 > 0.0f) ? len2 : 1.0f);
-    float dn = 0.0f, nx = 0.0f, ny = 0.0f;
-    for (int c = 0; c < 3; ++c) n[c] *= inv_len;
-    for (int c = 0; c < 3; ++c) dn += rays.dir[c][i] * n[c];
-    const float sign = dn > 0.0f ? -1.0f : 1.0f;  // face the incoming ray
-    dn *= sign;
-    for (int c = 0; c < 3; ++c) {
-      n[c] *= sign;
-      nx += rays.ddx[c][i] * n[c];
-      ny += rays.ddy[c][i] * n[c];
-    }
+    const float dn_raw = (d0 * gx + d1 * gy + d2 * gz) * inv_len;
+    const float sign = dn_raw > 0.0f ? -inv_len : inv_len;  // face the incoming ray
+    const float n0 = gx * sign, n1 = gy * sign, n2 = gz * sign;
+    const float dn = d0 * n0 + d1 * n1 + d2 * n2;
+    const float nx = rays.ddx[0][i] * n0 + rays.ddx[1][i] * n1 + rays.ddx[2][i] * n2;
+    const float ny = rays.ddy[0][i] * n0 + rays.ddy[1][i] * n1 + rays.ddy[2][i] * n2;
     const bool oblique = dn != 0.0f;
     const float inv_dn = 1.0f / (oblique ? dn : 1.0f);
     const float kx = oblique ? t * nx * inv_dn : 0.0f;
     const float ky = oblique ? t * ny * inv_dn : 0.0f;
-    for (int c = 0; c < 3; ++c) {
-      shading.normal[c][i] = n[c];
-      shading.p_in_nav[c][i] = pose.o[c] + t * rays.dir[c][i];
-      hits.dpdx[c][i] = t * rays.ddx[c][i] - kx * rays.dir[c][i];
-      hits.dpdy[c][i] = t * rays.ddy[c][i] - ky * rays.dir[c][i];
-    }
+    shading.normal[0][i] = n0;
+    shading.normal[1][i] = n1;
+    shading.normal[2][i] = n2;
+    shading.p_in_nav[0][i] = pose.o[0] + t * d0;
+    shading.p_in_nav[1][i] = pose.o[1] + t * d1;
+    shading.p_in_nav[2][i] = pose.o[2] + t * d2;
+    hits.dpdx[0][i] = t * rays.ddx[0][i] - kx * d0;
+    hits.dpdx[1][i] = t * rays.ddx[1][i] - kx * d1;
+    hits.dpdx[2][i] = t * rays.ddx[2][i] - kx * d2;
+    hits.dpdy[0][i] = t * rays.ddy[0][i] - ky * d0;
+    hits.dpdy[1][i] = t * rays.ddy[1][i] - ky * d1;
+    hits.dpdy[2][i] = t * rays.ddy[2][i] - ky * d2;
   }
+  return mask;
+}
+
+// (a0 b0 + a1 b1) + a2 b2, the portable order.
+__attribute__((target("avx2"))) inline __m256 Dot8(__m256 a0, __m256 a1, __m256 a2, __m256 b0,
+                                                   __m256 b1, __m256 b2) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(a0, b0), _mm256_mul_ps(a1, b1)),
+                       _mm256_mul_ps(a2, b2));
+}
+
+// t e - k d: one axis of the footprint on the surface.
+__attribute__((target("avx2"))) inline __m256 Footprint8(__m256 t, __m256 e, __m256 k, __m256 d) {
+  return _mm256_sub_ps(_mm256_mul_ps(t, e), _mm256_mul_ps(k, d));
+}
+
+// PacketHitsPortable, 8 lanes a register, the same operations in the same
+// order (so the same bits).
+__attribute__((target("avx2"))) void PacketHits8Avx2(const PoseF& pose, const RTCRayHit16& rh,
+                                                     const PacketRays& rays, int count, int base,
+                                                     HitLanes& hits, ShadingLanes& shading) {
+  const __m256i lane =
+      _mm256_add_epi32(_mm256_set1_epi32(base), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  const __m256i geom = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rh.hit.geomID + base));
+  const __m256 on = _mm256_castsi256_ps(_mm256_andnot_si256(
+      _mm256_cmpeq_epi32(geom, _mm256_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID))),
+      _mm256_cmpgt_epi32(_mm256_set1_epi32(count), lane)));
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 t = _mm256_and_ps(on, _mm256_loadu_ps(rh.ray.tfar + base));
+  const __m256 d0 = _mm256_load_ps(rays.dir[0] + base);
+  const __m256 d1 = _mm256_load_ps(rays.dir[1] + base);
+  const __m256 d2 = _mm256_load_ps(rays.dir[2] + base);
+  const __m256 gx = _mm256_loadu_ps(rh.hit.Ng_x + base);
+  const __m256 gy = _mm256_loadu_ps(rh.hit.Ng_y + base);
+  const __m256 gz = _mm256_loadu_ps(rh.hit.Ng_z + base);
+  const __m256 len2 = Dot8(gx, gy, gz, gx, gy, gz);
+  const __m256 use = _mm256_and_ps(on, _mm256_cmp_ps(len2, zero, _CMP_GT_OQ));
+  const __m256 inv_len = _mm256_div_ps(one, _mm256_sqrt_ps(_mm256_blendv_ps(one, len2, use)));
+  const __m256 dn_raw = _mm256_mul_ps(Dot8(d0, d1, d2, gx, gy, gz), inv_len);
+  const __m256 sign = _mm256_blendv_ps(inv_len, _mm256_sub_ps(zero, inv_len),
+                                       _mm256_cmp_ps(dn_raw, zero, _CMP_GT_OQ));
+  const __m256 n0 = _mm256_mul_ps(gx, sign), n1 = _mm256_mul_ps(gy, sign),
+               n2 = _mm256_mul_ps(gz, sign);
+  const __m256 dn = Dot8(d0, d1, d2, n0, n1, n2);
+  const __m256 x0 = _mm256_load_ps(rays.ddx[0] + base), x1 = _mm256_load_ps(rays.ddx[1] + base),
+               x2 = _mm256_load_ps(rays.ddx[2] + base);
+  const __m256 y0 = _mm256_load_ps(rays.ddy[0] + base), y1 = _mm256_load_ps(rays.ddy[1] + base),
+               y2 = _mm256_load_ps(rays.ddy[2] + base);
+  const __m256 nx = Dot8(x0, x1, x2, n0, n1, n2);
+  const __m256 ny = Dot8(y0, y1, y2, n0, n1, n2);
+  const __m256 oblique = _mm256_cmp_ps(dn, zero, _CMP_NEQ_UQ);
+  const __m256 inv_dn = _mm256_div_ps(one, _mm256_blendv_ps(one, dn, oblique));
+  const __m256 kx = _mm256_and_ps(oblique, _mm256_mul_ps(_mm256_mul_ps(t, nx), inv_dn));
+  const __m256 ky = _mm256_and_ps(oblique, _mm256_mul_ps(_mm256_mul_ps(t, ny), inv_dn));
+  _mm256_store_ps(shading.normal[0] + base, n0);
+  _mm256_store_ps(shading.normal[1] + base, n1);
+  _mm256_store_ps(shading.normal[2] + base, n2);
+  _mm256_store_ps(shading.p_in_nav[0] + base,
+                  _mm256_add_ps(_mm256_set1_ps(pose.o[0]), _mm256_mul_ps(t, d0)));
+  _mm256_store_ps(shading.p_in_nav[1] + base,
+                  _mm256_add_ps(_mm256_set1_ps(pose.o[1]), _mm256_mul_ps(t, d1)));
+  _mm256_store_ps(shading.p_in_nav[2] + base,
+                  _mm256_add_ps(_mm256_set1_ps(pose.o[2]), _mm256_mul_ps(t, d2)));
+  _mm256_storeu_ps(hits.dpdx[0] + base, Footprint8(t, x0, kx, d0));
+  _mm256_storeu_ps(hits.dpdx[1] + base, Footprint8(t, x1, kx, d1));
+  _mm256_storeu_ps(hits.dpdx[2] + base, Footprint8(t, x2, kx, d2));
+  _mm256_storeu_ps(hits.dpdy[0] + base, Footprint8(t, y0, ky, d0));
+  _mm256_storeu_ps(hits.dpdy[1] + base, Footprint8(t, y1, ky, d1));
+  _mm256_storeu_ps(hits.dpdy[2] + base, Footprint8(t, y2, ky, d2));
+}
+
+unsigned PacketHits(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& rays, int count,
+                    bool simd, HitLanes& hits, ShadingLanes& shading) {
+  if (!simd || !CpuHasAvx2()) return PacketHitsPortable(pose, rh, rays, count, hits, shading);
+  unsigned mask = 0;
+  for (int i = 0; i < count; ++i) {
+    if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) mask |= 1u << i;
+  }
+  std::memcpy(hits.geom_id, rh.hit.geomID, sizeof hits.geom_id);
+  std::memcpy(hits.prim_id, rh.hit.primID, sizeof hits.prim_id);
+  std::memcpy(hits.u, rh.hit.u, sizeof hits.u);
+  std::memcpy(hits.v, rh.hit.v, sizeof hits.v);
+  PacketHits8Avx2(pose, rh, rays, count, 0, hits, shading);
+  PacketHits8Avx2(pose, rh, rays, count, 8, hits, shading);
   return mask;
 }
 
@@ -176,6 +328,8 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
   const int central = camera_.central_sample();
   const bool packets = options_.packets;
   const bool grey = world_.grey();
+  const bool simd = options_.simd;
+  const TextureKernel kernel = simd ? TextureKernel::kAuto : TextureKernel::kPortable;
 
   const auto render_tile = [&](int tx0, int tx1, int ty0, int ty1) {
     SetFlushToZero();
@@ -199,7 +353,7 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
         for (int i = 0; i < kPacketSize; ++i) sum[i] = Rgb();
         for (int s = 0; s < spp; ++s) {
           const PoseF& pose = poses[s];
-          FillPrimaryRays<true>(pose, camera_.Row(y, s), x0, count, rh, valid, rays);
+          FillPrimaryRays<true>(pose, camera_.Row(y, s), x0, count, simd, rh, valid, rays);
           if (packets) {
             rtcIntersect16(valid, world_.scene(), &context, &rh);
           } else {
@@ -212,8 +366,8 @@ Film Renderer::Render(const std::vector<CameraPose>& sample_poses) const {
             }
           }
           if (grey) {  // structure of arrays throughout, textures a packet at a time
-            const unsigned hit_lanes = PacketHits(pose, rh, rays, count, hits, shading);
-            if (hit_lanes != 0) world_.GreyAlbedo(hits, hit_lanes, shading.albedo);
+            const unsigned hit_lanes = PacketHits(pose, rh, rays, count, simd, hits, shading);
+            if (hit_lanes != 0) world_.GreyAlbedo(hits, hit_lanes, shading.albedo, kernel);
             integrator_.ShadeGrey(world_, shading, hit_lanes, count, grey_radiance);
             for (int i = 0; i < count; ++i) sum[i].r += grey_radiance[i];
           } else {
@@ -323,7 +477,8 @@ long long Renderer::TraceOnly(const CameraPose& pose_in, bool packets) const {
                   continue;
                 }
                 const int count = std::min(kPacketSize, width - x);
-                FillPrimaryRays<false>(pose, camera_.Row(y, s), x, count, rh, valid, rays);
+                FillPrimaryRays<false>(pose, camera_.Row(y, s), x, count, options_.simd, rh, valid,
+                                       rays);
                 rtcIntersect16(valid, world_.scene(), &context, &rh);
                 for (int i = 0; i < count; ++i) acc += rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
               }

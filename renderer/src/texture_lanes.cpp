@@ -10,6 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cpu_features.h"
 #include "geoloc/renderer/texture.h"
 #include "texture_filter.h"
 
@@ -340,11 +341,6 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
     acc = Bilinear8(coarse_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
   }
   _mm256_storeu_ps(out + base, acc);
-}
-
-bool CpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
 }
 
 }  // namespace

@@ -364,7 +364,8 @@ Rgb World::Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) c
   return s.texture->Sample(u, v, d(0, dpdx), d(1, dpdx), d(0, dpdy), d(1, dpdy)) * s.factor;
 }
 
-void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo) const {
+void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
+                       TextureKernel kernel) const {
   if (!grey_) throw std::logic_error("World::GreyAlbedo: the world is not grey");
   while (lanes != 0) {
     // The lanes on the same geometry as the first one left.
@@ -408,7 +409,7 @@ void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo) cons
       packet.dvdy[k] = packet.dvdy[0];
     }
     alignas(64) float out[kTextureLanes];
-    s.texture->SampleGrey(packet, out);
+    s.texture->SampleGrey(packet, out, kernel);
     for (int k = 0; k < n; ++k) albedo[lane_of[k]] = out[k] * s.factor.r;
   }
 }

@@ -73,6 +73,33 @@ TEST(Renderer, SameSeedSameBytesWithOneAndTwoThreads) {
   std::filesystem::remove_all(dir);
 }
 
+// The AVX2 kernels of the packet path (hits, footprints, texture filter)
+// give the portable kernels' bits: the same film either way, with the crate
+// and its shadow in view and with 4 samples a pixel.
+TEST(Renderer, SimdAndPortableKernelsGiveTheSameFilm) {
+  const ScenarioRenderer r(Bundled(), 2);
+  RenderOptions portable_options;
+  portable_options.threads = 2;
+  portable_options.simd = false;
+  const Renderer portable(r.world(), r.camera(), r.integrator(), portable_options);
+  int compared = 0;
+  for (int frame : {70, 100}) {
+    const std::vector<CameraPose> poses = SamplePoses(r.scenario(), frame);
+    const Film a = r.renderer().Render(poses);
+    const Film b = portable.Render(poses);
+    ASSERT_EQ(a.width(), b.width());
+    ASSERT_EQ(a.height(), b.height());
+    for (int y = 0; y < a.height(); ++y) {
+      for (int x = 0; x < a.width(); ++x) {
+        ASSERT_EQ(a.Mean(x, y).r, b.Mean(x, y).r)
+            << "frame " << frame << " pixel " << x << ", " << y;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 160 * 120);
+}
+
 TEST(Renderer, SidecarCarriesPoseIntrinsicsAndTagPixels) {
   const scenes::Scenario s = Bundled();
   const ScenarioRenderer r(s, 2);

@@ -19,6 +19,7 @@ struct RenderOptions {
   int threads = 0;            // worker threads (0 = all cores)
   int tile_px = 16;           // rows per task (bands the width of the film), pixels
   bool packets = true;        // Embree ray packets of 16 (false: one ray at a time)
+  bool simd = true;           // AVX2 kernels where the CPU has them (false: portable; same bits)
   std::string Check() const;  // empty when valid
 };
 

@@ -71,6 +71,7 @@ class ScenarioRenderer final : public FrameRenderer {
   const scenes::CameraModel& camera_model() const override { return model_; }
   const TabulatedCamera& camera() const { return *camera_; }
   const Renderer& renderer() const { return *renderer_; }
+  const SunSkyIntegrator& integrator() const { return *integrator_; }
 
   RenderedFrame Render(int frame) const override;
   // The same at a given pose (no motion blur); `frame` seeds the noise.

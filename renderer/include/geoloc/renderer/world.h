@@ -123,7 +123,8 @@ class World {
   // Grey worlds: Albedo(...).r of the lanes whose bit is set in `lanes`,
   // filtered a packet at a time (one MipTexture::SampleGrey per texture among
   // them). Other lanes of `albedo` are left alone.
-  void GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo) const;
+  void GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
+                  TextureKernel kernel = TextureKernel::kAuto) const;
 
  private:
   void Build(const scenes::Scenario& scenario);
