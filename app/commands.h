@@ -36,4 +36,8 @@ CommandRunner AddRunCommand(CLI::App& app);
 // `geoloc render`: a scenario's camera frames as PNGs with JSON sidecars.
 CommandRunner AddRenderCommand(CLI::App& app);
 
+// `geoloc check`: detections on rendered tags against the analytic pixels,
+// and with --backends the two image backends against each other.
+CommandRunner AddCheckCommand(CLI::App& app);
+
 }  // namespace geoloc::app

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       geoloc::app::AddMonteCarloCommand(app),
       geoloc::app::AddRunCommand(app),
       geoloc::app::AddRenderCommand(app),
+      geoloc::app::AddCheckCommand(app),
   };
   CLI11_PARSE(app, argc, argv);
   try {

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/tag_grid_check.h"
 #include "geoloc/renderer/scenario_renderer.h"
 #include "geoloc/renderer/tag_view.h"
 #include "geoloc/scenes/scenario_loader.h"
@@ -148,52 +148,24 @@ BENCHMARK(BM_CameraSetup)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The acceptance grid: depression x slant range x tag size x distortion x spp.
+// The acceptance grid (harness/tag_grid_check.h; also `geoloc check`).
 void BM_TagGrid(benchmark::State& state) {
-  double centre_sq = 0, centre_max = 0, corner_sq = 0, corner_max = 0;
-  int cases = 0, detected = 0;
+  geoloc::harness::TagGridSummary s;
   for (auto _ : state) {
     geoloc::harness::AprilTagDetector detector;
-    for (double depression : {30.0, 45.0, 60.0}) {
-      for (double range : {30.0, 60.0, 120.0}) {
-        for (double size : {0.5, 1.0, 2.0}) {
-          for (bool distortion : {false, true}) {
-            for (int spp : {1, 4}) {
-              geoloc::renderer::TagViewCase c;
-              c.depression_deg = depression;
-              c.slant_range_m = range;
-              c.tag_size_m = size;
-              c.distortion = distortion;
-              c.spp = spp;
-              c.tag_yaw_deg = 10.0 + depression + range + 7 * size;
-              c.ground_texture = std::string(GEOLOC_SOURCE_DIR) + "/assets/ground_clutter.png";
-              c.seed = static_cast<std::uint64_t>(++cases);
-              const auto view = geoloc::renderer::RenderTagView(c);
-              const auto found =
-                  detector.Detect(view.image.pixels.data(), view.image.width, view.image.height);
-              if (found.size() != 1 || found[0].id != c.id) continue;
-              ++detected;
-              const Eigen::Vector2d o(view.window.x0, view.window.y0);
-              const double dc = (found[0].centre_px + o - view.truth.centre.px).norm();
-              centre_sq += dc * dc;
-              centre_max = std::max(centre_max, dc);
-              for (int k = 0; k < 4; ++k) {
-                const double d = (found[0].corners_px[k] + o - view.truth.corners[k].px).norm();
-                corner_sq += d * d;
-                corner_max = std::max(corner_max, d);
-              }
-            }
-          }
-        }
-      }
+    std::vector<geoloc::harness::TagCheckResult> results;
+    for (const auto& c : geoloc::harness::TagAcceptanceGrid(std::string(GEOLOC_SOURCE_DIR) +
+                                                            "/assets/ground_clutter.png")) {
+      results.push_back(geoloc::harness::CheckTagView(c, {}, detector));
     }
+    s = geoloc::harness::SummariseTagGrid(results, false);
   }
-  state.counters["cases"] = cases;
-  state.counters["detected"] = detected;
-  state.counters["centre_rms_px"] = std::sqrt(centre_sq / std::max(1, detected));
-  state.counters["centre_max_px"] = centre_max;
-  state.counters["corner_rms_px"] = std::sqrt(corner_sq / std::max(1, 4 * detected));
-  state.counters["corner_max_px"] = corner_max;
+  state.counters["cases"] = s.cases;
+  state.counters["detected"] = s.embree_detected;
+  state.counters["centre_rms_px"] = s.centre_rms_px;
+  state.counters["centre_max_px"] = s.centre_max_px;
+  state.counters["corner_rms_px"] = s.corner_rms_px;
+  state.counters["corner_max_px"] = s.corner_max_px;
 }
 BENCHMARK(BM_TagGrid)->Iterations(1)->Unit(benchmark::kMillisecond);
 

@@ -25,3 +25,8 @@ geoloc_module_tests(harness geoloc_harness)
 add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)
+
+# The renderer's acceptance grid end to end (108 tag views, AprilTag against
+# the analytic pixels; about 3 s in a release build): `geoloc check` exits 1
+# when a bound fails.
+add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
