@@ -102,6 +102,18 @@ __attribute__((target("avx2"))) inline void Rotate8(const PoseF& pose, __m256 x,
   }
 }
 
+// Rows a, b, c, d (each two 4-float halves) to columns, half by half.
+__attribute__((target("avx2"))) inline void Transpose4x4(const __m256* in, __m256* out) {
+  const __m256 t0 = _mm256_unpacklo_ps(in[0], in[1]);  // a0 b0 a1 b1
+  const __m256 t1 = _mm256_unpackhi_ps(in[0], in[1]);  // a2 b2 a3 b3
+  const __m256 t2 = _mm256_unpacklo_ps(in[2], in[3]);  // c0 d0 c1 d1
+  const __m256 t3 = _mm256_unpackhi_ps(in[2], in[3]);  // c2 d2 c3 d3
+  out[0] = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+  out[1] = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+  out[2] = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+  out[3] = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
+}
+
 template <bool kDifferentials>
 __attribute__((target("avx2"))) void FillPrimaryRays8Avx2(const PoseF& pose, const CameraRay* row,
                                                           int x0, int count, int base,
@@ -112,18 +124,40 @@ __attribute__((target("avx2"))) void FillPrimaryRays8Avx2(const PoseF& pose, con
       _mm256_add_epi32(_mm256_set1_epi32(base), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   const __m256i on = _mm256_cmpgt_epi32(_mm256_set1_epi32(count), lane);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(valid + base), on);
-  // Float offsets of each lane's CameraRay from pixel x0 (0 for unused lanes).
-  const __m256i index = _mm256_and_si256(on, _mm256_mullo_epi32(lane, _mm256_set1_epi32(6)));
-  const float* first = &row[x0].x;
-  const __m256 x = _mm256_i32gather_ps(first, index, 4);
-  const __m256 y = _mm256_i32gather_ps(first + 1, index, 4);
-  Rotate8(pose, x, y, true, rays.dir[0] + base, rays.dir[1] + base, rays.dir[2] + base);
+  // The six fields of each lane's CameraRay, one register per field.
+  __m256 field[6];
+  if (count >= base + 8) {
+    // All 8 lanes used: 4 x 4 transposes of 128-bit loads (rays base+i and
+    // base+4+i share a row), fields 0-3 from the first, 2-5 from the second.
+    const CameraRay* r = row + x0 + base;
+    __m256 lo[4], hi[4];
+    for (int i = 0; i < 4; ++i) {
+      lo[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(&r[i].x)),
+                                   _mm_loadu_ps(&r[i + 4].x), 1);
+      hi[i] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(&r[i].dx_du)),
+                                   _mm_loadu_ps(&r[i + 4].dx_du), 1);
+    }
+    __m256 t[4];
+    Transpose4x4(lo, t);
+    field[0] = t[0];
+    field[1] = t[1];
+    Transpose4x4(hi, t);
+    field[2] = t[0];
+    field[3] = t[1];
+    field[4] = t[2];
+    field[5] = t[3];
+  } else {
+    // Float offsets of each lane's CameraRay from pixel x0 (0 for unused lanes).
+    const __m256i index = _mm256_and_si256(on, _mm256_mullo_epi32(lane, _mm256_set1_epi32(6)));
+    const float* first = &row[x0].x;
+    for (int k = 0; k < 6; ++k) field[k] = _mm256_i32gather_ps(first + k, index, 4);
+  }
+  Rotate8(pose, field[0], field[1], true, rays.dir[0] + base, rays.dir[1] + base,
+          rays.dir[2] + base);
   if (kDifferentials) {
-    Rotate8(pose, _mm256_i32gather_ps(first + 2, index, 4),
-            _mm256_i32gather_ps(first + 3, index, 4), false, rays.ddx[0] + base, rays.ddx[1] + base,
+    Rotate8(pose, field[2], field[3], false, rays.ddx[0] + base, rays.ddx[1] + base,
             rays.ddx[2] + base);
-    Rotate8(pose, _mm256_i32gather_ps(first + 4, index, 4),
-            _mm256_i32gather_ps(first + 5, index, 4), false, rays.ddy[0] + base, rays.ddy[1] + base,
+    Rotate8(pose, field[4], field[5], false, rays.ddy[0] + base, rays.ddy[1] + base,
             rays.ddy[2] + base);
   }
   _mm256_storeu_ps(rh.ray.org_x + base, _mm256_set1_ps(pose.o[0]));

@@ -77,27 +77,30 @@ TEST(Renderer, SameSeedSameBytesWithOneAndTwoThreads) {
 // give the portable kernels' bits: the same film either way, with the crate
 // and its shadow in view and with 4 samples a pixel.
 TEST(Renderer, SimdAndPortableKernelsGiveTheSameFilm) {
-  const ScenarioRenderer r(Bundled(), 2);
-  RenderOptions portable_options;
-  portable_options.threads = 2;
-  portable_options.simd = false;
-  const Renderer portable(r.world(), r.camera(), r.integrator(), portable_options);
   int compared = 0;
-  for (int frame : {70, 100}) {
-    const std::vector<CameraPose> poses = SamplePoses(r.scenario(), frame);
-    const Film a = r.renderer().Render(poses);
-    const Film b = portable.Render(poses);
-    ASSERT_EQ(a.width(), b.width());
-    ASSERT_EQ(a.height(), b.height());
-    for (int y = 0; y < a.height(); ++y) {
-      for (int x = 0; x < a.width(); ++x) {
-        ASSERT_EQ(a.Mean(x, y).r, b.Mean(x, y).r)
-            << "frame " << frame << " pixel " << x << ", " << y;
-        ++compared;
+  // 160 px: whole packets of 16; 150 px: a partial packet at each row's end.
+  for (const char* width : {"camera.width_px=160", "camera.width_px=150"}) {
+    const ScenarioRenderer r(Bundled({width}), 2);
+    RenderOptions portable_options;
+    portable_options.threads = 2;
+    portable_options.simd = false;
+    const Renderer portable(r.world(), r.camera(), r.integrator(), portable_options);
+    for (int frame : {70, 100}) {
+      const std::vector<CameraPose> poses = SamplePoses(r.scenario(), frame);
+      const Film a = r.renderer().Render(poses);
+      const Film b = portable.Render(poses);
+      ASSERT_EQ(a.width(), b.width());
+      ASSERT_EQ(a.height(), b.height());
+      for (int y = 0; y < a.height(); ++y) {
+        for (int x = 0; x < a.width(); ++x) {
+          ASSERT_EQ(a.Mean(x, y).r, b.Mean(x, y).r)
+              << width << " frame " << frame << " pixel " << x << ", " << y;
+          ++compared;
+        }
       }
     }
   }
-  EXPECT_EQ(compared, 2 * 160 * 120);
+  EXPECT_EQ(compared, 2 * (160 + 150) * 120);
 }
 
 TEST(Renderer, SidecarCarriesPoseIntrinsicsAndTagPixels) {
