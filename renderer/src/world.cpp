@@ -383,6 +383,32 @@ void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
       continue;
     }
     TextureLanes packet;
+    alignas(64) float out[kTextureLanes];
+    constexpr unsigned kAll = (1u << kTextureLanes) - 1;
+    if (same == kAll) {
+      // Every lane on this geometry, lane l in texture lane l; on one triangle
+      // (adjacent pixels on a large quad) its mapping is the same for all.
+      bool one_triangle = true;
+      for (int l = 1; l < kTextureLanes; ++l) one_triangle &= hits.prim_id[l] == hits.prim_id[0];
+      if (one_triangle) {
+        const SurfaceTriangle tri = s.triangles[hits.prim_id[0]];
+        for (int l = 0; l < kTextureLanes; ++l) {
+          packet.u[l] = tri.uv0[0] + hits.u[l] * tri.duv1[0] + hits.v[l] * tri.duv2[0];
+          packet.v[l] = tri.uv0[1] + hits.u[l] * tri.duv1[1] + hits.v[l] * tri.duv2[1];
+          packet.dudx[l] = tri.duv_dp[0][0] * hits.dpdx[0][l] + tri.duv_dp[0][1] * hits.dpdx[1][l] +
+                           tri.duv_dp[0][2] * hits.dpdx[2][l];
+          packet.dvdx[l] = tri.duv_dp[1][0] * hits.dpdx[0][l] + tri.duv_dp[1][1] * hits.dpdx[1][l] +
+                           tri.duv_dp[1][2] * hits.dpdx[2][l];
+          packet.dudy[l] = tri.duv_dp[0][0] * hits.dpdy[0][l] + tri.duv_dp[0][1] * hits.dpdy[1][l] +
+                           tri.duv_dp[0][2] * hits.dpdy[2][l];
+          packet.dvdy[l] = tri.duv_dp[1][0] * hits.dpdy[0][l] + tri.duv_dp[1][1] * hits.dpdy[1][l] +
+                           tri.duv_dp[1][2] * hits.dpdy[2][l];
+        }
+        s.texture->SampleGrey(packet, out, kernel);
+        for (int l = 0; l < kTextureLanes; ++l) albedo[l] = out[l] * s.factor.r;
+        continue;
+      }
+    }
     int lane_of[kTextureLanes];
     int n = 0;
     for (int l = 0; l < kTextureLanes; ++l) {
@@ -408,7 +434,6 @@ void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
       packet.dudy[k] = packet.dudy[0];
       packet.dvdy[k] = packet.dvdy[0];
     }
-    alignas(64) float out[kTextureLanes];
     s.texture->SampleGrey(packet, out, kernel);
     for (int k = 0; k < n; ++k) albedo[lane_of[k]] = out[k] * s.factor.r;
   }
