@@ -329,6 +329,8 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
   const __m256 single = _mm256_castsi256_ps(_mm256_cmpeq_epi32(n, ione));
   const Level8 fine_level = GatherLevel8(t, fine);
   const Level8 coarse_level = GatherLevel8(t, coarse);
+  const bool any_coarse =
+      _mm256_movemask_ps(_mm256_cmp_ps(w_coarse, _mm256_setzero_ps(), _CMP_NEQ_UQ)) != 0;
   __m256 acc = _mm256_setzero_ps();
   for (int i = 0; i < max_taps; ++i) {
     const __m256 active = _mm256_castsi256_ps(_mm256_cmpgt_epi32(n, _mm256_set1_epi32(i)));
@@ -338,7 +340,11 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
     const __m256 tu = _mm256_add_ps(u, _mm256_mul_ps(s, mu));
     const __m256 tv = _mm256_add_ps(v, _mm256_mul_ps(s, mv));
     acc = Bilinear8(fine_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_fine), acc);
-    acc = Bilinear8(coarse_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
+    // Magnified lanes (lod <= 0: at 4 spp most of the ground) have no
+    // coarse level; adding its zero-weight tap would not change the sum.
+    if (any_coarse) {
+      acc = Bilinear8(coarse_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
+    }
   }
   _mm256_storeu_ps(out + base, acc);
 }
