@@ -96,6 +96,23 @@ BENCHMARK(BM_RenderAndDevelop)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The sensor stage alone (shot and read noise, 8-bit), 1280 x 960.
+void BM_Develop(benchmark::State& state) {
+  const ScenarioRenderer& r = RendererFor(1, 2);
+  const geoloc::renderer::Film film =
+      r.renderer().Render(geoloc::renderer::SamplePoses(r.scenario(), kFrame));
+  geoloc::renderer::SensorOptions options = geoloc::renderer::SensorOptionsFor(r.scenario().render);
+  options.threads = static_cast<int>(state.range(0));
+  std::uint64_t frame = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(geoloc::renderer::Develop(film, options, ++frame));
+}
+BENCHMARK(BM_Develop)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_BareEmbree(benchmark::State& state) {
   const bool packets = state.range(0) == 16;
   const int threads = static_cast<int>(state.range(1));

@@ -30,3 +30,6 @@ add_test(NAME geoloc_cli_bad_input
 # the analytic pixels; about 3 s in a release build): `geoloc check` exits 1
 # when a bound fails.
 add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
+
+# The sensor test checks the renderer's own noise generator (renderer/src/random.h).
+target_include_directories(geoloc_renderer_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)

@@ -34,20 +34,24 @@ class Random {
     return (static_cast<double>(Next() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
   }
 
-  // Standard normal (Box-Muller: each pair of uniforms gives two values,
-  // the second kept for the next call).
+  // Standard normal by the ziggurat method (Marsaglia and Tsang 2000, in
+  // Doornik's 2005 ZIGNOR form: 128 layers, the layer from 7 bits of the
+  // draw and the uniform from 53 others, so the two are independent). Exact
+  // in distribution; about 99% of draws cost one table look-up, where
+  // Box-Muller pays a log, a square root and a sine or cosine.
   double Gaussian() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    const Ziggurat& z = Ziggurat::Get();
+    for (;;) {
+      const std::uint64_t bits = Next();
+      const int i = static_cast<int>(bits & 127u);
+      const double u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * 0x1p-53) - 1.0;  // (-1, 1)
+      if (std::fabs(u) < z.ratio[i]) return u * z.x[i];  // inside the layer's rectangle
+      if (i == 0) return Tail(z.r, u < 0.0);             // the base layer's tail
+      const double x = u * z.x[i];
+      const double f0 = std::exp(-0.5 * (z.x[i] * z.x[i] - x * x));
+      const double f1 = std::exp(-0.5 * (z.x[i + 1] * z.x[i + 1] - x * x));
+      if (f1 + Uniform() * (f0 - f1) < 1.0) return x;
     }
-    const double u1 = Uniform();
-    const double u2 = Uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.283185307179586 * u2;
-    spare_ = r * std::sin(a);
-    has_spare_ = true;
-    return r * std::cos(a);
   }
 
   // Poisson with mean `lambda`: exact (Knuth) below 30, normal approximation
@@ -69,6 +73,43 @@ class Random {
   }
 
  private:
+  // The layers: x[i] the right edge of layer i (x[0] = V / f(R), x[1] = R,
+  // x[128] = 0), each of area V under f(x) = exp(-x^2 / 2); ratio[i] =
+  // x[i + 1] / x[i], the part of layer i inside the next one's rectangle.
+  struct Ziggurat {
+    static constexpr int kLayers = 128;
+    static constexpr double kR = 3.442619855899;       // start of the tail
+    static constexpr double kV = 9.91256303526217e-3;  // area of each layer
+    double r = kR;
+    double x[kLayers + 1];
+    double ratio[kLayers];
+    Ziggurat() {
+      double f = std::exp(-0.5 * kR * kR);
+      x[0] = kV / f;
+      x[1] = kR;
+      x[kLayers] = 0.0;
+      for (int i = 2; i < kLayers; ++i) {
+        x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
+        f = std::exp(-0.5 * x[i] * x[i]);
+      }
+      for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
+    }
+    static const Ziggurat& Get() {
+      static const Ziggurat table;
+      return table;
+    }
+  };
+
+  // |x| > r from the normal's tail (Marsaglia 1964), signed.
+  double Tail(double r, bool negative) {
+    double x, y;
+    do {
+      x = std::log(Uniform()) / r;
+      y = std::log(Uniform());
+    } while (-2.0 * y < x * x);
+    return negative ? x - r : r - x;
+  }
+
   static std::uint64_t Mix(std::uint64_t z) {
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -76,8 +117,6 @@ class Random {
   }
   static std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace geoloc::renderer

@@ -61,7 +61,9 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
           }
           const float clamped = std::clamp(linear, 0.0f, 1.0f);
           const float encoded = linear_output ? clamped : std::pow(clamped, inv_gamma);
-          *out++ = static_cast<std::uint8_t>(std::lround(encoded * 255.0f));
+          // Round half up, as std::lround does for these non-negative values
+          // (the sum is exact in double), without its library call.
+          *out++ = static_cast<std::uint8_t>(static_cast<double>(encoded * 255.0f) + 0.5);
         }
       }
     }

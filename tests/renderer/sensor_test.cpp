@@ -1,0 +1,150 @@
+// The sensor stage against its model: the noise generator's normal draws
+// against the standard normal (moments and tail probabilities), and the
+// developed pixels of a flat film against the Poisson-Gaussian model's mean
+// and variance, in the normal and the exact-Poisson regime.
+#include "geoloc/renderer/sensor.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "geoloc/renderer/film.h"
+#include "random.h"  // renderer/src: the generator is the sensor's own
+
+namespace geoloc::renderer {
+namespace {
+
+TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
+  Random rng(1, 2, 3);
+  constexpr int kDraws = 4'000'000;
+  double m1 = 0, m2 = 0, m3 = 0, m4 = 0;
+  const double limits[] = {1.0, 2.0, 3.0, 3.442619855899, 4.0};  // 3.44: the ziggurat's tail start
+  int beyond[5] = {};
+  for (int i = 0; i < kDraws; ++i) {
+    const double x = rng.Gaussian();
+    ASSERT_TRUE(std::isfinite(x));
+    m1 += x;
+    m2 += x * x;
+    m3 += x * x * x;
+    m4 += x * x * x * x;
+    for (int k = 0; k < 5; ++k) beyond[k] += std::fabs(x) > limits[k];
+  }
+  const double n = kDraws;
+  // Standard errors: mean 1/sqrt(n), variance sqrt(2/n), skewness sqrt(6/n),
+  // kurtosis sqrt(24/n); bounds at 5 of them.
+  EXPECT_NEAR(m1 / n, 0.0, 5 * std::sqrt(1 / n));
+  EXPECT_NEAR(m2 / n, 1.0, 5 * std::sqrt(2 / n));
+  EXPECT_NEAR(m3 / n, 0.0, 5 * std::sqrt(6 / n));
+  EXPECT_NEAR(m4 / n, 3.0, 5 * std::sqrt(24 / n * 4));  // 4th moment: var 96/n
+  for (int k = 0; k < 5; ++k) {
+    const double p = std::erfc(limits[k] / std::sqrt(2.0));  // P(|x| > limit)
+    const double sigma = std::sqrt(p * (1 - p) / n);
+    EXPECT_NEAR(beyond[k] / n, p, 5 * sigma) << "|x| > " << limits[k];
+  }
+}
+
+TEST(Random, SameKeysSameSequence) {
+  Random a(7, 8, 9), b(7, 8, 9), c(7, 8, 10);
+  int differ = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const double x = a.Gaussian();
+    EXPECT_EQ(x, b.Gaussian());
+    differ += x != c.Gaussian();
+  }
+  EXPECT_GT(differ, 990);
+}
+
+struct Moments {
+  double mean = 0.0;      // 8-bit values
+  double variance = 0.0;  // 8-bit values squared
+};
+
+Moments DevelopFlat(float radiance, const SensorOptions& options) {
+  const int w = 1000, h = 1000;
+  Film film(w, h, 1, /*grey=*/true);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) film.Add(x, y, Rgb(radiance));
+  }
+  const ImageU8 image = Develop(film, options, 5);
+  double s = 0, s2 = 0;
+  for (std::uint8_t v : image.pixels) {
+    s += v;
+    s2 += static_cast<double>(v) * v;
+  }
+  const double n = static_cast<double>(image.pixels.size());
+  return {s / n, s2 / n - (s / n) * (s / n)};
+}
+
+// The model's 8-bit moments by numerical integration: electrons E =
+// Poisson(L full_well) + N(0, read^2) (one normal of the same mean and
+// variance above 30 electrons, clamped at 0), then DN = round(255 clamp(E /
+// full_well, 0, 1)).
+Moments ModelMoments(double level, double full_well, double read_e) {
+  const double mean_e = level * full_well;
+  double s = 0.0, s2 = 0.0, total = 0.0;
+  const auto add = [&](double electrons, double weight) {
+    const double linear = std::min(std::max(electrons, 0.0) / full_well, 1.0);
+    const double dn = std::floor(255.0 * linear + 0.5);
+    s += weight * dn;
+    s2 += weight * dn * dn;
+    total += weight;
+  };
+  const auto normal = [&](double centre, double sigma, double weight) {
+    constexpr int kSteps = 4000;  // over +-8 sigma
+    for (int i = 0; i <= kSteps; ++i) {
+      const double z = -8.0 + 16.0 * i / kSteps;
+      add(centre + sigma * z, weight * std::exp(-0.5 * z * z));
+    }
+  };
+  if (mean_e >= 30.0) {
+    normal(mean_e, std::sqrt(mean_e + read_e * read_e), 1.0);
+  } else {
+    for (int k = 0; k < 200; ++k) {
+      const double p = std::exp(k * std::log(mean_e) - mean_e - std::lgamma(k + 1.0));
+      if (p > 1e-16) normal(k, read_e, p);
+    }
+  }
+  return {s / total, s2 / total - (s / total) * (s / total)};
+}
+
+TEST(Sensor, FlatFieldFollowsThePoissonGaussianModel) {
+  SensorOptions o;
+  o.electrons_at_white = 2000.0;
+  o.read_noise_e = 5.0;
+  o.threads = 2;
+  struct Case {
+    float level;  // linear, full scale 1
+    const char* regime;
+  };
+  for (const Case c : {Case{0.5f, "normal approximation"}, Case{0.25f, "normal approximation"},
+                       Case{0.006f, "exact Poisson (12 electrons)"}}) {
+    const Moments model = ModelMoments(c.level, o.electrons_at_white, o.read_noise_e);
+    const Moments m = DevelopFlat(c.level, o);
+    // 10^6 pixels: the mean's standard error is sigma / 1000, the variance's
+    // about sigma^2 sqrt(2) / 1000.
+    EXPECT_NEAR(m.mean, model.mean, 5 * std::sqrt(model.variance) / 1000) << c.regime;
+    EXPECT_NEAR(m.variance / model.variance, 1.0, 5 * std::sqrt(2.0) / 1000 + 2e-3)
+        << c.regime << ": variance " << m.variance << ", model " << model.variance;
+  }
+}
+
+TEST(Sensor, NoiseDoesNotDependOnTheThreadCount) {
+  Film film(64, 48, 1, true);
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 64; ++x) film.Add(x, y, Rgb(0.01f * static_cast<float>(x)));
+  }
+  SensorOptions o;
+  o.electrons_at_white = 1000.0;
+  o.read_noise_e = 3.0;
+  o.threads = 1;
+  const ImageU8 one = Develop(film, o, 3);
+  o.threads = 2;
+  EXPECT_EQ(Develop(film, o, 3).pixels, one.pixels);
+  EXPECT_NE(Develop(film, o, 4).pixels, one.pixels);  // another frame, other noise
+}
+
+}  // namespace
+}  // namespace geoloc::renderer
