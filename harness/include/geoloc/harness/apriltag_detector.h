@@ -20,10 +20,11 @@ namespace geoloc::harness {
 
 struct AprilTagDetectorOptions {
   std::vector<std::string> families = {"tag36h11"};  // AprilTag family names
-  int threads = 1;             // detector worker threads; >1 crashed intermittently (AprilTag 3.3)
-  double quad_decimate = 1.0;  // image decimation for quad finding, >= 1 (1 = full resolution)
-  double quad_sigma = 0.0;     // Gaussian blur before quad finding, pixels (0 = none)
-  bool refine_edges = true;    // snap quad edges to strong gradients
+  int threads = 1;                  // worker threads; >1 crashed intermittently (AprilTag 3.3: its
+                                    // union-find races, AprilRobotics/apriltag#387)
+  double quad_decimate = 1.0;       // image decimation for quad finding, >= 1 (1 = full resolution)
+  double quad_sigma = 0.0;          // Gaussian blur before quad finding, pixels (0 = none)
+  bool refine_edges = true;         // snap quad edges to strong gradients
   double decode_sharpening = 0.25;  // sharpening of the decoded bits, unitless
   int max_bits_corrected = 2;       // hamming distance the decoder accepts, bits
 
