@@ -101,6 +101,19 @@ void MipTexture::BuildChain() {
     level.fheight = static_cast<float>(level.height);
     level.pow2 = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
   }
+  if (c != 1) return;
+  if (texels_.size() > static_cast<size_t>(INT32_MAX)) {
+    throw std::length_error("MipTexture: a one-channel texture of more than 2^31 texels");
+  }
+  lane_levels_.count = std::min(level_count(), detail::TextureLevelTable::kMaxLevels);
+  for (int k = 0; k < lane_levels_.count; ++k) {
+    const Level& level = levels_[k];
+    lane_levels_.fwidth[k] = level.fwidth;
+    lane_levels_.fheight[k] = level.fheight;
+    lane_levels_.width[k] = level.width;
+    lane_levels_.height[k] = level.height;
+    lane_levels_.offset[k] = static_cast<int>(level.offset);
+  }
 }
 
 template <int kChannels>

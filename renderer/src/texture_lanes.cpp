@@ -23,7 +23,6 @@ using texture_filter::kMaxAnisotropy;
 using texture_filter::kTapSlack;
 
 constexpr int kLanes = kTextureLanes;
-constexpr int kMaxLevels = 32;  // mip levels looked at (a 2^31-texel side has 32)
 
 constexpr float kMaxFloat = 3.4028235e38f;
 constexpr float kCoordLimit = 1e6f;  // |u|, |v| beyond this are clamped (the wrap needs ints)
@@ -50,14 +49,7 @@ template <typename T>
   return Min(Max(x, lo), hi);
 }
 
-struct LevelTable {
-  float fwidth[kMaxLevels];   // texels across, as float
-  float fheight[kMaxLevels];  // texels down, as float
-  int width[kMaxLevels];
-  int height[kMaxLevels];
-  int offset[kMaxLevels];  // first texel of the level
-  int count = 0;
-};
+using LevelTable = detail::TextureLevelTable;
 
 // One bilinear tap per lane at that lane's level, `weight` times, added to
 // `acc`. Texel centres at (i + 0.5) / width, as in MipTexture::BilinearInto.
@@ -353,19 +345,7 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
 
 void MipTexture::SampleGrey(const TextureLanes& lanes, float* out, TextureKernel kernel) const {
   if (channels_ != 1) throw std::logic_error("MipTexture::SampleGrey: the texture has 3 channels");
-  if (texels_.size() > static_cast<size_t>(INT32_MAX)) {
-    throw std::length_error("MipTexture::SampleGrey: more than 2^31 texels");
-  }
-  LevelTable table;
-  table.count = std::min(level_count(), kMaxLevels);
-  for (int k = 0; k < table.count; ++k) {
-    const Level& level = levels_[k];
-    table.fwidth[k] = level.fwidth;
-    table.fheight[k] = level.fheight;
-    table.width[k] = level.width;
-    table.height[k] = level.height;
-    table.offset[k] = static_cast<int>(level.offset);
-  }
+  const LevelTable& table = lane_levels_;
   const bool repeat = wrap_ == TextureWrap::kRepeat;
   if (kernel == TextureKernel::kAuto && CpuHasAvx2()) {
     SampleGrey8Avx2(table, texels_.data(), repeat, lanes, 0, out);

@@ -36,6 +36,20 @@ enum class TextureWrap { kRepeat, kClamp };
 constexpr int kTextureLanes = 16;               // samples per SampleGrey call (one Embree packet)
 enum class TextureKernel { kAuto, kPortable };  // kAuto: the AVX2 kernel where the CPU has it
 
+namespace detail {
+// A texture's mip levels as flat arrays, for SampleGrey's per-lane look-ups
+// (built once with the chain).
+struct TextureLevelTable {
+  static constexpr int kMaxLevels = 32;  // levels looked at (a 2^31-texel side has 32)
+  float fwidth[kMaxLevels] = {};         // texels across, as float
+  float fheight[kMaxLevels] = {};        // texels down, as float
+  int width[kMaxLevels] = {};
+  int height[kMaxLevels] = {};
+  int offset[kMaxLevels] = {};  // first texel of the level
+  int count = 0;
+};
+}  // namespace detail
+
 // Up to kTextureLanes texture samples in structure-of-arrays form: the
 // coordinates and the footprint axes of Sample(), one entry per lane.
 struct TextureLanes {
@@ -98,7 +112,8 @@ class MipTexture {
   Rgb SampleImpl(float u, float v, float dudx, float dvdx, float dudy, float dvdy) const;
 
   std::vector<Level> levels_;
-  std::vector<float> texels_;  // every level, channels_ floats per texel, row-major
+  std::vector<float> texels_;              // every level, channels_ floats per texel, row-major
+  detail::TextureLevelTable lane_levels_;  // one-channel textures (BuildChain)
   TextureWrap wrap_;
   int channels_ = 3;
 };
