@@ -20,15 +20,17 @@ std::string OsmesaErrorMessage(const std::string& what) {
   return "renderer: osmesa: " + what + kAdvice;
 }
 
-OsmesaContext::OsmesaContext(int llvmpipe_threads) {
+OsmesaContext::OsmesaContext(int llvmpipe_threads, GLenum format) {
   if (llvmpipe_threads > 0) {
     setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 1);
   }
-  context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  context_ = OSMesaCreateContextExt(format, 24, 0, 0, nullptr);
   if (!context_) {
     throw OsmesaError(OsmesaErrorMessage(
-        "OSMesaCreateContextExt(OSMESA_RGBA, 24-bit depth) failed: no OSMesa context (is a "
-        "Mesa driver such as llvmpipe available?)."));
+        std::string("OSMesaCreateContextExt(") +
+        (format == OSMESA_RGBA ? "OSMESA_RGBA" : "format " + std::to_string(format)) +
+        ", 24-bit depth) failed: no OSMesa context (is a Mesa driver such as llvmpipe "
+        "available?)."));
   }
   std::vector<float> probe(4 * 4 * 4);
   MakeCurrent(probe.data(), 4, 4);

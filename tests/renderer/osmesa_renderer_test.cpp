@@ -12,6 +12,7 @@
 #include <string>
 
 #include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/renderer/osmesa_context.h"
 #include "geoloc/renderer/tag_view.h"
 
 namespace geoloc::renderer {
@@ -29,6 +30,21 @@ TEST(OsmesaBackend, FailureNamesTheBackendAndSuggestsTheOther) {
   EXPECT_EQ(m.rfind("renderer: osmesa: OSMesaCreateContextExt failed.", 0), 0u) << m;
   EXPECT_NE(m.find("llvmpipe"), std::string::npos) << m;
   EXPECT_NE(m.find("renderer: embree"), std::string::npos) << m;
+}
+
+// The real failure path: OSMesa refuses a colour format it does not know,
+// as it refuses a context when no driver loads.
+TEST(OsmesaBackend, ContextFailureIsAClearError) {
+  try {
+    const OsmesaContext context(0, /*format=*/0x7FFF);
+    FAIL() << "OSMesa made a context with an unknown format";
+  } catch (const OsmesaError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("renderer: osmesa: OSMesaCreateContextExt(format 32767", 0), 0u) << m;
+    EXPECT_NE(m.find("renderer: embree"), std::string::npos) << m;
+  }
+  // A good context can still be made afterwards.
+  EXPECT_NO_THROW(OsmesaContext());
 }
 
 TEST(OsmesaBackend, MatchesTheRayTracer) {

@@ -26,7 +26,9 @@ class OsmesaContext {
   // `llvmpipe_threads` > 0 sets LP_NUM_THREADS before the context is created
   // (effective for the first context of the process only); 0 leaves it alone.
   // Throws OsmesaError.
-  explicit OsmesaContext(int llvmpipe_threads = 0);
+  // `format` is the OSMesa colour format (OSMESA_RGBA; another value is for
+  // tests of the failure path: OSMesa refuses formats it does not know).
+  explicit OsmesaContext(int llvmpipe_threads = 0, GLenum format = OSMESA_RGBA);
   ~OsmesaContext();
   OsmesaContext(const OsmesaContext&) = delete;
   OsmesaContext& operator=(const OsmesaContext&) = delete;
