@@ -51,5 +51,7 @@ expect_failure tag_id_outside_family "99999" "$work/out5" -- \
 expect_failure detector_out_of_range "detector.quad_decimate must be in [1, 16]" "$work/out6" -- \
   run "$src/scenes/tags/overflight_tags.yaml" --out "$work/out6" --set detector.quad_decimate=0.5
 
+expect_failure check_zero_threads "--threads: threads must be >= 1" "" -- check --threads 0
+expect_failure check_missing_ground "--ground" "" -- check --ground "$work/no_such_texture.png"
 echo "$((cases - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]
