@@ -8,6 +8,7 @@
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/report.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "progress.h"
 
 namespace geoloc::app {
 namespace {
@@ -24,7 +25,10 @@ int Run(const MonteCarloArgs& a) {
     std::cerr << "geoloc montecarlo: " << bad << "\n";
     return 2;
   }
-  const harness::MonteCarloResult result = harness::RunMonteCarlo(scenario, a.options);
+  harness::MonteCarloOptions options = a.options;
+  Progress progress(options.runs, "runs");
+  options.on_run = [&progress](int done) { progress.Update(done); };
+  const harness::MonteCarloResult result = harness::RunMonteCarlo(scenario, options);
   harness::PrintMonteCarloTables(std::cout, result);
   std::cout << "(" << result.seconds << " s)\n";
   if (!a.json_path.empty()) {

@@ -20,6 +20,7 @@
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "progress.h"
 
 namespace geoloc::app {
 namespace {
@@ -30,26 +31,6 @@ struct RunArgs {
   std::uint64_t seed = 1;
   bool save_frames = false;
   int threads = 0;
-};
-
-// A progress bar on a terminal; a plain line every 10 % otherwise.
-class Progress {
- public:
-  explicit Progress(int total) : total_(total), tty_(::isatty(STDERR_FILENO) != 0) {}
-  void Update(int done) {
-    if (tty_) {
-      const int width = 40, filled = total_ > 0 ? width * done / total_ : width;
-      std::fprintf(stderr, "\r  [%s%s] %d/%d frames", std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), done, total_);
-      if (done == total_) std::fprintf(stderr, "\n");
-    } else if (done == total_ || (total_ >= 10 && done % (total_ / 10) == 0)) {
-      std::fprintf(stderr, "  %d/%d frames\n", done, total_);
-    }
-  }
-
- private:
-  int total_;
-  bool tty_;
 };
 
 int Run(const RunArgs& a) {
@@ -79,7 +60,7 @@ int Run(const RunArgs& a) {
     fs::remove_all(frames_staging);
     fs::create_directories(frames_staging);
   }
-  Progress progress(source->frame_count());
+  Progress progress(source->frame_count(), "frames");
   double render_ms = 0, wait_ms = 0, detect_ms = 0;
   const auto start = std::chrono::steady_clock::now();
   const harness::Observations obs =

@@ -136,8 +136,10 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       const Observations obs = CollectObservations(scenario, source);
       Accumulate(out.detection, SummarizeDetections(obs));
       runs[i] = EstimateAndScore(scenario, obs, static_cast<std::uint64_t>(i));
+      if (options.on_run) options.on_run(i + 1);
     }
   }
+  std::atomic<int> finished{0};
   const int threads = std::max(
       1, std::min(options.runs, options.threads > 0
                                     ? options.threads
@@ -147,6 +149,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   auto worker = [&] {
     for (int i = next++; i < options.runs; i = next++) {
       runs[i] = RunSynthetic(scenario, options.seed, static_cast<std::uint64_t>(i));
+      if (options.on_run) options.on_run(++finished);
     }
   };
   std::vector<std::thread> pool;

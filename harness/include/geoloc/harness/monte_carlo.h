@@ -3,6 +3,7 @@
 // uses generator (seed, i) and results are gathered by index, so the figures
 // are the same for any thread count.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -24,6 +25,9 @@ struct MonteCarloOptions {
   // frame rendered and detected, runs one after another with the renderer
   // on `threads` cores (frames are parallel inside a run).
   std::string mode = "synthetic";
+  // If set, called with the number of runs finished after each run (from
+  // the worker threads in synthetic mode; the callee serialises).
+  std::function<void(int done)> on_run;
   std::string Check() const;  // empty when valid
 };
 
