@@ -1,5 +1,5 @@
 // Both image backends on one scenario (scenes/tags/overflight_tags.yaml at
-// 1280 x 960, shadows off, since the OSMesa backend draws none): ms per frame
+// 1280 x 960, sun shadows on: ray-traced in one, a shadow map in the other): ms per frame
 // at 1 and 4 spp with 1 and 2 threads, in one run, then a cross-check of the
 // same noise-free frames (mean absolute grey difference, each tag's detected
 // centre in both images and against the analytic centre) over a few poses.
@@ -32,7 +32,7 @@ using geoloc::renderer::ScenarioRenderer;
 
 geoloc::scenes::Scenario Load(const std::string& path, int spp, bool noise) {
   std::vector<std::string> o = {"camera.width_px=1280", "camera.height_px=960",
-                                "render.spp=" + std::to_string(spp), "render.shadows=false"};
+                                "render.spp=" + std::to_string(spp)};
   if (!noise) {
     o.push_back("render.noise.electrons_at_white=0");
     o.push_back("render.noise.read_noise_e=0");
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       ++p;
     }
   }
-  std::printf("scenario %s, 1280 x 960, shadows off, mean of %d frames after one warm-up\n",
+  std::printf("scenario %s, 1280 x 960, shadows on, mean of %d frames after one warm-up\n",
               path.c_str(), frames);
   std::printf("%-8s %4s %8s %14s\n", "backend", "spp", "threads", "ms/frame");
   for (const int spp : {1, 4}) {

@@ -80,8 +80,8 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
     c.electrons_at_white = 0.0;
     c.read_noise_e = 0.0;
   }
-  // The view's flat ground and tag cast no shadow, so the Embree image is
-  // the same with shadows on or off (the OSMesa backend draws none).
+  // The view's flat ground and tag cast no shadow: both backends draw the
+  // same image with shadows on or off.
   renderer::TagView view = renderer::RenderTagView(c);
   const renderer::ImageU8& embree_image = view.image;
   const Eigen::Vector2d offset(view.window.x0, view.window.y0);
@@ -98,7 +98,6 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
     }
   }
   if (!options.both_backends) return out;
-  view.scenario.render.shadows = false;
   const renderer::OsmesaScenarioRenderer osmesa(view.scenario, options.threads, view.window);
   const renderer::ImageU8 osmesa_image = osmesa.RenderAt(view.pose, 0).image;
   out.grey_diff = MeanAbsDiff(embree_image, osmesa_image);

@@ -32,8 +32,7 @@ OsmesaContext::OsmesaContext(int llvmpipe_threads, GLenum format) {
         ", 24-bit depth) failed: no OSMesa context (is a Mesa driver such as llvmpipe "
         "available?)."));
   }
-  std::vector<float> probe(4 * 4 * 4);
-  MakeCurrent(probe.data(), 4, 4);
+  Park();
   OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_width_);
   OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_height_);
   const auto str = [](GLenum name) {
@@ -59,6 +58,8 @@ OsmesaContext::OsmesaContext(int llvmpipe_threads, GLenum format) {
 OsmesaContext::~OsmesaContext() {
   if (context_) OSMesaDestroyContext(context_);
 }
+
+void OsmesaContext::Park() const { MakeCurrent(parking_.data(), kParkingPx, kParkingPx); }
 
 void OsmesaContext::MakeCurrent(float* rgba, int width, int height) const {
   if (!OSMesaMakeCurrent(context_, rgba, GL_FLOAT, width, height)) {

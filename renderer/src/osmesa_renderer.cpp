@@ -70,25 +70,41 @@ struct OsmesaScenarioRenderer::Scene {
     bool tag = false;
   };
   // Per triangle, in batch order.
-  std::vector<double> p;        // 9: vertices, nav metres (Embree's float positions)
-  std::vector<double> normal;   // 3: unit geometric normal
-  std::vector<double> box;      // 6: bounding box min xyz, max xyz
-  std::vector<float> factor;    // 3: base colour factor (or albedo)
-  std::vector<float> tag_code;  // 1: alpha that codes the tag index
-  std::vector<float> uv;        // 6: texture coordinates (u right, v down)
-  std::vector<Batch> batches;   // tags last
+  std::vector<double> p;              // 9: vertices, nav metres (Embree's float positions)
+  std::vector<double> normal;         // 3: unit geometric normal
+  std::vector<double> box;            // 6: bounding box min xyz, max xyz
+  std::vector<float> factor;          // 3: base colour factor (or albedo)
+  std::vector<float> tag_code;        // 1: alpha that codes the tag index
+  std::vector<float> uv;              // 6: texture coordinates (u right, v down)
+  std::vector<unsigned char> caster;  // 1: casts sun shadows (World::shadow_scene)
+  std::vector<Batch> batches;         // tags last
   std::vector<GLuint> textures;
   int tag_count = 0;
   Eigen::Vector3d sun = Eigen::Vector3d::Zero();  // towards the sun, NED
   double e_sun = 0.0, e_sky = 0.0, sky = 0.0;
   float anisotropy = 1.0f;
 
+  // Sun shadows: the casters rasterised once along the sun (orthographic),
+  // keeping per texel the caster surface nearest the sun; a point is in
+  // shadow where a caster lies further towards the sun than the point.
+  struct ShadowMap {
+    bool enabled = false;
+    Eigen::Vector3d e1, e2, s;  // map axes (perpendicular to the sun) and the sun, NED
+    double a0 = 0.0, b0 = 0.0;  // map corner along e1, e2, metres
+    double texel_m = 0.0;       // texel size, metres
+    int size = 0;               // texels per side
+    std::vector<float> top;     // per texel (row 0 at b0): the casters' largest s . p, -inf = none
+    double bias_m = 0.0;        // a point is shadowed when top > s . p + bias_m
+  } shadow;
+
   View all;                  // every sample at one pose
   std::vector<View> single;  // one view per sample (motion blur)
 
   // Per frame.
-  std::vector<float> xyz;   // 9 per triangle: GL eye coordinates
-  std::vector<float> rgba;  // 12 per triangle
+  std::vector<float> xyz;        // 9 per triangle: GL eye coordinates
+  std::vector<float> rgba;       // 12 per triangle
+  std::vector<float> rgba_sky;   // 12 per triangle: sky light only (shadowed), with shadows
+  std::vector<float> image_sky;  // pinhole RGBA in sky light only, with shadows
   std::vector<float> tile;
   std::vector<float> tile_depth;
   std::vector<float> image;  // pinhole RGBA, row 0 at the top
@@ -118,8 +134,7 @@ OsmesaScenarioRenderer::OsmesaScenarioRenderer(const scenes::Scenario& scenario,
   sc.anisotropy = std::min(options_.max_anisotropy, context_->max_anisotropy());
 
   // Geometry: the World's Embree triangles (one geometry per surface).
-  std::vector<float> dummy(4 * 4 * 4);
-  context_->MakeCurrent(dummy.data(), 4, 4);
+  context_->Park();
   const auto gen_mipmap =
       reinterpret_cast<PFNGLGENERATEMIPMAPPROC>(OSMesaGetProcAddress("glGenerateMipmap"));
   if (!gen_mipmap) {
@@ -202,6 +217,7 @@ OsmesaScenarioRenderer::OsmesaScenarioRenderer(const scenes::Scenario& scenario,
         for (int c = 0; c < 3; ++c) sc.box.push_back(lo[c]);
         for (int c = 0; c < 3; ++c) sc.box.push_back(hi[c]);
         sc.factor.insert(sc.factor.end(), {s.factor.r, s.factor.g, s.factor.b});
+        sc.caster.push_back(s.casts_shadow ? 1 : 0);
         sc.tag_code.push_back(s.tag_index >= 0 ? static_cast<float>(s.tag_index + 1) /
                                                      static_cast<float>(sc.tag_count + 1)
                                                : 0.0f);
@@ -215,6 +231,10 @@ OsmesaScenarioRenderer::OsmesaScenarioRenderer(const scenes::Scenario& scenario,
   const size_t tris = sc.normal.size() / 3;
   sc.xyz.resize(9 * tris);
   sc.rgba.resize(12 * tris);
+  if (render.shadows && std::find(sc.caster.begin(), sc.caster.end(), 1) != sc.caster.end()) {
+    BuildShadowMap(SunSkyOptionsFor(render).shadow_offset_m);
+    sc.rgba_sky.resize(12 * tris);
+  }
 
   // Views.
   const TabulatedCamera& cam = reference_.camera();
@@ -278,11 +298,126 @@ OsmesaScenarioRenderer::OsmesaScenarioRenderer(const scenes::Scenario& scenario,
   }
 }
 
+void OsmesaScenarioRenderer::BuildShadowMap(double offset_m) {
+  Scene& sc = *scene_;
+  Scene::ShadowMap& m = sc.shadow;
+  m.s = sc.sun.normalized();
+  const Eigen::Vector3d helper =
+      std::abs(m.s.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  m.e1 = m.s.cross(helper).normalized();
+  m.e2 = m.s.cross(m.e1);
+  double a_lo = INFINITY, a_hi = -INFINITY, b_lo = INFINITY, b_hi = -INFINITY;
+  double d_lo = INFINITY, d_hi = -INFINITY;
+  const size_t tris = sc.caster.size();
+  for (size_t i = 0; i < tris; ++i) {
+    if (!sc.caster[i]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Map<const Eigen::Vector3d> p(&sc.p[9 * i + 3 * k]);
+      a_lo = std::min(a_lo, m.e1.dot(p));
+      a_hi = std::max(a_hi, m.e1.dot(p));
+      b_lo = std::min(b_lo, m.e2.dot(p));
+      b_hi = std::max(b_hi, m.e2.dot(p));
+      d_lo = std::min(d_lo, m.s.dot(p));
+      d_hi = std::max(d_hi, m.s.dot(p));
+    }
+  }
+  m.size = std::min({options_.shadow_map_px, context_->max_width(), context_->max_height()});
+  const double pad = 0.01 + 0.01 * std::max(a_hi - a_lo, b_hi - b_lo);
+  m.texel_m = (std::max(a_hi - a_lo, b_hi - b_lo) + 2.0 * pad) / m.size;
+  m.a0 = 0.5 * (a_lo + a_hi) - 0.5 * m.size * m.texel_m;
+  m.b0 = 0.5 * (b_lo + b_hi) - 0.5 * m.size * m.texel_m;
+  const double top_d = d_hi + 1.0;  // the map's eye plane, beyond every caster towards the sun
+  const double depth_range = top_d - d_lo + 1.0;
+  // The ray tracer's shadow rays start offset_m off the surface; here the
+  // bias also covers a texel's worth of slope and the depth quantisation.
+  m.bias_m = offset_m + 2.0 * m.texel_m + depth_range * 1e-6;
+
+  // Eye coordinates: x along e1, y along e2 from the map's centre, looking
+  // down -z from the plane s . p = top_d.
+  std::vector<float> xyz;
+  for (size_t i = 0; i < tris; ++i) {
+    if (!sc.caster[i]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Map<const Eigen::Vector3d> p(&sc.p[9 * i + 3 * k]);
+      xyz.push_back(static_cast<float>(m.e1.dot(p) - (m.a0 + 0.5 * m.size * m.texel_m)));
+      xyz.push_back(static_cast<float>(m.e2.dot(p) - (m.b0 + 0.5 * m.size * m.texel_m)));
+      xyz.push_back(static_cast<float>(-(top_d - m.s.dot(p))));
+    }
+  }
+  std::vector<float> colour(static_cast<size_t>(m.size) * m.size * 4);
+  std::vector<float> depth(static_cast<size_t>(m.size) * m.size);
+  context_->MakeCurrent(colour.data(), m.size, m.size);
+  glViewport(0, 0, m.size, m.size);
+  glDisable(GL_TEXTURE_2D);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const double half = 0.5 * m.size * m.texel_m;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(-half, half, -half, half, 0.0, depth_range);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, xyz.data());
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(xyz.size() / 3));
+  glFinish();
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, m.size, m.size, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+    throw OsmesaError(
+        OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing the shadow map."));
+  }
+  context_->Park();  // `colour` goes away with this function
+  // glReadPixels rows run bottom up: row 0 is the map's b0 edge, as `top` is.
+  m.top.resize(depth.size());
+  for (size_t i = 0; i < depth.size(); ++i) {
+    m.top[i] = depth[i] >= 1.0f ? -std::numeric_limits<float>::infinity()
+                                : static_cast<float>(top_d - depth[i] * depth_range);
+  }
+  m.enabled = true;
+}
+
+bool OsmesaScenarioRenderer::draws_shadows() const { return scene_->shadow.enabled; }
+
+void OsmesaScenarioRenderer::ApplyShadows(const View& view, const CameraPose& pose) const {
+  Scene& sc = *scene_;
+  const Scene::ShadowMap& m = sc.shadow;
+  tbb::task_arena arena(ThreadCount(threads_));
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, view.height, 16), [&](const tbb::blocked_range<int>& r) {
+          for (int y = r.begin(); y < r.end(); ++y) {
+            for (int x = 0; x < view.width; ++x) {
+              const size_t i = static_cast<size_t>(y) * view.width + x;
+              const double z = sc.depth[i];
+              if (!std::isfinite(z)) continue;
+              // The pinhole pixel's surface point: camera ray through its centre
+              // at the rasterised depth.
+              const Eigen::Vector3d p_in_camera((x - view.cx) / view.fx * z,
+                                                (y - view.cy) / view.fy * z, z);
+              const Eigen::Vector3d p = pose.p_in_nav + pose.R_nav_from_camera * p_in_camera;
+              const double a = (m.e1.dot(p) - m.a0) / m.texel_m;
+              const double b = (m.e2.dot(p) - m.b0) / m.texel_m;
+              if (!(a >= 0.0 && b >= 0.0 && a < m.size && b < m.size))
+                continue;  // beside every caster
+              const float top = m.top[static_cast<size_t>(b) * m.size + static_cast<size_t>(a)];
+              if (top > m.s.dot(p) + m.bias_m)
+                std::copy_n(&sc.image_sky[4 * i], 3, &sc.image[4 * i]);
+            }
+          }
+        });
+  });
+}
+
 OsmesaScenarioRenderer::~OsmesaScenarioRenderer() {
   if (scene_ && !scene_->textures.empty()) {
-    std::vector<float> dummy(4 * 4 * 4);
     try {
-      context_->MakeCurrent(dummy.data(), 4, 4);
+      context_->Park();
       glDeleteTextures(static_cast<GLsizei>(scene_->textures.size()), scene_->textures.data());
     } catch (const std::exception&) {
       // The context goes with its textures anyway.
@@ -361,6 +496,13 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
                   c[ch] = sc.factor[3 * i + ch] * irradiance / kRadianceScale;
                 }
                 c[3] = sc.tag_code[i];
+                if (sc.shadow.enabled) {  // the same surface in shadow: sky light only
+                  float* d = &sc.rgba_sky[12 * i + 4 * k];
+                  for (int ch = 0; ch < 3; ++ch) {
+                    d[ch] = sc.factor[3 * i + ch] * static_cast<float>(sc.e_sky) / kRadianceScale;
+                  }
+                  d[3] = sc.tag_code[i];
+                }
               }
             }
           });
@@ -368,6 +510,7 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
 
     sc.image.assign(static_cast<size_t>(view.width) * view.height * 4, 0.0f);
     sc.depth.assign(static_cast<size_t>(view.width) * view.height, 0.0f);
+    if (sc.shadow.enabled) sc.image_sky.assign(sc.image.size(), 0.0f);
     const int tile = options_.max_tile_px;
     const int max_w = std::min(tile, context_->max_width());
     const int max_h = std::min(tile, context_->max_height());
@@ -387,74 +530,82 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
         glDepthFunc(GL_LEQUAL);
         glShadeModel(GL_FLAT);
         glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        const float sky = static_cast<float>(sc.sky) / kRadianceScale;
-        glClearColor(sky, sky, sky, 0.0f);
-        glClearDepth(1.0);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        // OpenCV intrinsics -> GL projection (docs/renderer.md): pixel
-        // centre (u, v) is window (u + 0.5, H - 0.5 - v).
-        const double fx = view.fx, fy = view.fy;
-        const double cx = view.cx - tx0, cy = view.cy - ty0;
-        const double w = tw, h = th, nr = near_m, fr = far_m;
-        GLdouble m[16] = {0};
-        m[0] = 2.0 * fx / w;
-        m[8] = 1.0 - 2.0 * (cx + 0.5) / w;
-        m[5] = 2.0 * fy / h;
-        m[9] = 2.0 * (cy + 0.5) / h - 1.0;
-        m[10] = -(fr + nr) / (fr - nr);
-        m[14] = -2.0 * fr * nr / (fr - nr);
-        m[11] = -1.0;
-        glMatrixMode(GL_PROJECTION);
-        glLoadMatrixd(m);
-        glMatrixMode(GL_MODELVIEW);
-        glLoadIdentity();
-        glEnableClientState(GL_VERTEX_ARRAY);
-        glEnableClientState(GL_COLOR_ARRAY);
-        glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-        glVertexPointer(3, GL_FLOAT, 0, sc.xyz.data());
-        glColorPointer(4, GL_FLOAT, 0, sc.rgba.data());
-        glTexCoordPointer(2, GL_FLOAT, 0, sc.uv.data());
-        for (const Scene::Batch& b : sc.batches) {
-          if (b.texture) {
-            glEnable(GL_TEXTURE_2D);
-            glBindTexture(GL_TEXTURE_2D, b.texture);
-          } else {
-            glDisable(GL_TEXTURE_2D);
+        // Pass 0: the full light; pass 1 (with shadows): sky light only, for
+        // the pixels the shadow map puts in shadow.
+        for (int pass = 0; pass < (sc.shadow.enabled ? 2 : 1); ++pass) {
+          const float sky = static_cast<float>(sc.sky) / kRadianceScale;
+          glClearColor(sky, sky, sky, 0.0f);
+          glClearDepth(1.0);
+          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+          // OpenCV intrinsics -> GL projection (docs/renderer.md): pixel
+          // centre (u, v) is window (u + 0.5, H - 0.5 - v).
+          const double fx = view.fx, fy = view.fy;
+          const double cx = view.cx - tx0, cy = view.cy - ty0;
+          const double w = tw, h = th, nr = near_m, fr = far_m;
+          GLdouble m[16] = {0};
+          m[0] = 2.0 * fx / w;
+          m[8] = 1.0 - 2.0 * (cx + 0.5) / w;
+          m[5] = 2.0 * fy / h;
+          m[9] = 2.0 * (cy + 0.5) / h - 1.0;
+          m[10] = -(fr + nr) / (fr - nr);
+          m[14] = -2.0 * fr * nr / (fr - nr);
+          m[11] = -1.0;
+          glMatrixMode(GL_PROJECTION);
+          glLoadMatrixd(m);
+          glMatrixMode(GL_MODELVIEW);
+          glLoadIdentity();
+          glEnableClientState(GL_VERTEX_ARRAY);
+          glEnableClientState(GL_COLOR_ARRAY);
+          glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+          glVertexPointer(3, GL_FLOAT, 0, sc.xyz.data());
+          glColorPointer(4, GL_FLOAT, 0, pass == 0 ? sc.rgba.data() : sc.rgba_sky.data());
+          glTexCoordPointer(2, GL_FLOAT, 0, sc.uv.data());
+          for (const Scene::Batch& b : sc.batches) {
+            if (b.texture) {
+              glEnable(GL_TEXTURE_2D);
+              glBindTexture(GL_TEXTURE_2D, b.texture);
+            } else {
+              glDisable(GL_TEXTURE_2D);
+            }
+            // Tags lie kTagLiftM above the ground: keep them in front of it
+            // whatever the depth buffer's resolution.
+            if (b.tag) {
+              glEnable(GL_POLYGON_OFFSET_FILL);
+              glPolygonOffset(-1.0f, -4.0f);
+            } else {
+              glDisable(GL_POLYGON_OFFSET_FILL);
+            }
+            glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * b.first),
+                         static_cast<GLsizei>(3 * b.count));
           }
-          // Tags lie kTagLiftM above the ground: keep them in front of it
-          // whatever the depth buffer's resolution.
-          if (b.tag) {
-            glEnable(GL_POLYGON_OFFSET_FILL);
-            glPolygonOffset(-1.0f, -4.0f);
-          } else {
-            glDisable(GL_POLYGON_OFFSET_FILL);
+          glDisable(GL_POLYGON_OFFSET_FILL);
+          glFinish();
+          glPixelStorei(GL_PACK_ALIGNMENT, 1);
+          glReadPixels(0, 0, tw, th, GL_DEPTH_COMPONENT, GL_FLOAT, sc.tile_depth.data());
+          if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+            throw OsmesaError(
+                OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing."));
           }
-          glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * b.first),
-                       static_cast<GLsizei>(3 * b.count));
-        }
-        glDisable(GL_POLYGON_OFFSET_FILL);
-        glFinish();
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, tw, th, GL_DEPTH_COMPONENT, GL_FLOAT, sc.tile_depth.data());
-        if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
-          throw OsmesaError(
-              OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing."));
-        }
-        for (int y = 0; y < th; ++y) {
-          std::copy_n(&sc.tile[static_cast<size_t>(y) * tw * 4], 4 * tw,
-                      &sc.image[(static_cast<size_t>(ty0 + y) * view.width + tx0) * 4]);
-          const float* dr = &sc.tile_depth[static_cast<size_t>(th - 1 - y) * tw];  // GL: bottom up
-          float* out = &sc.depth[static_cast<size_t>(ty0 + y) * view.width + tx0];
-          for (int x = 0; x < tw; ++x) {
-            const double d = dr[x];
-            out[x] =
-                d >= 1.0
-                    ? std::numeric_limits<float>::infinity()
-                    : static_cast<float>(2.0 * fr * nr / ((fr + nr) - (2.0 * d - 1.0) * (fr - nr)));
+          std::vector<float>& image = pass == 0 ? sc.image : sc.image_sky;
+          for (int y = 0; y < th; ++y) {
+            std::copy_n(&sc.tile[static_cast<size_t>(y) * tw * 4], 4 * tw,
+                        &image[(static_cast<size_t>(ty0 + y) * view.width + tx0) * 4]);
+            if (pass != 0) continue;
+            const float* dr =
+                &sc.tile_depth[static_cast<size_t>(th - 1 - y) * tw];  // GL: bottom up
+            float* out = &sc.depth[static_cast<size_t>(ty0 + y) * view.width + tx0];
+            for (int x = 0; x < tw; ++x) {
+              const double d = dr[x];
+              out[x] = d >= 1.0 ? std::numeric_limits<float>::infinity()
+                                : static_cast<float>(2.0 * fr * nr /
+                                                     ((fr + nr) - (2.0 * d - 1.0) * (fr - nr)));
+            }
           }
-        }
+        }  // pass
       }
     }
+    context_->Park();  // sc.tile may be reallocated before the next draw
+    if (sc.shadow.enabled) ApplyShadows(view, pose);
   };
 
   // Samples of the view -> film, in sample order (as the ray tracer adds them).

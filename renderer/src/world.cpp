@@ -286,6 +286,7 @@ void World::AddMesh(const std::vector<Eigen::Vector3d>& positions,
   surface.texture = std::move(texture);
   surface.factor = factor;
   surface.tag_index = tag_index;
+  surface.casts_shadow = casts_shadow;
   surface.triangles.reserve(faces);
   for (size_t f = 0; f < faces; ++f) {
     const std::uint32_t a = indices[3 * f], b = indices[3 * f + 1], c = indices[3 * f + 2];

@@ -18,7 +18,7 @@ namespace geoloc::harness {
 std::vector<renderer::TagViewCase> TagAcceptanceGrid(const std::string& ground_texture);
 
 struct TagCheckOptions {
-  bool both_backends = false;  // also render with OSMesa (shadows off in both)
+  bool both_backends = false;  // also render each view with OSMesa
   bool noise = true;           // sensor noise (the backend comparison is made without)
   int threads = 1;             // render threads per view
   std::string Check() const;   // empty when valid

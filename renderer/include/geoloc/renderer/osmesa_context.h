@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace geoloc::renderer {
 
@@ -36,6 +37,10 @@ class OsmesaContext {
   // Makes the context current in this thread, drawing into `rgba` (width *
   // height * 4 floats, row 0 at the top). Throws OsmesaError.
   void MakeCurrent(float* rgba, int width, int height) const;
+  // Makes the context current on a small buffer of its own. Call it when the
+  // caller's buffer goes away: OSMesa keeps writing to the current buffer
+  // (making another context current flushes into it).
+  void Park() const;
 
   // The largest buffer OSMesa takes, pixels.
   int max_width() const { return max_width_; }
@@ -47,7 +52,9 @@ class OsmesaContext {
   float max_anisotropy() const { return max_anisotropy_; }
 
  private:
+  static constexpr int kParkingPx = 4;
   OSMesaContext context_ = nullptr;
+  mutable std::vector<float> parking_ = std::vector<float>(4 * kParkingPx * kParkingPx);
   int max_width_ = 0;
   int max_height_ = 0;
   std::string renderer_;

@@ -3,7 +3,7 @@
 // (Mesa's headless software GL, llvmpipe), cross-checking the Embree ray
 // tracer (docs/renderer.md, "OSMesa backend"). The same scene (the World's
 // triangles, textures and tag images), the same camera model, the same
-// sample positions, the same SunSky shading (without shadows) and the same
+// sample positions, the same SunSky shading (shadows by a shadow map) and the same
 // sensor stage (Develop) as ScenarioRenderer; the sidecar is the Embree
 // backend's, with "renderer": "osmesa".
 //
@@ -35,6 +35,7 @@ struct OsmesaOptions {
   double distortion_oversample = 1.5;  // pinhole pixels per sample pitch when the lens distorts
   int max_tile_px = 4096;              // the pinhole image is drawn in tiles of at most this
   float max_anisotropy = 16.0f;        // texture anisotropy, capped by the driver (1 = trilinear)
+  int shadow_map_px = 2048;            // sun shadow map side over the casters' extent, pixels
   std::string Check() const;           // empty when valid
 };
 
@@ -52,8 +53,9 @@ class OsmesaScenarioRenderer final : public FrameRenderer {
   const scenes::CameraModel& camera_model() const override { return reference_.camera_model(); }
   const TabulatedCamera& camera() const { return reference_.camera(); }
   const OsmesaContext& context() const { return *context_; }
-  // Whether the scenario asks for sun shadows, which this backend does not draw.
-  bool shadows_dropped() const { return reference_.scenario().render.shadows; }
+  // Whether sun shadows are drawn (the scenario asks for them and something
+  // casts one): by a shadow map, rasterised once along the sun.
+  bool draws_shadows() const;
 
   RenderedFrame Render(int frame) const override;
   RenderedFrame RenderAt(const CameraPose& pose, int frame) const override;
@@ -68,6 +70,8 @@ class OsmesaScenarioRenderer final : public FrameRenderer {
   struct View;
   RenderedFrame Finish(std::vector<CameraPose> poses, const CameraPose& pose, int frame) const;
   Film RenderFilm(const std::vector<CameraPose>& sample_poses) const;
+  void BuildShadowMap(double offset_m);
+  void ApplyShadows(const View& view, const CameraPose& pose) const;
 
   ScenarioRenderer reference_;  // world, ray tables, sidecar (never traces)
   int threads_;

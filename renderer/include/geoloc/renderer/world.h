@@ -51,6 +51,7 @@ struct Surface {
   std::shared_ptr<const MipTexture> texture;  // base colour, nullptr = uniform
   Rgb factor{1.0f};                           // multiplies the texture (or is the albedo)
   int tag_index = -1;                         // index into World::tags(), -1 = not a tag
+  bool casts_shadow = false;                  // part of shadow_scene()
   std::vector<SurfaceTriangle> triangles;     // by Embree primID
 };
 
