@@ -1,15 +1,77 @@
 #include "geoloc/renderer/integrator.h"
 
 #include <embree3/rtcore.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "cpu_features.h"
+
 namespace geoloc::renderer {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr float kBoundsPadM = 0.01f;  // the shadow casters' bounds, widened by this, metres
+// Bounds of the shadow-ray origins p + offset n over the lanes in `lanes`
+// (min and max are exact, so both kernels give the same bits).
+void OriginBoundsPortable(const float (*p)[kPacketSize], const float (*n)[kPacketSize],
+                          float offset, unsigned lanes, float* lo, float* hi) {
+  for (int c = 0; c < 3; ++c) {
+    lo[c] = INFINITY;
+    hi[c] = -INFINITY;
+  }
+  for (int i = 0; i < kPacketSize; ++i) {
+    if (!(lanes >> i & 1u)) continue;
+    for (int c = 0; c < 3; ++c) {
+      const float o = p[c][i] + offset * n[c][i];
+      lo[c] = std::min(lo[c], o);
+      hi[c] = std::max(hi[c], o);
+    }
+  }
+}
+
+__attribute__((target("avx2"))) void OriginBoundsAvx2(const float (*p)[kPacketSize],
+                                                      const float (*n)[kPacketSize], float offset,
+                                                      unsigned lanes, float* lo, float* hi) {
+  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256 inf = _mm256_set1_ps(INFINITY);
+  const __m256 minus_inf = _mm256_set1_ps(-INFINITY);
+  const __m256 off = _mm256_set1_ps(offset);
+  __m256 use[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m256i m = _mm256_set1_epi32(static_cast<int>(lanes >> (8 * h)));
+    use[h] = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(m, bit), bit));
+  }
+  for (int c = 0; c < 3; ++c) {
+    __m256 vlo = inf, vhi = minus_inf;
+    for (int h = 0; h < 2; ++h) {
+      const __m256 o = _mm256_add_ps(_mm256_loadu_ps(p[c] + 8 * h),
+                                     _mm256_mul_ps(off, _mm256_loadu_ps(n[c] + 8 * h)));
+      vlo = _mm256_min_ps(vlo, _mm256_blendv_ps(inf, o, use[h]));
+      vhi = _mm256_max_ps(vhi, _mm256_blendv_ps(minus_inf, o, use[h]));
+    }
+    alignas(32) float a[8], b[8];
+    _mm256_store_ps(a, vlo);
+    _mm256_store_ps(b, vhi);
+    lo[c] = a[0];
+    hi[c] = b[0];
+    for (int k = 1; k < 8; ++k) {
+      lo[c] = std::min(lo[c], a[k]);
+      hi[c] = std::max(hi[c], b[k]);
+    }
+  }
+}
+
+void OriginBounds(const float (*p)[kPacketSize], const float (*n)[kPacketSize], float offset,
+                  unsigned lanes, float* lo, float* hi) {
+  if (CpuHasAvx2()) {
+    OriginBoundsAvx2(p, n, offset, lanes, lo, hi);
+  } else {
+    OriginBoundsPortable(p, n, offset, lanes, lo, hi);
+  }
+}
+
 }  // namespace
 
 std::string SunSkyOptions::Check() const {
@@ -76,15 +138,8 @@ unsigned SunSkyIntegrator::SunVisible(const World& world, const float (*p)[kPack
     // The whole packet first: the shadow rays from a box P of origins can
     // meet the casters' box B only if the ray t sun, t >= 0, meets the
     // Minkowski difference B - P. Most packets are far from every caster.
-    float p_lo[3] = {INFINITY, INFINITY, INFINITY}, p_hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int i = 0; i < kPacketSize; ++i) {
-      if (!(facing >> i & 1u)) continue;
-      for (int c = 0; c < 3; ++c) {
-        const float o = p[c][i] + offset * n[c][i];
-        p_lo[c] = std::min(p_lo[c], o);
-        p_hi[c] = std::max(p_hi[c], o);
-      }
-    }
+    float p_lo[3], p_hi[3];
+    OriginBounds(p, n, offset, facing, p_lo, p_hi);
     float t0 = 0.0f, t1 = INFINITY;
     bool meets = true;
     for (int c = 0; c < 3 && meets; ++c) {
