@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -104,7 +105,8 @@ struct OsmesaScenarioRenderer::Scene {
   std::vector<float> xyz;        // 9 per triangle: GL eye coordinates
   std::vector<float> rgba;       // 12 per triangle
   std::vector<float> rgba_sky;   // 12 per triangle: sky light only (shadowed), with shadows
-  std::vector<float> image_sky;  // pinhole RGBA in sky light only, with shadows
+  std::vector<float> image_sky;  // pinhole RGBA in sky light only, when something is shadowed
+  std::vector<unsigned char> shadowed;  // pinhole pixels the shadow map puts in shadow
   std::vector<float> tile;
   std::vector<float> tile_depth;
   std::vector<float> image;  // pinhole RGBA, row 0 at the top
@@ -384,34 +386,41 @@ void OsmesaScenarioRenderer::BuildShadowMap(double offset_m) {
 
 bool OsmesaScenarioRenderer::draws_shadows() const { return scene_->shadow.enabled; }
 
-void OsmesaScenarioRenderer::ApplyShadows(const View& view, const CameraPose& pose) const {
+bool OsmesaScenarioRenderer::ShadowMask(const View& view, const CameraPose& pose) const {
   Scene& sc = *scene_;
   const Scene::ShadowMap& m = sc.shadow;
+  sc.shadowed.assign(static_cast<size_t>(view.width) * view.height, 0);
+  std::atomic<bool> any{false};
   tbb::task_arena arena(ThreadCount(threads_));
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, view.height, 16), [&](const tbb::blocked_range<int>& r) {
+          bool found = false;
           for (int y = r.begin(); y < r.end(); ++y) {
             for (int x = 0; x < view.width; ++x) {
               const size_t i = static_cast<size_t>(y) * view.width + x;
               const double z = sc.depth[i];
               if (!std::isfinite(z)) continue;
-              // The pinhole pixel's surface point: camera ray through its centre
-              // at the rasterised depth.
+              // The pinhole pixel's surface point: the camera ray through its
+              // centre at the rasterised depth.
               const Eigen::Vector3d p_in_camera((x - view.cx) / view.fx * z,
                                                 (y - view.cy) / view.fy * z, z);
               const Eigen::Vector3d p = pose.p_in_nav + pose.R_nav_from_camera * p_in_camera;
               const double a = (m.e1.dot(p) - m.a0) / m.texel_m;
               const double b = (m.e2.dot(p) - m.b0) / m.texel_m;
               if (!(a >= 0.0 && b >= 0.0 && a < m.size && b < m.size))
-                continue;  // beside every caster
+                continue;  // beside the casters
               const float top = m.top[static_cast<size_t>(b) * m.size + static_cast<size_t>(a)];
-              if (top > m.s.dot(p) + m.bias_m)
-                std::copy_n(&sc.image_sky[4 * i], 3, &sc.image[4 * i]);
+              if (top > m.s.dot(p) + m.bias_m) {
+                sc.shadowed[i] = 1;
+                found = true;
+              }
             }
           }
+          if (found) any = true;
         });
   });
+  return any;
 }
 
 OsmesaScenarioRenderer::~OsmesaScenarioRenderer() {
@@ -510,102 +519,110 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
 
     sc.image.assign(static_cast<size_t>(view.width) * view.height * 4, 0.0f);
     sc.depth.assign(static_cast<size_t>(view.width) * view.height, 0.0f);
-    if (sc.shadow.enabled) sc.image_sky.assign(sc.image.size(), 0.0f);
     const int tile = options_.max_tile_px;
     const int max_w = std::min(tile, context_->max_width());
     const int max_h = std::min(tile, context_->max_height());
-    for (int ty0 = 0; ty0 < view.height; ty0 += max_h) {
-      for (int tx0 = 0; tx0 < view.width; tx0 += max_w) {
-        const int tw = std::min(max_w, view.width - tx0);
-        const int th = std::min(max_h, view.height - ty0);
-        sc.tile.resize(static_cast<size_t>(tw) * th * 4);
-        sc.tile_depth.resize(static_cast<size_t>(tw) * th);
-        context_->MakeCurrent(sc.tile.data(), tw, th);
-        glViewport(0, 0, tw, th);
-        glDisable(GL_LIGHTING);
-        glDisable(GL_CULL_FACE);
-        glDisable(GL_BLEND);
-        glDisable(GL_DITHER);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LEQUAL);
-        glShadeModel(GL_FLAT);
-        glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
-        // Pass 0: the full light; pass 1 (with shadows): sky light only, for
-        // the pixels the shadow map puts in shadow.
-        for (int pass = 0; pass < (sc.shadow.enabled ? 2 : 1); ++pass) {
-          const float sky = static_cast<float>(sc.sky) / kRadianceScale;
-          glClearColor(sky, sky, sky, 0.0f);
-          glClearDepth(1.0);
-          glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-          // OpenCV intrinsics -> GL projection (docs/renderer.md): pixel
-          // centre (u, v) is window (u + 0.5, H - 0.5 - v).
-          const double fx = view.fx, fy = view.fy;
-          const double cx = view.cx - tx0, cy = view.cy - ty0;
-          const double w = tw, h = th, nr = near_m, fr = far_m;
-          GLdouble m[16] = {0};
-          m[0] = 2.0 * fx / w;
-          m[8] = 1.0 - 2.0 * (cx + 0.5) / w;
-          m[5] = 2.0 * fy / h;
-          m[9] = 2.0 * (cy + 0.5) / h - 1.0;
-          m[10] = -(fr + nr) / (fr - nr);
-          m[14] = -2.0 * fr * nr / (fr - nr);
-          m[11] = -1.0;
-          glMatrixMode(GL_PROJECTION);
-          glLoadMatrixd(m);
-          glMatrixMode(GL_MODELVIEW);
-          glLoadIdentity();
-          glEnableClientState(GL_VERTEX_ARRAY);
-          glEnableClientState(GL_COLOR_ARRAY);
-          glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-          glVertexPointer(3, GL_FLOAT, 0, sc.xyz.data());
-          glColorPointer(4, GL_FLOAT, 0, pass == 0 ? sc.rgba.data() : sc.rgba_sky.data());
-          glTexCoordPointer(2, GL_FLOAT, 0, sc.uv.data());
-          for (const Scene::Batch& b : sc.batches) {
-            if (b.texture) {
-              glEnable(GL_TEXTURE_2D);
-              glBindTexture(GL_TEXTURE_2D, b.texture);
-            } else {
-              glDisable(GL_TEXTURE_2D);
+    // Pass 0: the full light, with depth; pass 1 (only when the shadow map
+    // puts some pixel in shadow): sky light only, for those pixels.
+    const auto draw_pass = [&](int pass) {
+      for (int ty0 = 0; ty0 < view.height; ty0 += max_h) {
+        for (int tx0 = 0; tx0 < view.width; tx0 += max_w) {
+          const int tw = std::min(max_w, view.width - tx0);
+          const int th = std::min(max_h, view.height - ty0);
+          sc.tile.resize(static_cast<size_t>(tw) * th * 4);
+          sc.tile_depth.resize(static_cast<size_t>(tw) * th);
+          context_->MakeCurrent(sc.tile.data(), tw, th);
+          glViewport(0, 0, tw, th);
+          glDisable(GL_LIGHTING);
+          glDisable(GL_CULL_FACE);
+          glDisable(GL_BLEND);
+          glDisable(GL_DITHER);
+          glEnable(GL_DEPTH_TEST);
+          glDepthFunc(GL_LEQUAL);
+          glShadeModel(GL_FLAT);
+          glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+          {
+            const float sky = static_cast<float>(sc.sky) / kRadianceScale;
+            glClearColor(sky, sky, sky, 0.0f);
+            glClearDepth(1.0);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            // OpenCV intrinsics -> GL projection (docs/renderer.md): pixel
+            // centre (u, v) is window (u + 0.5, H - 0.5 - v).
+            const double fx = view.fx, fy = view.fy;
+            const double cx = view.cx - tx0, cy = view.cy - ty0;
+            const double w = tw, h = th, nr = near_m, fr = far_m;
+            GLdouble m[16] = {0};
+            m[0] = 2.0 * fx / w;
+            m[8] = 1.0 - 2.0 * (cx + 0.5) / w;
+            m[5] = 2.0 * fy / h;
+            m[9] = 2.0 * (cy + 0.5) / h - 1.0;
+            m[10] = -(fr + nr) / (fr - nr);
+            m[14] = -2.0 * fr * nr / (fr - nr);
+            m[11] = -1.0;
+            glMatrixMode(GL_PROJECTION);
+            glLoadMatrixd(m);
+            glMatrixMode(GL_MODELVIEW);
+            glLoadIdentity();
+            glEnableClientState(GL_VERTEX_ARRAY);
+            glEnableClientState(GL_COLOR_ARRAY);
+            glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+            glVertexPointer(3, GL_FLOAT, 0, sc.xyz.data());
+            glColorPointer(4, GL_FLOAT, 0, pass == 0 ? sc.rgba.data() : sc.rgba_sky.data());
+            glTexCoordPointer(2, GL_FLOAT, 0, sc.uv.data());
+            for (const Scene::Batch& b : sc.batches) {
+              if (b.texture) {
+                glEnable(GL_TEXTURE_2D);
+                glBindTexture(GL_TEXTURE_2D, b.texture);
+              } else {
+                glDisable(GL_TEXTURE_2D);
+              }
+              // Tags lie kTagLiftM above the ground: keep them in front of it
+              // whatever the depth buffer's resolution.
+              if (b.tag) {
+                glEnable(GL_POLYGON_OFFSET_FILL);
+                glPolygonOffset(-1.0f, -4.0f);
+              } else {
+                glDisable(GL_POLYGON_OFFSET_FILL);
+              }
+              glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * b.first),
+                           static_cast<GLsizei>(3 * b.count));
             }
-            // Tags lie kTagLiftM above the ground: keep them in front of it
-            // whatever the depth buffer's resolution.
-            if (b.tag) {
-              glEnable(GL_POLYGON_OFFSET_FILL);
-              glPolygonOffset(-1.0f, -4.0f);
-            } else {
-              glDisable(GL_POLYGON_OFFSET_FILL);
+            glDisable(GL_POLYGON_OFFSET_FILL);
+            glFinish();
+            glPixelStorei(GL_PACK_ALIGNMENT, 1);
+            glReadPixels(0, 0, tw, th, GL_DEPTH_COMPONENT, GL_FLOAT, sc.tile_depth.data());
+            if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+              throw OsmesaError(
+                  OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing."));
             }
-            glDrawArrays(GL_TRIANGLES, static_cast<GLint>(3 * b.first),
-                         static_cast<GLsizei>(3 * b.count));
-          }
-          glDisable(GL_POLYGON_OFFSET_FILL);
-          glFinish();
-          glPixelStorei(GL_PACK_ALIGNMENT, 1);
-          glReadPixels(0, 0, tw, th, GL_DEPTH_COMPONENT, GL_FLOAT, sc.tile_depth.data());
-          if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
-            throw OsmesaError(
-                OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing."));
-          }
-          std::vector<float>& image = pass == 0 ? sc.image : sc.image_sky;
-          for (int y = 0; y < th; ++y) {
-            std::copy_n(&sc.tile[static_cast<size_t>(y) * tw * 4], 4 * tw,
-                        &image[(static_cast<size_t>(ty0 + y) * view.width + tx0) * 4]);
-            if (pass != 0) continue;
-            const float* dr =
-                &sc.tile_depth[static_cast<size_t>(th - 1 - y) * tw];  // GL: bottom up
-            float* out = &sc.depth[static_cast<size_t>(ty0 + y) * view.width + tx0];
-            for (int x = 0; x < tw; ++x) {
-              const double d = dr[x];
-              out[x] = d >= 1.0 ? std::numeric_limits<float>::infinity()
-                                : static_cast<float>(2.0 * fr * nr /
-                                                     ((fr + nr) - (2.0 * d - 1.0) * (fr - nr)));
+            std::vector<float>& image = pass == 0 ? sc.image : sc.image_sky;
+            for (int y = 0; y < th; ++y) {
+              std::copy_n(&sc.tile[static_cast<size_t>(y) * tw * 4], 4 * tw,
+                          &image[(static_cast<size_t>(ty0 + y) * view.width + tx0) * 4]);
+              if (pass != 0) continue;
+              const float* dr =
+                  &sc.tile_depth[static_cast<size_t>(th - 1 - y) * tw];  // GL: bottom up
+              float* out = &sc.depth[static_cast<size_t>(ty0 + y) * view.width + tx0];
+              for (int x = 0; x < tw; ++x) {
+                const double d = dr[x];
+                out[x] = d >= 1.0 ? std::numeric_limits<float>::infinity()
+                                  : static_cast<float>(2.0 * fr * nr /
+                                                       ((fr + nr) - (2.0 * d - 1.0) * (fr - nr)));
+              }
             }
           }
-        }  // pass
+        }
+      }
+      context_->Park();  // sc.tile may be reallocated before the next draw
+    };
+    draw_pass(0);
+    if (sc.shadow.enabled && ShadowMask(view, pose)) {
+      sc.image_sky.assign(sc.image.size(), 0.0f);
+      draw_pass(1);
+      for (size_t i = 0; i < sc.shadowed.size(); ++i) {
+        if (sc.shadowed[i]) std::copy_n(&sc.image_sky[4 * i], 3, &sc.image[4 * i]);
       }
     }
-    context_->Park();  // sc.tile may be reallocated before the next draw
-    if (sc.shadow.enabled) ApplyShadows(view, pose);
   };
 
   // Samples of the view -> film, in sample order (as the ray tracer adds them).

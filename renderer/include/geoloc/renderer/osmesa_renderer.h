@@ -71,7 +71,8 @@ class OsmesaScenarioRenderer final : public FrameRenderer {
   RenderedFrame Finish(std::vector<CameraPose> poses, const CameraPose& pose, int frame) const;
   Film RenderFilm(const std::vector<CameraPose>& sample_poses) const;
   void BuildShadowMap(double offset_m);
-  void ApplyShadows(const View& view, const CameraPose& pose) const;
+  // Marks the pinhole pixels in shadow (Scene::shadowed); false when none is.
+  bool ShadowMask(const View& view, const CameraPose& pose) const;
 
   ScenarioRenderer reference_;  // world, ray tables, sidecar (never traces)
   int threads_;
