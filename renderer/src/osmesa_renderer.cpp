@@ -10,11 +10,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace geoloc::renderer {
@@ -48,6 +48,11 @@ std::string OsmesaOptions::Check() const {
   if (!(max_anisotropy >= 1.0f)) return "max_anisotropy must be >= 1";
   return "";
 }
+
+// A box of pinhole pixels, [x0, x1) x [y0, y1).
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
 
 // The undistorted pinhole image GL draws for a group of samples.
 struct OsmesaScenarioRenderer::View {
@@ -107,6 +112,7 @@ struct OsmesaScenarioRenderer::Scene {
   std::vector<float> rgba_sky;   // 12 per triangle: sky light only (shadowed), with shadows
   std::vector<float> image_sky;  // pinhole RGBA in sky light only, when something is shadowed
   std::vector<unsigned char> shadowed;  // pinhole pixels the shadow map puts in shadow
+  PixelBox shadowed_box;                // their bounding box (empty: x0 >= x1)
   std::vector<float> tile;
   std::vector<float> tile_depth;
   std::vector<float> image;  // pinhole RGBA, row 0 at the top
@@ -390,12 +396,13 @@ bool OsmesaScenarioRenderer::ShadowMask(const View& view, const CameraPose& pose
   Scene& sc = *scene_;
   const Scene::ShadowMap& m = sc.shadow;
   sc.shadowed.assign(static_cast<size_t>(view.width) * view.height, 0);
-  std::atomic<bool> any{false};
+  std::mutex box_mutex;
+  PixelBox box{view.width, view.height, 0, 0};
   tbb::task_arena arena(ThreadCount(threads_));
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, view.height, 16), [&](const tbb::blocked_range<int>& r) {
-          bool found = false;
+          PixelBox local{view.width, view.height, 0, 0};
           for (int y = r.begin(); y < r.end(); ++y) {
             for (int x = 0; x < view.width; ++x) {
               const size_t i = static_cast<size_t>(y) * view.width + x;
@@ -413,14 +420,23 @@ bool OsmesaScenarioRenderer::ShadowMask(const View& view, const CameraPose& pose
               const float top = m.top[static_cast<size_t>(b) * m.size + static_cast<size_t>(a)];
               if (top > m.s.dot(p) + m.bias_m) {
                 sc.shadowed[i] = 1;
-                found = true;
+                local.x0 = std::min(local.x0, x);
+                local.x1 = std::max(local.x1, x + 1);
+                local.y0 = std::min(local.y0, y);
+                local.y1 = std::max(local.y1, y + 1);
               }
             }
           }
-          if (found) any = true;
+          if (local.x0 >= local.x1) return;
+          const std::lock_guard<std::mutex> lock(box_mutex);
+          box.x0 = std::min(box.x0, local.x0);
+          box.x1 = std::max(box.x1, local.x1);
+          box.y0 = std::min(box.y0, local.y0);
+          box.y1 = std::max(box.y1, local.y1);
         });
   });
-  return any;
+  sc.shadowed_box = box;
+  return box.x0 < box.x1;
 }
 
 OsmesaScenarioRenderer::~OsmesaScenarioRenderer() {
@@ -529,6 +545,14 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
         for (int tx0 = 0; tx0 < view.width; tx0 += max_w) {
           const int tw = std::min(max_w, view.width - tx0);
           const int th = std::min(max_h, view.height - ty0);
+          // Pass 1 draws only the shadowed pixels' box (rows r0..r1, columns
+          // c0..c1 of this tile), by GL's scissor.
+          const PixelBox& box = sc.shadowed_box;
+          const int c0 = pass == 0 ? 0 : std::max(0, box.x0 - tx0);
+          const int c1 = pass == 0 ? tw : std::min(tw, box.x1 - tx0);
+          const int r0 = pass == 0 ? 0 : std::max(0, box.y0 - ty0);
+          const int r1 = pass == 0 ? th : std::min(th, box.y1 - ty0);
+          if (c0 >= c1 || r0 >= r1) continue;
           sc.tile.resize(static_cast<size_t>(tw) * th * 4);
           sc.tile_depth.resize(static_cast<size_t>(tw) * th);
           context_->MakeCurrent(sc.tile.data(), tw, th);
@@ -545,6 +569,12 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
             const float sky = static_cast<float>(sc.sky) / kRadianceScale;
             glClearColor(sky, sky, sky, 0.0f);
             glClearDepth(1.0);
+            if (pass == 0) {
+              glDisable(GL_SCISSOR_TEST);
+            } else {
+              glEnable(GL_SCISSOR_TEST);
+              glScissor(c0, th - r1, c1 - c0, r1 - r0);  // GL rows run bottom up
+            }
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             // OpenCV intrinsics -> GL projection (docs/renderer.md): pixel
             // centre (u, v) is window (u + 0.5, H - 0.5 - v).
@@ -595,10 +625,11 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
               throw OsmesaError(
                   OsmesaErrorMessage("GL error " + std::to_string(e) + " while drawing."));
             }
+            glDisable(GL_SCISSOR_TEST);
             std::vector<float>& image = pass == 0 ? sc.image : sc.image_sky;
-            for (int y = 0; y < th; ++y) {
-              std::copy_n(&sc.tile[static_cast<size_t>(y) * tw * 4], 4 * tw,
-                          &image[(static_cast<size_t>(ty0 + y) * view.width + tx0) * 4]);
+            for (int y = r0; y < r1; ++y) {
+              std::copy_n(&sc.tile[(static_cast<size_t>(y) * tw + c0) * 4], 4 * (c1 - c0),
+                          &image[(static_cast<size_t>(ty0 + y) * view.width + tx0 + c0) * 4]);
               if (pass != 0) continue;
               const float* dr =
                   &sc.tile_depth[static_cast<size_t>(th - 1 - y) * tw];  // GL: bottom up
@@ -617,10 +648,14 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
     };
     draw_pass(0);
     if (sc.shadow.enabled && ShadowMask(view, pose)) {
-      sc.image_sky.assign(sc.image.size(), 0.0f);
+      sc.image_sky.resize(sc.image.size());
       draw_pass(1);
-      for (size_t i = 0; i < sc.shadowed.size(); ++i) {
-        if (sc.shadowed[i]) std::copy_n(&sc.image_sky[4 * i], 3, &sc.image[4 * i]);
+      const PixelBox& box = sc.shadowed_box;
+      for (int y = box.y0; y < box.y1; ++y) {
+        for (int x = box.x0; x < box.x1; ++x) {
+          const size_t i = static_cast<size_t>(y) * view.width + x;
+          if (sc.shadowed[i]) std::copy_n(&sc.image_sky[4 * i], 3, &sc.image[4 * i]);
+        }
       }
     }
   };
