@@ -398,27 +398,35 @@ bool OsmesaScenarioRenderer::ShadowMask(const View& view, const CameraPose& pose
   sc.shadowed.assign(static_cast<size_t>(view.width) * view.height, 0);
   std::mutex box_mutex;
   PixelBox box{view.width, view.height, 0, 0};
+  // The pinhole pixel's surface point is p = o + R (xn z, yn z, z), its ray
+  // through the pixel centre at the rasterised depth z; its map coordinates
+  // and height along the sun are affine in that camera point, so fold the
+  // pose into three rows once: q . (xn z, yn z, z) + q0.
+  const Eigen::Matrix3d& r_nc = pose.R_nav_from_camera;
+  const Eigen::Vector3d qa = r_nc.transpose() * m.e1 / m.texel_m;
+  const Eigen::Vector3d qb = r_nc.transpose() * m.e2 / m.texel_m;
+  const Eigen::Vector3d qs = r_nc.transpose() * m.s;
+  const double qa0 = (m.e1.dot(pose.p_in_nav) - m.a0) / m.texel_m;
+  const double qb0 = (m.e2.dot(pose.p_in_nav) - m.b0) / m.texel_m;
+  const double qs0 = m.s.dot(pose.p_in_nav) + m.bias_m;
   tbb::task_arena arena(ThreadCount(threads_));
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<int>(0, view.height, 16), [&](const tbb::blocked_range<int>& r) {
           PixelBox local{view.width, view.height, 0, 0};
           for (int y = r.begin(); y < r.end(); ++y) {
+            const double yn = (y - view.cy) / view.fy;
             for (int x = 0; x < view.width; ++x) {
               const size_t i = static_cast<size_t>(y) * view.width + x;
               const double z = sc.depth[i];
               if (!std::isfinite(z)) continue;
-              // The pinhole pixel's surface point: the camera ray through its
-              // centre at the rasterised depth.
-              const Eigen::Vector3d p_in_camera((x - view.cx) / view.fx * z,
-                                                (y - view.cy) / view.fy * z, z);
-              const Eigen::Vector3d p = pose.p_in_nav + pose.R_nav_from_camera * p_in_camera;
-              const double a = (m.e1.dot(p) - m.a0) / m.texel_m;
-              const double b = (m.e2.dot(p) - m.b0) / m.texel_m;
+              const double xc = (x - view.cx) / view.fx * z, yc = yn * z;
+              const double a = qa.x() * xc + qa.y() * yc + qa.z() * z + qa0;
+              const double b = qb.x() * xc + qb.y() * yc + qb.z() * z + qb0;
               if (!(a >= 0.0 && b >= 0.0 && a < m.size && b < m.size))
                 continue;  // beside the casters
               const float top = m.top[static_cast<size_t>(b) * m.size + static_cast<size_t>(a)];
-              if (top > m.s.dot(p) + m.bias_m) {
+              if (top > qs.x() * xc + qs.y() * yc + qs.z() * z + qs0) {
                 sc.shadowed[i] = 1;
                 local.x0 = std::min(local.x0, x);
                 local.x1 = std::max(local.x1, x + 1);
