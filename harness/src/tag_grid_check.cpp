@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "geoloc/renderer/osmesa_renderer.h"
 
@@ -27,9 +28,13 @@ double MeanAbsDiff(const renderer::ImageU8& a, const renderer::ImageU8& b) {
   return sum / static_cast<double>(std::max<size_t>(1, a.pixels.size()));
 }
 
-// The one detection of the view's tag, or nullptr.
-const AprilTagDetection* Single(const std::vector<AprilTagDetection>& found, int id) {
-  return found.size() == 1 && found[0].id == id ? &found[0] : nullptr;
+// The one detection of the view's tag in `image`; none when the detector
+// finds no tag, several, or another id.
+std::optional<AprilTagDetection> DetectTheTag(AprilTagDetector& detector,
+                                              const renderer::ImageU8& image, int id) {
+  const auto found = detector.Detect(image.pixels.data(), image.width, image.height);
+  if (found.size() != 1 || found[0].id != id) return std::nullopt;
+  return found[0];
 }
 
 std::string Fmt(const char* format, double a, double b) {
@@ -85,9 +90,7 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
   renderer::TagView view = renderer::RenderTagView(c);
   const renderer::ImageU8& embree_image = view.image;
   const Eigen::Vector2d offset(view.window.x0, view.window.y0);
-  const auto found =
-      detector.Detect(embree_image.pixels.data(), embree_image.width, embree_image.height);
-  const AprilTagDetection* a = Single(found, c.id);
+  const std::optional<AprilTagDetection> a = DetectTheTag(detector, embree_image, c.id);
   if (a) {
     out.embree_detected = true;
     out.embree_centre_px = (a->centre_px + offset - view.truth.centre.px).norm();
@@ -101,9 +104,7 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
   const renderer::OsmesaScenarioRenderer osmesa(view.scenario, options.threads, view.window);
   const renderer::ImageU8 osmesa_image = osmesa.RenderAt(view.pose, 0).image;
   out.grey_diff = MeanAbsDiff(embree_image, osmesa_image);
-  const auto found_b =
-      detector.Detect(osmesa_image.pixels.data(), osmesa_image.width, osmesa_image.height);
-  const AprilTagDetection* b = Single(found_b, c.id);
+  const std::optional<AprilTagDetection> b = DetectTheTag(detector, osmesa_image, c.id);
   if (b) {
     out.osmesa_detected = true;
     out.osmesa_centre_px = (b->centre_px + offset - view.truth.centre.px).norm();

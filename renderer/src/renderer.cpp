@@ -188,32 +188,16 @@ void FillPrimaryRays(const PoseF& pose, const CameraRay* row, int x0, int count,
   FillPrimaryRays8Avx2<kDifferentials>(pose, row, x0, count, 8, rh, valid, rays);
 }
 
-// Grey fast path, after intersection: the hits of the packet as texture
-// lanes and shading lanes. Returns the mask of lanes that met a surface.
 // Ray differentials (Igehy): dP = t dD - (t dD.n / D.n) D, on the plane of
-// the hit.
-unsigned PacketHitsPortable(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& rays,
-                            int count, HitLanes& hits, ShadingLanes& shading) {
-  unsigned mask = 0;
-  for (int i = 0; i < count; ++i) {
-    if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) mask |= 1u << i;
-  }
-  alignas(64) float tfar[kPacketSize], ng[3][kPacketSize];
-  alignas(64) unsigned geom[kPacketSize];
-  std::memcpy(tfar, rh.ray.tfar, sizeof tfar);
-  std::memcpy(ng[0], rh.hit.Ng_x, sizeof ng[0]);
-  std::memcpy(ng[1], rh.hit.Ng_y, sizeof ng[1]);
-  std::memcpy(ng[2], rh.hit.Ng_z, sizeof ng[2]);
-  std::memcpy(geom, rh.hit.geomID, sizeof geom);
-  std::memcpy(hits.geom_id, rh.hit.geomID, sizeof hits.geom_id);
-  std::memcpy(hits.prim_id, rh.hit.primID, sizeof hits.prim_id);
-  std::memcpy(hits.u, rh.hit.u, sizeof hits.u);
-  std::memcpy(hits.v, rh.hit.v, sizeof hits.v);
+// the hit. The lane-by-lane part of PacketHits (normals, points,
+// footprints); PacketHits8Avx2 gives its bits.
+void PacketHitsPortable(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& rays, int count,
+                        HitLanes& hits, ShadingLanes& shading) {
   for (int i = 0; i < kPacketSize; ++i) {
-    const bool on = (geom[i] != RTC_INVALID_GEOMETRY_ID) & (i < count);
-    const float t = on ? tfar[i] : 0.0f;
+    const bool on = (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) & (i < count);
+    const float t = on ? rh.ray.tfar[i] : 0.0f;
     const float d0 = rays.dir[0][i], d1 = rays.dir[1][i], d2 = rays.dir[2][i];
-    const float gx = ng[0][i], gy = ng[1][i], gz = ng[2][i];
+    const float gx = rh.hit.Ng_x[i], gy = rh.hit.Ng_y[i], gz = rh.hit.Ng_z[i];
     const float len2 = gx * gx + gy * gy + gz * gz;
     const float inv_len = 1.0f / std::sqrt(on & (len2 > 0.0f) ? len2 : 1.0f);
     const float dn_raw = (d0 * gx + d1 * gy + d2 * gz) * inv_len;
@@ -239,7 +223,6 @@ unsigned PacketHitsPortable(const PoseF& pose, const RTCRayHit16& rh, const Pack
     hits.dpdy[1][i] = t * rays.ddy[1][i] - ky * d1;
     hits.dpdy[2][i] = t * rays.ddy[2][i] - ky * d2;
   }
-  return mask;
 }
 
 // (a0 b0 + a1 b1) + a2 b2, the portable order.
@@ -310,9 +293,10 @@ __attribute__((target("avx2"))) void PacketHits8Avx2(const PoseF& pose, const RT
   _mm256_storeu_ps(hits.dpdy[2] + base, Footprint8(t, y2, ky, d2));
 }
 
+// Grey fast path, after intersection: the hits of the packet as texture
+// lanes and shading lanes. Returns the mask of lanes that met a surface.
 unsigned PacketHits(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& rays, int count,
                     bool simd, HitLanes& hits, ShadingLanes& shading) {
-  if (!simd || !CpuHasAvx2()) return PacketHitsPortable(pose, rh, rays, count, hits, shading);
   unsigned mask = 0;
   for (int i = 0; i < count; ++i) {
     if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) mask |= 1u << i;
@@ -321,8 +305,12 @@ unsigned PacketHits(const PoseF& pose, const RTCRayHit16& rh, const PacketRays& 
   std::memcpy(hits.prim_id, rh.hit.primID, sizeof hits.prim_id);
   std::memcpy(hits.u, rh.hit.u, sizeof hits.u);
   std::memcpy(hits.v, rh.hit.v, sizeof hits.v);
-  PacketHits8Avx2(pose, rh, rays, count, 0, hits, shading);
-  PacketHits8Avx2(pose, rh, rays, count, 8, hits, shading);
+  if (simd && CpuHasAvx2()) {
+    PacketHits8Avx2(pose, rh, rays, count, 0, hits, shading);
+    PacketHits8Avx2(pose, rh, rays, count, 8, hits, shading);
+  } else {
+    PacketHitsPortable(pose, rh, rays, count, hits, shading);
+  }
   return mask;
 }
 

@@ -27,27 +27,9 @@ constexpr int kLanes = kTextureLanes;
 constexpr float kMaxFloat = 3.4028235e38f;
 constexpr float kCoordLimit = 1e6f;  // |u|, |v| beyond this are clamped (the wrap needs ints)
 
-// floor and ceil for |x| < 2^31 without libm calls or branches (the baseline
-// x86-64 has no rounding instruction), so that the loops vectorise.
-[[gnu::always_inline]] inline float FloorF(float x) {
-  const float t = static_cast<float>(static_cast<int>(x));
-  return t > x ? t - 1.0f : t;
-}
-[[gnu::always_inline]] inline float CeilF(float x) { return -FloorF(-x); }
-// By value (std::min and friends return references, which keeps GCC from
-// turning them into vector selects).
-template <typename T>
-[[gnu::always_inline]] inline T Min(T a, T b) {
-  return b < a ? b : a;
-}
-template <typename T>
-[[gnu::always_inline]] inline T Max(T a, T b) {
-  return a < b ? b : a;
-}
-template <typename T>
-[[gnu::always_inline]] inline T Clamp(T x, T lo, T hi) {
-  return Min(Max(x, lo), hi);
-}
+// The portable kernel uses std::floor, std::ceil, std::min, std::max and
+// std::clamp; for the finite values it sees they equal the AVX2 kernel's
+// round, min and max instructions.
 
 using LevelTable = detail::TextureLevelTable;
 
@@ -64,27 +46,25 @@ template <bool repeat>
     const int w = t.width[k];
     const int h = t.height[k];
     // Repeat: wrap the coordinate into [0, 1) first (texel -1 is texel w-1).
-    const float uc = Clamp(u[l], -kCoordLimit, kCoordLimit);
-    const float vc = Clamp(v[l], -kCoordLimit, kCoordLimit);
-    const float uu = repeat ? uc - FloorF(uc) : uc;
-    const float vv = repeat ? vc - FloorF(vc) : vc;
+    const float uc = std::clamp(u[l], -kCoordLimit, kCoordLimit);
+    const float vc = std::clamp(v[l], -kCoordLimit, kCoordLimit);
+    const float uu = repeat ? uc - std::floor(uc) : uc;
+    const float vv = repeat ? vc - std::floor(vc) : vc;
     // Clamped to a range whose integer conversion is defined; outside it a
     // clamped texture reads its edge texel either way.
-    const float x = Clamp(uu * fw - 0.5f, -2.0f, fw + 1.0f);
-    const float y = Clamp(vv * fh - 0.5f, -2.0f, fh + 1.0f);
-    const float xf = FloorF(x);
-    const float yf = FloorF(y);
+    const float x = std::clamp(uu * fw - 0.5f, -2.0f, fw + 1.0f);
+    const float y = std::clamp(vv * fh - 0.5f, -2.0f, fh + 1.0f);
+    const float xf = std::floor(x);
+    const float yf = std::floor(y);
     const float ax = x - xf;
     const float ay = y - yf;
     const int ix = static_cast<int>(xf);
     const int iy = static_cast<int>(yf);
     // Repeat: texel -1 is texel w - 1 and texel w is texel 0. Clamp: the edge.
-    const int cx0 = Clamp(ix, 0, w - 1), cx1 = Clamp(ix + 1, 0, w - 1);
-    const int cy0 = Clamp(iy, 0, h - 1), cy1 = Clamp(iy + 1, 0, h - 1);
-    const int x0 = repeat ? (ix < 0 ? w - 1 : ix) : cx0;
-    const int x1 = repeat ? (ix + 1 >= w ? 0 : ix + 1) : cx1;
-    const int y0 = repeat ? (iy < 0 ? h - 1 : iy) : cy0;
-    const int y1 = repeat ? (iy + 1 >= h ? 0 : iy + 1) : cy1;
+    const int x0 = repeat ? (ix < 0 ? w - 1 : ix) : std::clamp(ix, 0, w - 1);
+    const int x1 = repeat ? (ix + 1 >= w ? 0 : ix + 1) : std::clamp(ix + 1, 0, w - 1);
+    const int y0 = repeat ? (iy < 0 ? h - 1 : iy) : std::clamp(iy, 0, h - 1);
+    const int y1 = repeat ? (iy + 1 >= h ? 0 : iy + 1) : std::clamp(iy + 1, 0, h - 1);
     const int row0 = t.offset[k] + y0 * w;
     const int row1 = t.offset[k] + y1 * w;
     const float w00 = (1.0f - ax) * (1.0f - ay) * weight[l];
@@ -120,14 +100,14 @@ void SampleGreyPortable(const LevelTable& t, const float* texels, bool repeat,
     mu[l] = ok ? (swap ? in.dudy[l] : in.dudx[l]) : 0.0f;
     mv[l] = ok ? (swap ? in.dvdy[l] : in.dvdx[l]) : 0.0f;
     // minor > 0 wherever minor * kMaxAnisotropy >= major > 0.
-    const float ratio = major / Max(minor, 1e-30f);
-    const int by_ratio =
-        Clamp(static_cast<int>(CeilF(Min(ratio, 9.0f) - kTapSlack)), 1, kMaxAnisotropy);
+    const float ratio = major / std::max(minor, 1e-30f);
+    const int by_ratio = std::clamp(static_cast<int>(std::ceil(std::min(ratio, 9.0f) - kTapSlack)),
+                                    1, kMaxAnisotropy);
     const int n = !ok ? 1 : (minor * kMaxAnisotropy < major ? kMaxAnisotropy : by_ratio);
     taps[l] = n;
     const float inv_n = 1.0f / static_cast<float>(n);
     inv[l] = inv_n;
-    const float width_texels = Max(major * inv_n, minor);
+    const float width_texels = std::max(major * inv_n, minor);
     const float lod = ok & (width_texels > 1.0f) ? FastLog2(width_texels) + kLodBias : 0.0f;
     // Trilinear: the two levels around lod (one at either end of the chain).
     const bool top = lod >= static_cast<float>(last);
@@ -140,7 +120,7 @@ void SampleGreyPortable(const LevelTable& t, const float* texels, bool repeat,
     w_coarse[l] = a * inv_n;
   }
   int max_taps = 1;
-  for (int l = 0; l < kLanes; ++l) max_taps = Max(max_taps, taps[l]);
+  for (int l = 0; l < kLanes; ++l) max_taps = std::max(max_taps, taps[l]);
   alignas(64) float acc[kLanes] = {};
   alignas(64) float tu[kLanes], tv[kLanes], wf[kLanes], wc[kLanes];
   for (int i = 0; i < max_taps; ++i) {

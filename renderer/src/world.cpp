@@ -365,9 +365,30 @@ Rgb World::Albedo(const RayHit& hit, const float dpdx[3], const float dpdy[3]) c
   return s.texture->Sample(u, v, d(0, dpdx), d(1, dpdx), d(0, dpdy), d(1, dpdy)) * s.factor;
 }
 
+namespace {
+
+// Hit lane `lane` on triangle `tri` as texture lane `slot`: its texture
+// coordinates and footprint axes (World::Albedo's mapping).
+inline void ToTextureLane(const SurfaceTriangle& tri, const HitLanes& hits, int lane,
+                          TextureLanes& packet, int slot) {
+  const auto d = [&](int r, const float(*dp)[kTextureLanes]) {
+    return tri.duv_dp[r][0] * dp[0][lane] + tri.duv_dp[r][1] * dp[1][lane] +
+           tri.duv_dp[r][2] * dp[2][lane];
+  };
+  packet.u[slot] = tri.uv0[0] + hits.u[lane] * tri.duv1[0] + hits.v[lane] * tri.duv2[0];
+  packet.v[slot] = tri.uv0[1] + hits.u[lane] * tri.duv1[1] + hits.v[lane] * tri.duv2[1];
+  packet.dudx[slot] = d(0, hits.dpdx);
+  packet.dvdx[slot] = d(1, hits.dpdx);
+  packet.dudy[slot] = d(0, hits.dpdy);
+  packet.dvdy[slot] = d(1, hits.dpdy);
+}
+
+}  // namespace
+
 void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
                        TextureKernel kernel) const {
   if (!grey_) throw std::logic_error("World::GreyAlbedo: the world is not grey");
+  constexpr unsigned kAll = (1u << kTextureLanes) - 1;
   while (lanes != 0) {
     // The lanes on the same geometry as the first one left.
     const unsigned geom = hits.geom_id[__builtin_ctz(lanes)];
@@ -385,55 +406,34 @@ void World::GreyAlbedo(const HitLanes& hits, unsigned lanes, float* albedo,
     }
     TextureLanes packet;
     alignas(64) float out[kTextureLanes];
-    constexpr unsigned kAll = (1u << kTextureLanes) - 1;
-    if (same == kAll) {
-      // Every lane on this geometry, lane l in texture lane l; on one triangle
-      // (adjacent pixels on a large quad) its mapping is the same for all.
-      bool one_triangle = true;
-      for (int l = 1; l < kTextureLanes; ++l) one_triangle &= hits.prim_id[l] == hits.prim_id[0];
-      if (one_triangle) {
-        const SurfaceTriangle tri = s.triangles[hits.prim_id[0]];
-        for (int l = 0; l < kTextureLanes; ++l) {
-          packet.u[l] = tri.uv0[0] + hits.u[l] * tri.duv1[0] + hits.v[l] * tri.duv2[0];
-          packet.v[l] = tri.uv0[1] + hits.u[l] * tri.duv1[1] + hits.v[l] * tri.duv2[1];
-          packet.dudx[l] = tri.duv_dp[0][0] * hits.dpdx[0][l] + tri.duv_dp[0][1] * hits.dpdx[1][l] +
-                           tri.duv_dp[0][2] * hits.dpdx[2][l];
-          packet.dvdx[l] = tri.duv_dp[1][0] * hits.dpdx[0][l] + tri.duv_dp[1][1] * hits.dpdx[1][l] +
-                           tri.duv_dp[1][2] * hits.dpdx[2][l];
-          packet.dudy[l] = tri.duv_dp[0][0] * hits.dpdy[0][l] + tri.duv_dp[0][1] * hits.dpdy[1][l] +
-                           tri.duv_dp[0][2] * hits.dpdy[2][l];
-          packet.dvdy[l] = tri.duv_dp[1][0] * hits.dpdy[0][l] + tri.duv_dp[1][1] * hits.dpdy[1][l] +
-                           tri.duv_dp[1][2] * hits.dpdy[2][l];
-        }
-        s.texture->SampleGrey(packet, out, kernel);
-        for (int l = 0; l < kTextureLanes; ++l) albedo[l] = out[l] * s.factor.r;
-        continue;
-      }
-    }
     int lane_of[kTextureLanes];
     int n = 0;
-    for (int l = 0; l < kTextureLanes; ++l) {
-      if (!(same >> l & 1u)) continue;
-      const SurfaceTriangle& tri = s.triangles[hits.prim_id[l]];
-      const auto d = [&](int r, const float(*dp)[kTextureLanes]) {
-        return tri.duv_dp[r][0] * dp[0][l] + tri.duv_dp[r][1] * dp[1][l] +
-               tri.duv_dp[r][2] * dp[2][l];
-      };
-      packet.u[n] = tri.uv0[0] + hits.u[l] * tri.duv1[0] + hits.v[l] * tri.duv2[0];
-      packet.v[n] = tri.uv0[1] + hits.u[l] * tri.duv1[1] + hits.v[l] * tri.duv2[1];
-      packet.dudx[n] = d(0, hits.dpdx);
-      packet.dvdx[n] = d(1, hits.dpdx);
-      packet.dudy[n] = d(0, hits.dpdy);
-      packet.dvdy[n] = d(1, hits.dpdy);
-      lane_of[n++] = l;
+    bool one_triangle = same == kAll;
+    for (int l = 1; l < kTextureLanes && one_triangle; ++l) {
+      one_triangle = hits.prim_id[l] == hits.prim_id[0];
     }
-    for (int k = n; k < kTextureLanes; ++k) {  // unused lanes repeat the first
-      packet.u[k] = packet.u[0];
-      packet.v[k] = packet.v[0];
-      packet.dudx[k] = packet.dudx[0];
-      packet.dvdx[k] = packet.dvdx[0];
-      packet.dudy[k] = packet.dudy[0];
-      packet.dvdy[k] = packet.dvdy[0];
+    if (one_triangle) {
+      // Every lane on one triangle (adjacent pixels on a large quad): lane l
+      // is texture lane l, with the triangle looked up once.
+      const SurfaceTriangle& tri = s.triangles[hits.prim_id[0]];
+      for (int l = 0; l < kTextureLanes; ++l) {
+        ToTextureLane(tri, hits, l, packet, l);
+        lane_of[n++] = l;
+      }
+    } else {
+      for (int l = 0; l < kTextureLanes; ++l) {
+        if (!(same >> l & 1u)) continue;
+        ToTextureLane(s.triangles[hits.prim_id[l]], hits, l, packet, n);
+        lane_of[n++] = l;
+      }
+      for (int k = n; k < kTextureLanes; ++k) {  // unused lanes repeat the first
+        packet.u[k] = packet.u[0];
+        packet.v[k] = packet.v[0];
+        packet.dudx[k] = packet.dudx[0];
+        packet.dvdx[k] = packet.dvdx[0];
+        packet.dudy[k] = packet.dudy[0];
+        packet.dvdy[k] = packet.dvdy[0];
+      }
     }
     s.texture->SampleGrey(packet, out, kernel);
     for (int k = 0; k < n; ++k) albedo[lane_of[k]] = out[k] * s.factor.r;
