@@ -13,6 +13,7 @@ add_library(geoloc_renderer
   src/renderer.cpp
   src/scenario_renderer.cpp
   src/sensor.cpp
+  src/sensor_lanes.cpp
   src/tag_view.cpp
   src/texture.cpp
   src/texture_lanes.cpp

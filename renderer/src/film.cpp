@@ -21,6 +21,17 @@ Film::Film(int width, int height, int samples_per_pixel, bool grey)
   tag_.assign(n, -1);
 }
 
+void Film::MeanGreyRow(int y, float* out) const {
+  const float inv = 1.0f / static_cast<float>(spp_);
+  const size_t row = Index(0, y);
+  if (grey_) {
+    const float* sums = grey_sum_.data() + row;
+    for (int x = 0; x < width_; ++x) out[x] = sums[x] * inv;
+    return;
+  }
+  for (int x = 0; x < width_; ++x) out[x] = (sum_[row + x] * inv).Luminance();
+}
+
 void Film::WriteDepthExr(const std::string& path) const {
   WriteImageAtomically(path, width_, height_, 1, "float", depth_.data());
 }

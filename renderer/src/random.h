@@ -41,18 +41,59 @@ class Random {
   // Box-Muller pays a log, a square root and a sine or cosine.
   double Gaussian() {
     const Ziggurat& z = Ziggurat::Get();
-    for (;;) {
-      const std::uint64_t bits = Next();
-      const int i = static_cast<int>(bits & 127u);
-      const double u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * 0x1p-53) - 1.0;  // (-1, 1)
-      if (std::fabs(u) < z.ratio[i]) return u * z.x[i];  // inside the layer's rectangle
-      if (i == 0) return Tail(z.r, u < 0.0);             // the base layer's tail
-      const double x = u * z.x[i];
-      const double f0 = std::exp(-0.5 * (z.x[i] * z.x[i] - x * x));
-      const double f1 = std::exp(-0.5 * (z.x[i + 1] * z.x[i + 1] - x * x));
-      if (f1 + Uniform() * (f0 - f1) < 1.0) return x;
-    }
+    const std::uint64_t bits = Next();
+    const int i = static_cast<int>(bits & 127u);
+    const double u = 2.0 * ((static_cast<double>(bits >> 11) + 0.5) * 0x1p-53) - 1.0;  // (-1, 1)
+    if (std::fabs(u) < z.ratio[i]) return u * z.x[i];  // inside the layer's rectangle
+    return GaussianBeyondRectangle(i, u);
   }
+
+  // The rest of one ziggurat draw whose uniform `u` in (-1, 1) fell outside
+  // layer `layer`'s rectangle: the base layer's tail, or a wedge test, or a
+  // fresh draw (the method's retry). Also finishes the lane-parallel draws of
+  // sensor_lanes.h, whose rectangle test runs eight at a time.
+  double GaussianBeyondRectangle(int layer, double u) {
+    const Ziggurat& z = Ziggurat::Get();
+    if (layer == 0) return Tail(z.r, u < 0.0);  // the base layer's tail
+    const double x = u * z.x[layer];
+    const double f0 = std::exp(-0.5 * (z.x[layer] * z.x[layer] - x * x));
+    const double f1 = std::exp(-0.5 * (z.x[layer + 1] * z.x[layer + 1] - x * x));
+    if (f1 + Uniform() * (f0 - f1) < 1.0) return x;
+    return Gaussian();
+  }
+
+  // The layers: x[i] the right edge of layer i (x[0] = V / f(R), x[1] = R,
+  // x[128] = 0), each of area V under f(x) = exp(-x^2 / 2); ratio[i] =
+  // x[i + 1] / x[i], the part of layer i inside the next one's rectangle.
+  struct Ziggurat {
+    static constexpr int kLayers = 128;
+    static constexpr double kR = 3.442619855899;       // start of the tail
+    static constexpr double kV = 9.91256303526217e-3;  // area of each layer
+    double r = kR;
+    double x[kLayers + 1];
+    double ratio[kLayers];
+    float x_float[kLayers];  // x and ratio rounded to float, for the lane kernels
+    float ratio_float[kLayers];
+    Ziggurat() {
+      double f = std::exp(-0.5 * kR * kR);
+      x[0] = kV / f;
+      x[1] = kR;
+      x[kLayers] = 0.0;
+      for (int i = 2; i < kLayers; ++i) {
+        x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
+        f = std::exp(-0.5 * x[i] * x[i]);
+      }
+      for (int i = 0; i < kLayers; ++i) {
+        ratio[i] = x[i + 1] / x[i];
+        x_float[i] = static_cast<float>(x[i]);
+        ratio_float[i] = static_cast<float>(ratio[i]);
+      }
+    }
+    static const Ziggurat& Get() {
+      static const Ziggurat table;
+      return table;
+    }
+  };
 
   // Poisson with mean `lambda`: exact (Knuth) below 30, normal approximation
   // (mean lambda, variance lambda, clamped at 0) above.
@@ -73,33 +114,6 @@ class Random {
   }
 
  private:
-  // The layers: x[i] the right edge of layer i (x[0] = V / f(R), x[1] = R,
-  // x[128] = 0), each of area V under f(x) = exp(-x^2 / 2); ratio[i] =
-  // x[i + 1] / x[i], the part of layer i inside the next one's rectangle.
-  struct Ziggurat {
-    static constexpr int kLayers = 128;
-    static constexpr double kR = 3.442619855899;       // start of the tail
-    static constexpr double kV = 9.91256303526217e-3;  // area of each layer
-    double r = kR;
-    double x[kLayers + 1];
-    double ratio[kLayers];
-    Ziggurat() {
-      double f = std::exp(-0.5 * kR * kR);
-      x[0] = kV / f;
-      x[1] = kR;
-      x[kLayers] = 0.0;
-      for (int i = 2; i < kLayers; ++i) {
-        x[i] = std::sqrt(-2.0 * std::log(kV / x[i - 1] + f));
-        f = std::exp(-0.5 * x[i] * x[i]);
-      }
-      for (int i = 0; i < kLayers; ++i) ratio[i] = x[i + 1] / x[i];
-    }
-    static const Ziggurat& Get() {
-      static const Ziggurat table;
-      return table;
-    }
-  };
-
   // |x| > r from the normal's tail (Marsaglia 1964), signed.
   double Tail(double r, bool negative) {
     double x, y;

@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "random.h"
+#include "sensor_lanes.h"
 
 namespace geoloc::renderer {
 
@@ -22,6 +25,32 @@ std::string SensorOptions::Check() const {
   if (threads < 0) return "threads must be >= 0";
   return "";
 }
+
+namespace {
+
+// A linear value (after noise) as an 8-bit level.
+inline std::uint8_t Encode(float linear, bool linear_output, float inv_gamma) {
+  const float clamped = std::clamp(linear, 0.0f, 1.0f);
+  const float encoded = linear_output ? clamped : std::pow(clamped, inv_gamma);
+  // Round half up, as std::lround does for these non-negative values: the
+  // integer part plus one where the fraction (exact in float below 256) is
+  // at least a half. No library call, and the loop over a row vectorises.
+  const float level = encoded * 255.0f;
+  const int whole = static_cast<int>(level);
+  return static_cast<std::uint8_t>(whole + (level - static_cast<float>(whole) >= 0.5f ? 1 : 0));
+}
+
+// Restrict: the byte stores must not make the compiler reload the inputs.
+void EncodeRow(const float* __restrict linear, int n, bool linear_output, float inv_gamma,
+               std::uint8_t* __restrict out) {
+  if (linear_output) {
+    for (int x = 0; x < n; ++x) out[x] = Encode(linear[x], true, inv_gamma);
+  } else {
+    for (int x = 0; x < n; ++x) out[x] = Encode(linear[x], false, inv_gamma);
+  }
+}
+
+}  // namespace
 
 ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_index) {
   if (const std::string bad = o.Check(); !bad.empty()) {
@@ -39,6 +68,9 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
   const double read_variance = o.read_noise_e * o.read_noise_e;
   const bool linear_output = o.gamma == 1.0;  // no std::pow per pixel
 
+  const auto encode = [&](float linear) { return Encode(linear, linear_output, inv_gamma); };
+
+  // Colour, and noise-free grey: pixel by pixel.
   const auto develop_rows = [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
       Random rng(o.seed, frame_index, static_cast<std::uint64_t>(y));
@@ -59,20 +91,69 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
                     : rng.Poisson(mean) + o.read_noise_e * rng.Gaussian();
             linear = static_cast<float>(electrons / full_well);
           }
-          const float clamped = std::clamp(linear, 0.0f, 1.0f);
-          const float encoded = linear_output ? clamped : std::pow(clamped, inv_gamma);
-          // Round half up, as std::lround does for these non-negative values
-          // (the sum is exact in double), without its library call.
-          *out++ = static_cast<std::uint8_t>(static_cast<double>(encoded * 255.0f) + 0.5);
+          *out++ = encode(linear);
         }
       }
+    }
+  };
+
+  // Noisy grey (what the detector sees), a row at a time: the same model,
+  // the normals drawn eight pixels at a time (sensor_lanes.h), the draws the
+  // lanes leave and the dark pixels' exact Poisson finished in pixel order by
+  // the row's scalar generator.
+  const int padded =
+      (image.width + sensor_lanes::kLanes - 1) / sensor_lanes::kLanes * sensor_lanes::kLanes;
+  const float full_well_f = static_cast<float>(full_well);
+  const auto develop_grey_noisy_rows = [&](int y0, int y1) {
+    // The padding lanes are "bright", so that they never flag a dark pixel.
+    std::vector<float> mean(padded, sensor_lanes::kNormalFromElectrons), normal(padded),
+        linear(padded);
+    std::vector<std::int8_t> layer(padded);
+    const float gain = exposure;
+    const float well = full_well_f;
+    for (int y = y0; y < y1; ++y) {
+      Random rng(o.seed, frame_index, static_cast<std::uint64_t>(y));
+      sensor_lanes::LaneStreams streams(rng);
+      film.MeanGreyRow(y, mean.data());
+      float* const m = mean.data();
+      for (int x = 0; x < image.width; ++x)
+        m[x] = std::min(std::max(0.0f, m[x] * gain), 4.0f) * well;
+      sensor_lanes::DrawNormals(streams, padded, normal.data(), layer.data(), o.simd);
+      // About one pixel in 80 is left; skip eight at a time where none is.
+      for (int x0 = 0; x0 < image.width; x0 += sensor_lanes::kLanes) {
+        std::uint64_t word;
+        std::memcpy(&word, &layer[x0], sizeof word);
+        if (word == ~std::uint64_t{0}) continue;  // all eight -1
+        for (int x = x0; x < std::min(x0 + sensor_lanes::kLanes, image.width); ++x) {
+          if (layer[x] >= 0) {
+            normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
+          }
+        }
+      }
+      float* const e = linear.data();
+      const bool any_dark = sensor_lanes::ShotAndReadNoise(
+          m, normal.data(), padded, static_cast<float>(read_variance), e, o.simd);
+      for (int x = 0; any_dark && x < image.width; ++x) {
+        if (e[x] < 0.0f) {  // dark: exact Poisson shot noise, then the read noise
+          e[x] = static_cast<float>(rng.Poisson(m[x]) + o.read_noise_e * normal[x]);
+        }
+      }
+      for (int x = 0; x < image.width; ++x) e[x] /= well;
+      EncodeRow(e, image.width, linear_output, inv_gamma,
+                &image.pixels[static_cast<size_t>(y) * image.width]);
     }
   };
   const int threads = o.threads > 0 ? o.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, image.height, 16),
-                      [&](const tbb::blocked_range<int>& r) { develop_rows(r.begin(), r.end()); });
+                      [&](const tbb::blocked_range<int>& r) {
+                        if (noisy && image.channels == 1) {
+                          develop_grey_noisy_rows(r.begin(), r.end());
+                        } else {
+                          develop_rows(r.begin(), r.end());
+                        }
+                      });
   });
   return image;
 }

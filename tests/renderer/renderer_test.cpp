@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <random>
 #include <string>
@@ -224,6 +225,56 @@ TEST(Camera, InterpolatedSamplesMatchTheModelsUndistortion) {
     }
     // What the float table itself resolves (a float ray of x ~ 0.6 at f ~ 83 px).
     EXPECT_LT(worst_px, 2e-5) << "spp " << spp;
+  }
+}
+
+// The pixel centres come from a grid of undistorted nodes (camera.cpp
+// UndistortedCentres): at the bundled lens and a large image the grid is
+// coarse, under a strong lens on a small image it is fine, and either way
+// every centre is within the stated 1e-5 px (plus the float table's own
+// resolution) of the model's undistortion.
+TEST(Camera, CentresFromTheUndistortedGridMatchTheModel) {
+  struct Case {
+    const char* name;
+    int width, height;
+    double fov_deg;
+    scenes::Distortion distortion;
+  };
+  for (const Case& c :
+       {Case{"bundled lens, 1280 x 960", 1280, 960, 30.0, {-0.05, 0.01, 0, 0, 0}},
+        Case{"strong lens, 640 x 480", 640, 480, 60.0, {-0.3, 0.08, 0.002, -0.001, 0.0}}}) {
+    SCOPED_TRACE(c.name);
+    scenes::CameraIntrinsics k =
+        scenes::CameraIntrinsics::FromFieldOfView(c.width, c.height, c.fov_deg, true);
+    k.distortion = c.distortion;
+    const scenes::CameraModel model(k);
+    const TabulatedCamera camera(model, 1);
+    std::vector<Eigen::Vector2i> at;
+    for (int y = 0; y < c.height; ++y) {
+      for (int x = 0; x < c.width; ++x) {
+        const bool border = x < 3 || y < 3 || x >= c.width - 3 || y >= c.height - 3;
+        if (border || (x % 7 == 0 && y % 5 == 0)) at.emplace_back(x, y);
+      }
+    }
+    std::vector<Eigen::Vector2d> pixels;
+    for (const Eigen::Vector2i& p : at) pixels.emplace_back(p.x(), p.y());
+    const std::vector<Eigen::Vector2d> direct = model.NormalizedFromPixels(pixels);
+    double worst_px = 0.0;
+    for (size_t i = 0; i < at.size(); ++i) {
+      const CameraRay& r = camera.Ray(at[i].x(), at[i].y(), 0);
+      const double ulp = std::max(std::abs(std::nextafter(r.x, INFINITY) - r.x),
+                                  std::abs(std::nextafter(r.y, INFINITY) - r.y));
+      const double err = std::max(std::abs(r.x - direct[i].x()), std::abs(r.y - direct[i].y()));
+      worst_px = std::max(worst_px, (err - ulp) * k.fx_px);
+    }
+    EXPECT_LT(worst_px, 1e-5) << "grid step " << camera.grid_step_px() << " px";
+    if (c.width == 1280) {
+      EXPECT_GE(camera.grid_step_px(), 8);  // what makes set-up cheap
+    } else {
+      EXPECT_LT(camera.grid_step_px(), 16);  // the check refined the grid
+    }
+    std::cout << c.name << ": grid step " << camera.grid_step_px() << " px, worst " << worst_px
+              << " px beyond the float table\n";
   }
 }
 

@@ -1,5 +1,6 @@
-// The sensor stage against its model: the noise generator's normal draws
-// against the standard normal (moments and tail probabilities), and the
+// The sensor stage against its model: the noise generator's normal draws,
+// scalar and lane-parallel, against the standard normal (moments and tail
+// probabilities), and the
 // developed pixels of a flat film against the Poisson-Gaussian model's mean
 // and variance, in the normal and the exact-Poisson regime.
 #include "geoloc/renderer/sensor.h"
@@ -13,18 +14,17 @@
 
 #include "geoloc/renderer/film.h"
 #include "random.h"  // renderer/src: the generator is the sensor's own
+#include "sensor_lanes.h"
 
 namespace geoloc::renderer {
 namespace {
 
-TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
-  Random rng(1, 2, 3);
-  constexpr int kDraws = 4'000'000;
+// Moments and tail probabilities of n draws against the standard normal.
+void ExpectStandardNormal(const std::vector<double>& draws) {
   double m1 = 0, m2 = 0, m3 = 0, m4 = 0;
   const double limits[] = {1.0, 2.0, 3.0, 3.442619855899, 4.0};  // 3.44: the ziggurat's tail start
   int beyond[5] = {};
-  for (int i = 0; i < kDraws; ++i) {
-    const double x = rng.Gaussian();
+  for (const double x : draws) {
     ASSERT_TRUE(std::isfinite(x));
     m1 += x;
     m2 += x * x;
@@ -32,7 +32,7 @@ TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
     m4 += x * x * x * x;
     for (int k = 0; k < 5; ++k) beyond[k] += std::fabs(x) > limits[k];
   }
-  const double n = kDraws;
+  const double n = static_cast<double>(draws.size());
   // Standard errors: mean 1/sqrt(n), variance sqrt(2/n), skewness sqrt(6/n),
   // kurtosis sqrt(24/n); bounds at 5 of them.
   EXPECT_NEAR(m1 / n, 0.0, 5 * std::sqrt(1 / n));
@@ -43,6 +43,73 @@ TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
     const double p = std::erfc(limits[k] / std::sqrt(2.0));  // P(|x| > limit)
     const double sigma = std::sqrt(p * (1 - p) / n);
     EXPECT_NEAR(beyond[k] / n, p, 5 * sigma) << "|x| > " << limits[k];
+  }
+}
+
+constexpr int kDraws = 4'000'000;
+
+TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
+  Random rng(1, 2, 3);
+  std::vector<double> draws(kDraws);
+  for (double& x : draws) x = rng.Gaussian();
+  ExpectStandardNormal(draws);
+}
+
+// The sensor's lane-parallel draws (eight streams' rectangle tests, the rest
+// finished by the scalar generator, as Develop does), with both kernels.
+TEST(Random, LaneNormalsHaveTheStandardNormalsMomentsAndTails) {
+  for (const bool simd : {true, false}) {
+    SCOPED_TRACE(simd ? "AVX2 where the CPU has it" : "portable");
+    Random rng(4, 5, 6);
+    sensor_lanes::LaneStreams streams(rng);
+    constexpr int kRow = 1024;
+    std::vector<float> normal(kRow);
+    std::vector<std::int8_t> layer(kRow);
+    std::vector<double> draws;
+    draws.reserve(kDraws);
+    int finished_by_scalar = 0;
+    while (static_cast<int>(draws.size()) < kDraws) {
+      sensor_lanes::DrawNormals(streams, kRow, normal.data(), layer.data(), simd);
+      for (int x = 0; x < kRow; ++x) {
+        if (layer[x] >= 0) {
+          normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
+          ++finished_by_scalar;
+        }
+        draws.push_back(normal[x]);
+      }
+    }
+    ExpectStandardNormal(draws);
+    // Each of the 128 layers is drawn alike and leaves 1 - ratio of its
+    // draws to the scalar finish.
+    const Random::Ziggurat& z = Random::Ziggurat::Get();
+    double left = 0.0;
+    for (int i = 0; i < Random::Ziggurat::kLayers; ++i) left += (1.0 - z.ratio[i]) / 128.0;
+    const double n = static_cast<double>(draws.size());
+    EXPECT_NEAR(finished_by_scalar / n, left, 5 * std::sqrt(left * (1 - left) / n));
+  }
+}
+
+// The AVX2 and the portable kernels give the same image, bit for bit: a row
+// width that is not a multiple of the lanes, dark pixels (exact Poisson),
+// bright ones and clipped ones, with and without gamma.
+TEST(Sensor, SimdAndPortableKernelsGiveTheSameImage) {
+  const int w = 203, h = 37;
+  Film film(w, h, 4, true);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      for (int k = 0; k < 4; ++k) film.Add(x, y, Rgb(0.006f * static_cast<float>(x + y + k)));
+    }
+  }
+  for (const double gamma : {1.0, 2.2}) {
+    SensorOptions o;
+    o.electrons_at_white = 5000.0;
+    o.read_noise_e = 4.0;
+    o.gamma = gamma;
+    const ImageU8 simd = Develop(film, o, 7);
+    o.simd = false;
+    const ImageU8 portable = Develop(film, o, 7);
+    ASSERT_EQ(simd.pixels.size(), static_cast<size_t>(w * h));
+    EXPECT_EQ(simd.pixels, portable.pixels) << "gamma " << gamma;
   }
 }
 

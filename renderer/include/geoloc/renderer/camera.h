@@ -1,11 +1,14 @@
 #pragma once
 // Camera stage: makes the ray of each pixel sample. The one camera model is
-// scenes::CameraModel; a TabulatedCamera undistorts the pixel centres through
-// it once (CameraModel::NormalizedFromPixels, in parallel chunks) and keeps
-// the table, since OpenCV's iterative undistortion is too slow per ray. With
-// spp > 1 the sub-pixel samples are cubic (4 x 4 Lagrange) interpolations of
-// that table: the undistortion map is smooth, so they stay within 1e-6 px of
-// the model's own undistortion (round trip, tested) at a fraction of the cost.
+// scenes::CameraModel; a TabulatedCamera undistorts through it once
+// (CameraModel::NormalizedFromPixels, in parallel chunks) and keeps the
+// table, since OpenCV's iterative undistortion is too slow per ray. It
+// undistorts a grid of pixel centres (every 16th to every one, the coarsest
+// whose bicubic interpolation stays within 1e-5 px of the model, checked
+// at build time), interpolates the other centres, and with spp > 1 the
+// sub-pixel samples too (4 x 4 Lagrange): the undistortion map is smooth, so
+// they stay within 1e-5 px of the model's own undistortion (tested) at a
+// fraction of the cost.
 //
 // Pixels follow OpenCV (docs/conventions.md): pixel (i, j) covers
 // [i - 0.5, i + 0.5] x [j - 0.5, j + 0.5] and its centre is (i, j).
@@ -77,12 +80,16 @@ class TabulatedCamera final : public Camera {
   const CameraRay* Row(int y, int sample) const override {
     return &rays_[(static_cast<size_t>(sample) * window_.height + y) * window_.width];
   }
+  // Spacing of the grid of pixel centres undistorted through the model
+  // (1: every centre), pixels; see camera.cpp UndistortedCentres.
+  int grid_step_px() const { return grid_step_px_; }
 
  private:
   PixelWindow window_;
   int spp_ = 1;
   int n_ = 1;
   int central_ = 0;
+  int grid_step_px_ = 1;
   std::vector<CameraRay> rays_;  // (sample, row, column)
 };
 

@@ -42,6 +42,9 @@ class Film {
     const float inv = 1.0f / static_cast<float>(spp_);
     return grey_ ? Rgb(grey_sum_[Index(x, y)] * inv) : sum_[Index(x, y)] * inv;
   }
+  // Mean grey radiance of row y into out[0, width): the grey channel of a
+  // grey film, the luminance of an RGB one (as Mean(x, y) and Luminance()).
+  void MeanGreyRow(int y, float* out) const;
   float Depth(int x, int y) const { return depth_[Index(x, y)]; }
   int Tag(int x, int y) const { return tag_[Index(x, y)]; }
 

@@ -1,8 +1,10 @@
 #pragma once
 // Sensor stage: a film's linear radiance -> exposure -> Poisson-Gaussian
-// noise -> gamma -> 8-bit pixels. Noise is drawn from a generator seeded by
+// noise -> gamma -> 8-bit pixels. Noise is drawn from generators seeded by
 // (seed, frame index, row), so an image does not depend on how many threads
-// made it.
+// made it. Shot noise is Poisson: exact below a mean of 30 electrons, above
+// it the normal approximation, drawn together with the read noise as one
+// normal of variance mean + read_noise_e^2.
 #include <cstdint>
 #include <string>
 
@@ -19,6 +21,7 @@ struct SensorOptions {
   std::uint64_t seed = 1;           // noise seed
   bool rgb = false;                 // 3 channels; else grey (Rec. 709 luminance)
   int threads = 0;                  // rows in parallel (0 = all cores); does not change the result
+  bool simd = true;  // AVX2 kernels where the CPU has them (false: portable; same bits)
 
   // Empty when valid.
   std::string Check() const;
