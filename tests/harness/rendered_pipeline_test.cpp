@@ -12,6 +12,7 @@
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/source_config.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {
@@ -37,7 +38,7 @@ TEST_P(RenderedPipeline, LocatesTheTargetWithinTheSyntheticSpread) {
   const scenes::Scenario s = scenes::LoadScenario(path, sets);
   ASSERT_LE(FrameCount(s), 60);
 
-  RenderedObservationSource source(s, 1, 0);
+  RenderedObservationSource source(s, 1, 0, RenderedSourceOptionsFor(s, 0));
   const Observations obs = CollectObservations(s, source);
   const DetectionStats det = SummarizeDetections(obs);
   const RunResult rendered = EstimateAndScore(s, obs, 0);
