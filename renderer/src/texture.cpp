@@ -113,6 +113,33 @@ void MipTexture::BuildChain() {
     lane_levels_.width[k] = level.width;
     lane_levels_.height[k] = level.height;
     lane_levels_.offset[k] = static_cast<int>(level.offset);
+    // The AVX2 kernel computes the sizes as width >> k (texture_lanes.cpp).
+    if (level.width != levels_[0].width >> k || level.height != levels_[0].height >> k) {
+      throw std::logic_error("MipTexture: the mip chain must halve exactly");
+    }
+  }
+  size_t padded = 0;
+  for (int k = 0; k < lane_levels_.count; ++k) {
+    padded += static_cast<size_t>(levels_[k].width + 2) * levels_[k].height;
+  }
+  if (padded > static_cast<size_t>(INT32_MAX)) {
+    throw std::length_error("MipTexture: a one-channel texture of more than 2^31 texels");
+  }
+  lane_pairs_.assign(padded, 0.0f);
+  size_t at = 0;
+  const bool repeat = wrap_ == TextureWrap::kRepeat;
+  for (int k = 0; k < lane_levels_.count; ++k) {
+    const Level& level = levels_[k];
+    lane_levels_.pair_offset[k] = static_cast<int>(at);
+    const float* in = LevelTexels(k);
+    for (int y = 0; y < level.height; ++y) {
+      const float* row = in + static_cast<size_t>(y) * level.width;
+      float* out = lane_pairs_.data() + at;
+      out[0] = repeat ? row[level.width - 1] : row[0];
+      std::copy(row, row + level.width, out + 1);
+      out[level.width + 1] = repeat ? row[0] : row[level.width - 1];
+      at += static_cast<size_t>(level.width) + 2;
+    }
   }
 }
 

@@ -153,16 +153,52 @@ struct Lanes8 {
 // Each lane's level: its sizes and where its texels start.
 struct Level8 {
   __m256 fw, fh;
-  __m256i w, h, off;
+  __m256i w, h, off;  // off: the level's first float in the padded rows
 };
 
+// The sizes need no table: the chain halves exactly (BuildChain), so level
+// k is width >> k by height >> k, and their floats are those ints converted,
+// as fwidth and fheight are. The offsets of up to 16 levels (textures up to
+// 32768 texels a side) are two in-register permutes, beyond that a gather.
 __attribute__((target("avx2"))) inline Level8 GatherLevel8(const LevelTable& t, __m256i level) {
-  return {_mm256_i32gather_ps(t.fwidth, level, 4), _mm256_i32gather_ps(t.fheight, level, 4),
-          _mm256_i32gather_epi32(t.width, level, 4), _mm256_i32gather_epi32(t.height, level, 4),
-          _mm256_i32gather_epi32(t.offset, level, 4)};
+  const __m256i w = _mm256_srlv_epi32(_mm256_set1_epi32(t.width[0]), level);
+  const __m256i h = _mm256_srlv_epi32(_mm256_set1_epi32(t.height[0]), level);
+  __m256i off;
+  if (t.count <= 16) {
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset));
+    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset + 8));
+    off = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(lo, level),
+                             _mm256_permutevar8x32_epi32(hi, level),
+                             _mm256_cmpgt_epi32(level, _mm256_set1_epi32(7)));
+  } else {
+    off = _mm256_i32gather_epi32(t.pair_offset, level, 4);
+  }
+  return {_mm256_cvtepi32_ps(w), _mm256_cvtepi32_ps(h), w, h, off};
 }
 
-__attribute__((target("avx2"))) inline __m256 Bilinear8(const Level8& level, const float* texels,
+// Two texels of a row for each of 8 lanes: the floats at pairs + index and
+// pairs + index + 1, as two 4-lane 64-bit gathers (half the elements of four
+// 32-bit gathers), split into the left and the right texels.
+__attribute__((target("avx2"))) inline void GatherPairs8(const float* pairs, __m256i index,
+                                                         __m256* left, __m256* right) {
+  const auto* base = reinterpret_cast<const long long*>(pairs);
+  const __m256 a = _mm256_castsi256_ps(
+      _mm256_i32gather_epi64(base, _mm256_castsi256_si128(index), 4));  // lanes 0-3
+  const __m256 b = _mm256_castsi256_ps(
+      _mm256_i32gather_epi64(base, _mm256_extracti128_si256(index, 1), 4));  // lanes 4-7
+  // Per 128-bit half: evens (left texels) and odds (right texels) of a and b
+  // give lanes 0 1 4 5 | 2 3 6 7; the 64-bit permute puts them in order.
+  const __m256 even = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 odd = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
+  *left = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(even), _MM_SHUFFLE(3, 1, 2, 0)));
+  *right = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(odd), _MM_SHUFFLE(3, 1, 2, 0)));
+}
+
+// One bilinear tap per lane, BilinearLanes step for step, its texels read
+// from the padded rows (MipTexture::lane_pairs_): the wrap or clamp of
+// column ix and ix + 1 is the padded pair at ix + 1, ix clamped to
+// [-1, width - 1], so the texel values, and with them the sum, are the same.
+__attribute__((target("avx2"))) inline __m256 Bilinear8(const Level8& level, const float* pairs,
                                                         bool repeat, __m256 u, __m256 v,
                                                         __m256 weight, __m256 acc) {
   const __m256 fw = level.fw;
@@ -193,28 +229,27 @@ __attribute__((target("avx2"))) inline __m256 Bilinear8(const Level8& level, con
   const __m256i iy = _mm256_cvttps_epi32(yf);
   const __m256i ione = _mm256_set1_epi32(1);
   const __m256i zero = _mm256_setzero_si256();
-  const __m256i ix1 = _mm256_add_epi32(ix, ione);
   const __m256i iy1 = _mm256_add_epi32(iy, ione);
   const __m256i wm1 = _mm256_sub_epi32(w, ione);
   const __m256i hm1 = _mm256_sub_epi32(h, ione);
-  __m256i x0, x1, y0, y1;
-  if (repeat) {  // texel -1 is texel w - 1, texel w is texel 0
-    x0 = _mm256_blendv_epi8(ix, wm1, _mm256_cmpgt_epi32(zero, ix));
-    x1 = _mm256_blendv_epi8(ix1, zero, _mm256_cmpgt_epi32(ix1, wm1));
+  // Padded column of the pair: ix + 1, ix in [-1, w - 1] (repeat keeps it
+  // there already; clamp's -2 and w, w + 1 read the same edge texel twice).
+  const __m256i column =
+      _mm256_add_epi32(_mm256_min_epi32(_mm256_max_epi32(ix, _mm256_set1_epi32(-1)), wm1), ione);
+  __m256i y0, y1;
+  if (repeat) {  // row -1 is row h - 1, row h is row 0
     y0 = _mm256_blendv_epi8(iy, hm1, _mm256_cmpgt_epi32(zero, iy));
     y1 = _mm256_blendv_epi8(iy1, zero, _mm256_cmpgt_epi32(iy1, hm1));
   } else {
-    x0 = _mm256_min_epi32(_mm256_max_epi32(ix, zero), wm1);
-    x1 = _mm256_min_epi32(_mm256_max_epi32(ix1, zero), wm1);
     y0 = _mm256_min_epi32(_mm256_max_epi32(iy, zero), hm1);
     y1 = _mm256_min_epi32(_mm256_max_epi32(iy1, zero), hm1);
   }
-  const __m256i row0 = _mm256_add_epi32(off, _mm256_mullo_epi32(y0, w));
-  const __m256i row1 = _mm256_add_epi32(off, _mm256_mullo_epi32(y1, w));
-  const __m256 t00 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row0, x0), 4);
-  const __m256 t10 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row0, x1), 4);
-  const __m256 t01 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row1, x0), 4);
-  const __m256 t11 = _mm256_i32gather_ps(texels, _mm256_add_epi32(row1, x1), 4);
+  const __m256i stride = _mm256_add_epi32(w, _mm256_set1_epi32(2));
+  const __m256i row0 = _mm256_add_epi32(off, _mm256_mullo_epi32(y0, stride));
+  const __m256i row1 = _mm256_add_epi32(off, _mm256_mullo_epi32(y1, stride));
+  __m256 t00, t10, t01, t11;
+  GatherPairs8(pairs, _mm256_add_epi32(row0, column), &t00, &t10);
+  GatherPairs8(pairs, _mm256_add_epi32(row1, column), &t01, &t11);
   const __m256 bx = _mm256_sub_ps(one, ax);
   const __m256 by = _mm256_sub_ps(one, ay);
   const __m256 w00 = _mm256_mul_ps(_mm256_mul_ps(bx, by), weight);
@@ -227,7 +262,7 @@ __attribute__((target("avx2"))) inline __m256 Bilinear8(const Level8& level, con
   return _mm256_add_ps(acc, sum);
 }
 
-__attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const float* texels,
+__attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const float* pairs,
                                                      bool repeat, const TextureLanes& in, int base,
                                                      float* out) {
   const __m256 dudx = _mm256_loadu_ps(in.dudx + base);
@@ -311,11 +346,11 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
                               _mm256_set1_ps(0.5f)));
     const __m256 tu = _mm256_add_ps(u, _mm256_mul_ps(s, mu));
     const __m256 tv = _mm256_add_ps(v, _mm256_mul_ps(s, mv));
-    acc = Bilinear8(fine_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_fine), acc);
+    acc = Bilinear8(fine_level, pairs, repeat, tu, tv, _mm256_and_ps(active, w_fine), acc);
     // Magnified lanes (lod <= 0: at 4 spp most of the ground) have no
     // coarse level; adding its zero-weight tap would not change the sum.
     if (any_coarse) {
-      acc = Bilinear8(coarse_level, texels, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
+      acc = Bilinear8(coarse_level, pairs, repeat, tu, tv, _mm256_and_ps(active, w_coarse), acc);
     }
   }
   _mm256_storeu_ps(out + base, acc);
@@ -328,8 +363,8 @@ void MipTexture::SampleGrey(const TextureLanes& lanes, float* out, TextureKernel
   const LevelTable& table = lane_levels_;
   const bool repeat = wrap_ == TextureWrap::kRepeat;
   if (kernel == TextureKernel::kAuto && CpuHasAvx2()) {
-    SampleGrey8Avx2(table, texels_.data(), repeat, lanes, 0, out);
-    SampleGrey8Avx2(table, texels_.data(), repeat, lanes, 8, out);
+    SampleGrey8Avx2(table, lane_pairs_.data(), repeat, lanes, 0, out);
+    SampleGrey8Avx2(table, lane_pairs_.data(), repeat, lanes, 8, out);
     return;
   }
   SampleGreyPortable(table, texels_.data(), repeat, lanes, out);

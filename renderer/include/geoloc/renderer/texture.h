@@ -46,6 +46,9 @@ struct TextureLevelTable {
   int width[kMaxLevels] = {};
   int height[kMaxLevels] = {};
   int offset[kMaxLevels] = {};  // first texel of the level
+  // The padded copy (MipTexture::lane_pairs_): rows of width + 2 texels, so
+  // that texels x and x + 1 of a bilinear tap are adjacent for every x.
+  int pair_offset[kMaxLevels] = {};  // first float of the level's padded rows
   int count = 0;
 };
 }  // namespace detail
@@ -114,6 +117,11 @@ class MipTexture {
   std::vector<Level> levels_;
   std::vector<float> texels_;              // every level, channels_ floats per texel, row-major
   detail::TextureLevelTable lane_levels_;  // one-channel textures (BuildChain)
+  // One-channel textures: each level's rows with one texel more on either
+  // side, what the wrap reads there (repeat: the far edge; clamp: the near
+  // one). A bilinear tap's two texels of a row are then one 64-bit load at
+  // padded column ix + 1, for ix in [-1, width - 1] (texture_lanes.cpp).
+  std::vector<float> lane_pairs_;
   TextureWrap wrap_;
   int channels_ = 3;
 };
