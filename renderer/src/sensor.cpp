@@ -119,7 +119,7 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
       for (int x = 0; x < image.width; ++x)
         m[x] = std::min(std::max(0.0f, m[x] * gain), 4.0f) * well;
       sensor_lanes::DrawNormals(streams, padded, normal.data(), layer.data(), o.simd);
-      // About one pixel in 80 is left; skip eight at a time where none is.
+      // About one draw in 36 is left (2.8 %); skip eight at a time where none is.
       for (int x0 = 0; x0 < image.width; x0 += sensor_lanes::kLanes) {
         std::uint64_t word;
         std::memcpy(&word, &layer[x0], sizeof word);

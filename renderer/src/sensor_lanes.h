@@ -3,7 +3,7 @@
 // xoshiro128** streams feed the ziggurat's rectangle test, and the shot plus
 // read noise of bright pixels (mean >= kNormalFromElectrons) is one normal
 // draw. What the lanes cannot finish (a draw outside its layer's rectangle,
-// about 1.2%, and dark pixels, whose shot noise is an exact Poisson) the
+// about 2.8%, and dark pixels, whose shot noise is an exact Poisson) the
 // caller finishes with a scalar Random (random.h), in pixel order.
 //
 // Two kernels, chosen at run time: AVX2 and a portable twin that performs the
@@ -28,7 +28,8 @@ struct LaneStreams {
 
 // One standard normal per pixel of a row of `n` pixels (n a multiple of
 // kLanes; pixel x is lane x % 8, draw x / 8). Where the ziggurat's
-// rectangle test fails, normal[x] holds the draw's uniform u in (-1, 1),
+// rectangle test fails, normal[x] holds the draw's uniform u in (-1, 1)
+// (23 bits; the layer takes 7 others of the 32-bit draw),
 // layer[x] its layer (0..127), and the caller finishes it with
 // Random::GaussianBeyondRectangle; elsewhere layer[x] is -1.
 void DrawNormals(LaneStreams& streams, int n, float* normal, std::int8_t* layer, bool simd);
