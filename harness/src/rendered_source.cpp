@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "geoloc/harness/source_config.h"
 #include "geoloc/renderer/scenario_renderer.h"
 #include "geoloc/scenes/trajectory.h"
 
@@ -36,6 +37,10 @@ int FindRole(const scenes::Scenario& s, scenes::TagRole role) {
 }
 
 }  // namespace
+
+RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& scenario,
+                                                     std::uint64_t seed, std::uint64_t run_index)
+    : RenderedObservationSource(scenario, seed, run_index, RenderedSourceOptionsFor(scenario, 0)) {}
 
 RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& scenario,
                                                      std::uint64_t seed, std::uint64_t run_index,

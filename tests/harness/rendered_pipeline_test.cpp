@@ -12,7 +12,6 @@
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {
@@ -38,7 +37,7 @@ TEST_P(RenderedPipeline, LocatesTheTargetWithinTheSyntheticSpread) {
   const scenes::Scenario s = scenes::LoadScenario(path, sets);
   ASSERT_LE(FrameCount(s), 60);
 
-  RenderedObservationSource source(s, 1, 0, RenderedSourceOptionsFor(s, 0));
+  RenderedObservationSource source(s, 1, 0);  // the scenario's detector block
   const Observations obs = CollectObservations(s, source);
   const DetectionStats det = SummarizeDetections(obs);
   const RunResult rendered = EstimateAndScore(s, obs, 0);
@@ -85,6 +84,16 @@ INSTANTIATE_TEST_SUITE_P(Tags, RenderedPipeline,
                          ::testing::Values(Case{"overflight", "overflight_tags.yaml", "1.75"},
                                            Case{"loiter", "loiter_tags.yaml", "0.59"}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// Without explicit options the source takes the scenario's detector block.
+TEST(RenderedSource, TakesTheScenariosDetectorSettings) {
+  const scenes::Scenario s =
+      scenes::LoadScenario(std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml",
+                           {"detector.quad_decimate=2", "detector.max_hamming=1"});
+  const RenderedObservationSource source(s, 1, 0);
+  EXPECT_EQ(source.options().detector.quad_decimate, 2.0);
+  EXPECT_EQ(source.options().max_hamming, 1);
+}
 
 TEST(RenderedSource, ScenarioWithoutAWorldIsAClearError) {
   const scenes::Scenario s =

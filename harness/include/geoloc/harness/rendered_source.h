@@ -41,9 +41,14 @@ struct RenderedFrameStats {
 class RenderedObservationSource : public ObservationSource {
  public:
   // Throws with a message naming the field when the scenario has no world,
-  // no GOI or target tag, or a bad detector setting.
+  // no GOI or target tag, or a bad detector setting. Without `options`, the
+  // scenario's detector block and all cores (RenderedSourceOptionsFor), as
+  // `geoloc run` uses; a default-constructed RenderedSourceOptions would
+  // ignore that block.
   RenderedObservationSource(const scenes::Scenario& scenario, std::uint64_t seed,
-                            std::uint64_t run_index, const RenderedSourceOptions& options = {});
+                            std::uint64_t run_index);
+  RenderedObservationSource(const scenes::Scenario& scenario, std::uint64_t seed,
+                            std::uint64_t run_index, const RenderedSourceOptions& options);
   ~RenderedObservationSource() override;
 
   int frame_count() const override { return frame_count_; }
@@ -53,6 +58,7 @@ class RenderedObservationSource : public ObservationSource {
   const renderer::RenderedFrame& last_frame() const { return *last_frame_; }
   const RenderedFrameStats& last_stats() const { return last_stats_; }
   const renderer::FrameRenderer& renderer() const { return *renderer_; }
+  const RenderedSourceOptions& options() const { return options_; }  // families filled in
 
  private:
   PointSighting Sight(int tag_index, const std::vector<AprilTagDetection>& detections) const;
