@@ -94,15 +94,21 @@ TEST(AprilTagDetector, AxisAlignedTagIsFoundInOpenCvPixels) {
   }
 }
 
+// The detector's own accuracy, with no renderer in the way: 48 tags drawn by
+// exact area coverage at varied rotation, foreshortening, size and sub-pixel
+// position. Its rms is what every rendered check is compared with; its
+// maximum shows where a per-tag bound meets the detector's floor (docs/
+// renderer.md: the backends' 0.1 px bound over 108 views).
 TEST(AprilTagDetector, ObliqueTagsSetTheDetectorsOwnAccuracy) {
   renderer::AprilTagFamily family("tag36h11");
   AprilTagDetector detector;
-  double sq = 0.0, sq_centre = 0.0;
+  double sq = 0.0, sq_centre = 0.0, max_centre = 0.0;
   int n = 0;
-  for (int k = 0; k < 6; ++k) {
-    const double a = 0.3 + 0.4 * k;
-    const double sx = 22.0, sy = 11.0 + 2.0 * k;  // foreshortened
-    const Eigen::Vector2d c(60.3 + 0.17 * k, 40.6 - 0.11 * k);
+  constexpr int kCases = 48;
+  for (int k = 0; k < kCases; ++k) {
+    const double a = 0.3 + 0.131 * k;
+    const double sx = 16.0 + (k % 4) * 3.0, sy = sx * (0.5 + 0.1 * (k % 5));  // foreshortened
+    const Eigen::Vector2d c(60.0 + 0.37 * (k % 7) / 7.0 * 2.7, 40.0 + 0.53 * (k % 11) / 11.0 * 1.9);
     const Eigen::Vector2d ex(std::cos(a), std::sin(a)), ey(-std::sin(a), std::cos(a));
     const std::array<Eigen::Vector2d, 4> corners = {c - sx * ex + sy * ey, c + sx * ex + sy * ey,
                                                     c + sx * ex - sy * ey, c - sx * ex - sy * ey};
@@ -110,14 +116,15 @@ TEST(AprilTagDetector, ObliqueTagsSetTheDetectorsOwnAccuracy) {
     const auto found = detector.Detect(image.data(), 120, 80);
     ASSERT_EQ(found.size(), 1u) << "case " << k;
     sq_centre += (found[0].centre_px - c).squaredNorm();
+    max_centre = std::max(max_centre, (found[0].centre_px - c).norm());
     for (int i = 0; i < 4; ++i) {
       sq += (found[0].corners_px[i] - corners[i]).squaredNorm();
       ++n;
     }
   }
-  std::printf("pixel-space tags: centre rms %.3f px, corner rms %.3f px\n",
-              std::sqrt(sq_centre / 6), std::sqrt(sq / n));
-  EXPECT_LT(std::sqrt(sq_centre / 6), 0.1);
+  std::printf("pixel-space tags (%d): centre rms %.3f px, max %.3f px; corner rms %.3f px\n",
+              kCases, std::sqrt(sq_centre / kCases), max_centre, std::sqrt(sq / n));
+  EXPECT_LT(std::sqrt(sq_centre / kCases), 0.1);
   EXPECT_LT(std::sqrt(sq / n), 0.3);
 }
 
