@@ -448,13 +448,16 @@ bool OsmesaScenarioRenderer::ShadowMask(const View& view, const CameraPose& pose
 }
 
 OsmesaScenarioRenderer::~OsmesaScenarioRenderer() {
-  if (scene_ && !scene_->textures.empty()) {
-    try {
-      context_->Park();
+  try {
+    // Off the scene's colour buffer (RenderFilm leaves it current) before
+    // the scene frees it: OSMesa flushes into the current buffer when
+    // another context is made current.
+    if (context_) context_->Park();
+    if (scene_ && !scene_->textures.empty()) {
       glDeleteTextures(static_cast<GLsizei>(scene_->textures.size()), scene_->textures.data());
-    } catch (const std::exception&) {
-      // The context goes with its textures anyway.
     }
+  } catch (const std::exception&) {
+    // The context goes with its textures anyway.
   }
 }
 
@@ -561,7 +564,16 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
           const int r0 = pass == 0 ? 0 : std::max(0, box.y0 - ty0);
           const int r1 = pass == 0 ? th : std::min(th, box.y1 - ty0);
           if (c0 >= c1 || r0 >= r1) continue;
-          sc.tile.resize(static_cast<size_t>(tw) * th * 4);
+          // The colour buffer stays current between draws and frames:
+          // switching llvmpipe to another buffer size and back makes it
+          // reallocate its framebuffer, which cost most of a frame in fresh
+          // pages. So the buffer is sized once for the largest tile and only
+          // leaves (Park) before it grows or goes away.
+          const size_t largest = static_cast<size_t>(max_w) * max_h;
+          if (sc.tile.size() < 4 * largest) {
+            context_->Park();
+            sc.tile.resize(4 * largest);
+          }
           sc.tile_depth.resize(static_cast<size_t>(tw) * th);
           context_->MakeCurrent(sc.tile.data(), tw, th);
           glViewport(0, 0, tw, th);
@@ -652,7 +664,6 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
           }
         }
       }
-      context_->Park();  // sc.tile may be reallocated before the next draw
     };
     draw_pass(0);
     if (sc.shadow.enabled && ShadowMask(view, pose)) {
