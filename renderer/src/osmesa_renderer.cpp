@@ -544,8 +544,9 @@ Film OsmesaScenarioRenderer::RenderFilm(const std::vector<CameraPose>& sample_po
           });
     });
 
-    sc.image.assign(static_cast<size_t>(view.width) * view.height * 4, 0.0f);
-    sc.depth.assign(static_cast<size_t>(view.width) * view.height, 0.0f);
+    // Pass 0 writes every pixel of both (its tiles cover the view).
+    sc.image.resize(static_cast<size_t>(view.width) * view.height * 4);
+    sc.depth.resize(static_cast<size_t>(view.width) * view.height);
     const int tile = options_.max_tile_px;
     const int max_w = std::min(tile, context_->max_width());
     const int max_h = std::min(tile, context_->max_height());
