@@ -106,6 +106,11 @@ void MipTexture::BuildChain() {
     throw std::length_error("MipTexture: a one-channel texture of more than 2^31 texels");
   }
   lane_levels_.count = std::min(level_count(), detail::TextureLevelTable::kMaxLevels);
+  // The AVX2 kernel looks level offsets up in two registers of 8; more than
+  // 16 levels would take 2^32 texels, which the check above refuses.
+  if (lane_levels_.count > 16) {
+    throw std::logic_error("MipTexture: more than 16 mip levels in a one-channel texture");
+  }
   for (int k = 0; k < lane_levels_.count; ++k) {
     const Level& level = levels_[k];
     lane_levels_.fwidth[k] = level.fwidth;

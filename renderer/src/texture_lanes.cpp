@@ -158,21 +158,18 @@ struct Level8 {
 
 // The sizes need no table: the chain halves exactly (BuildChain), so level
 // k is width >> k by height >> k, and their floats are those ints converted,
-// as fwidth and fheight are. The offsets of up to 16 levels (textures up to
-// 32768 texels a side) are two in-register permutes, beyond that a gather.
+// as fwidth and fheight are. The offsets are two in-register permutes of
+// 8 levels each: a chain has at most 16 levels, since a 17th needs both
+// sides divisible by 2^16, 2^32 texels, beyond what a one-channel texture
+// may hold (BuildChain checks both).
 __attribute__((target("avx2"))) inline Level8 GatherLevel8(const LevelTable& t, __m256i level) {
   const __m256i w = _mm256_srlv_epi32(_mm256_set1_epi32(t.width[0]), level);
   const __m256i h = _mm256_srlv_epi32(_mm256_set1_epi32(t.height[0]), level);
-  __m256i off;
-  if (t.count <= 16) {
-    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset));
-    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset + 8));
-    off = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(lo, level),
-                             _mm256_permutevar8x32_epi32(hi, level),
-                             _mm256_cmpgt_epi32(level, _mm256_set1_epi32(7)));
-  } else {
-    off = _mm256_i32gather_epi32(t.pair_offset, level, 4);
-  }
+  const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset));
+  const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset + 8));
+  const __m256i off = _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(lo, level),
+                                         _mm256_permutevar8x32_epi32(hi, level),
+                                         _mm256_cmpgt_epi32(level, _mm256_set1_epi32(7)));
   return {_mm256_cvtepi32_ps(w), _mm256_cvtepi32_ps(h), w, h, off};
 }
 
