@@ -68,8 +68,6 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
   const double read_variance = o.read_noise_e * o.read_noise_e;
   const bool linear_output = o.gamma == 1.0;  // no std::pow per pixel
 
-  const auto encode = [&](float linear) { return Encode(linear, linear_output, inv_gamma); };
-
   // Colour, and noise-free grey: pixel by pixel.
   const auto develop_rows = [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
@@ -91,7 +89,7 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
                     : rng.Poisson(mean) + o.read_noise_e * rng.Gaussian();
             linear = static_cast<float>(electrons / full_well);
           }
-          *out++ = encode(linear);
+          *out++ = Encode(linear, linear_output, inv_gamma);
         }
       }
     }

@@ -102,15 +102,8 @@ void MipTexture::BuildChain() {
     level.pow2 = (level.width & (level.width - 1)) == 0 && (level.height & (level.height - 1)) == 0;
   }
   if (c != 1) return;
-  if (texels_.size() > static_cast<size_t>(INT32_MAX)) {
-    throw std::length_error("MipTexture: a one-channel texture of more than 2^31 texels");
-  }
   lane_levels_.count = std::min(level_count(), detail::TextureLevelTable::kMaxLevels);
-  // The AVX2 kernel looks level offsets up in two registers of 8; more than
-  // 16 levels would take 2^32 texels, which the check above refuses.
-  if (lane_levels_.count > 16) {
-    throw std::logic_error("MipTexture: more than 16 mip levels in a one-channel texture");
-  }
+  size_t padded = 0;  // the padded copy's floats, more than texels_ holds
   for (int k = 0; k < lane_levels_.count; ++k) {
     const Level& level = levels_[k];
     lane_levels_.fwidth[k] = level.fwidth;
@@ -122,13 +115,16 @@ void MipTexture::BuildChain() {
     if (level.width != levels_[0].width >> k || level.height != levels_[0].height >> k) {
       throw std::logic_error("MipTexture: the mip chain must halve exactly");
     }
+    padded += static_cast<size_t>(level.width + 2) * level.height;
   }
-  size_t padded = 0;
-  for (int k = 0; k < lane_levels_.count; ++k) {
-    padded += static_cast<size_t>(levels_[k].width + 2) * levels_[k].height;
-  }
+  // Both copies are indexed with ints.
   if (padded > static_cast<size_t>(INT32_MAX)) {
     throw std::length_error("MipTexture: a one-channel texture of more than 2^31 texels");
+  }
+  // The AVX2 kernel looks level offsets up in two registers of 8; more than
+  // 16 levels would take 2^32 texels, which the check above refuses.
+  if (lane_levels_.count > 16) {
+    throw std::logic_error("MipTexture: more than 16 mip levels in a one-channel texture");
   }
   lane_pairs_.assign(padded, 0.0f);
   size_t at = 0;

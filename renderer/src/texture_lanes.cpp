@@ -143,13 +143,6 @@ void SampleGreyPortable(const LevelTable& t, const float* texels, bool repeat,
   for (int l = 0; l < kLanes; ++l) out[l] = acc[l];
 }
 
-// The AVX2 kernel, lanes [base, base + 8) of the packet: SampleGreyPortable
-// step for step.
-struct Lanes8 {
-  __m256 fine_w, coarse_w, mu, mv, inv, u, v;
-  __m256i taps, fine, coarse;
-};
-
 // Each lane's level: its sizes and where its texels start.
 struct Level8 {
   __m256 fw, fh;
@@ -162,7 +155,7 @@ struct Level8 {
 // 8 levels each: a chain has at most 16 levels, since a 17th needs both
 // sides divisible by 2^16, 2^32 texels, beyond what a one-channel texture
 // may hold (BuildChain checks both).
-__attribute__((target("avx2"))) inline Level8 GatherLevel8(const LevelTable& t, __m256i level) {
+__attribute__((target("avx2"))) inline Level8 LevelLanes8(const LevelTable& t, __m256i level) {
   const __m256i w = _mm256_srlv_epi32(_mm256_set1_epi32(t.width[0]), level);
   const __m256i h = _mm256_srlv_epi32(_mm256_set1_epi32(t.height[0]), level);
   const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.pair_offset));
@@ -331,8 +324,8 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
   int max_taps = 1;
   for (int l = 0; l < 8; ++l) max_taps = std::max(max_taps, taps[l]);
   const __m256 single = _mm256_castsi256_ps(_mm256_cmpeq_epi32(n, ione));
-  const Level8 fine_level = GatherLevel8(t, fine);
-  const Level8 coarse_level = GatherLevel8(t, coarse);
+  const Level8 fine_level = LevelLanes8(t, fine);
+  const Level8 coarse_level = LevelLanes8(t, coarse);
   const bool any_coarse =
       _mm256_movemask_ps(_mm256_cmp_ps(w_coarse, _mm256_setzero_ps(), _CMP_NEQ_UQ)) != 0;
   __m256 acc = _mm256_setzero_ps();
