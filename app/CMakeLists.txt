@@ -1,3 +1,3 @@
 add_executable(geoloc main.cpp montecarlo_command.cpp run_command.cpp render_command.cpp check_command.cpp)
-target_link_libraries(geoloc PRIVATE geoloc_harness CLI11::CLI11 geoloc_warnings)
+target_link_libraries(geoloc PRIVATE geoloc_harness CLI11::CLI11 ZLIB::ZLIB geoloc_warnings)
 target_compile_definitions(geoloc PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

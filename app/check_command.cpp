@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/tag_grid_check.h"
 
@@ -50,7 +52,12 @@ int Run(const CheckArgs& a) {
   options.threads = a.threads;
   if (const std::string bad = options.Check(); !bad.empty()) {
     std::cerr << "geoloc check: --threads: " << bad << "\n";
-    return 2;
+    return kExitBadInput;
+  }
+  std::optional<harness::StagedFile> json_out;  // claimed before the views render
+  if (!a.json.empty()) {
+    harness::RefuseOverwritingInputs(a.json, {a.ground}, "--json");
+    json_out.emplace(a.json, "--json");
   }
   const auto grid = harness::TagAcceptanceGrid(a.ground);
   harness::AprilTagDetector detector;
@@ -92,12 +99,10 @@ int Run(const CheckArgs& a) {
         s.osmesa_detected, s.osmesa_centre_max_px, s.between_rms_px, s.between_max_px,
         s.grey_diff_max);
   }
-  if (!a.json.empty()) {
-    harness::WriteFileAtomically(a.json, ToJson(s, a.backends).dump(2) + "\n");
-  }
+  if (json_out) json_out->Commit(ToJson(s, a.backends).dump(2) + "\n");
   for (const std::string& f : s.failures) std::printf("FAILED: %s\n", f.c_str());
   std::printf("%s\n", s.failures.empty() ? "every bound holds" : "some bounds fail");
-  return s.failures.empty() ? 0 : 1;
+  return s.failures.empty() ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace

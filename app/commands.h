@@ -10,6 +10,25 @@ namespace geoloc::app {
 
 using CommandRunner = std::function<int()>;
 
+// The command line as typed (main sets it), for "resume with: ..." hints.
+inline std::string& CommandLine() {
+  static std::string line;
+  return line;
+}
+
+// A seed or count given on the command line: digits only, so "-1" is an
+// error instead of wrapping to 2^64 - 1.
+inline CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+          return "must be a non-negative integer (got '" + text + "')";
+        }
+        return "";
+      },
+      "UINT");
+}
+
 // The scenario overrides every command takes: --set path=value (any field)
 // and --renderer (the image backend, `renderer:` in the file).
 struct ScenarioOverrides {

@@ -2,28 +2,55 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "commands.h"
+#include "exit_codes.h"
+#include "geoloc/harness/atomic_file.h"
+#include "geoloc/scenes/input_file.h"
 
 int main(int argc, char** argv) {
+  using namespace geoloc::app;
   CLI::App app{"Geoloc: end-to-end validation of UAV target geolocation (Zhang et al. 2018)"};
   app.require_subcommand(1);
+  app.footer(kExitCodesHelp);
   // Each runner returns -1 when its subcommand was not the one parsed.
-  const std::vector<geoloc::app::CommandRunner> commands = {
-      geoloc::app::AddMonteCarloCommand(app),
-      geoloc::app::AddRunCommand(app),
-      geoloc::app::AddRenderCommand(app),
-      geoloc::app::AddCheckCommand(app),
+  const std::vector<CommandRunner> commands = {
+      AddMonteCarloCommand(app),
+      AddRunCommand(app),
+      AddRenderCommand(app),
+      AddCheckCommand(app),
   };
-  CLI11_PARSE(app, argc, argv);
+  for (int i = 0; i < argc; ++i) {
+    CommandLine() += (i ? " " : "") + std::string(i == 0 ? "geoloc" : argv[i]);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help, or the error and a hint
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
   try {
     for (const auto& run : commands) {
       if (const int rc = run(); rc >= 0) return rc;
     }
-  } catch (const std::exception& e) {
+  } catch (const geoloc::harness::OutputPathError& e) {
     std::cerr << "geoloc: " << e.what() << "\n";
-    return 1;
+    return kExitBadInput;
+  } catch (const geoloc::harness::OutputError& e) {
+    std::cerr << "geoloc: " << e.what() << "\n";
+    return kExitOutput;
+  } catch (const geoloc::scenes::InputError& e) {
+    std::cerr << "geoloc: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "geoloc: out of memory (a bound on the input is missing: please report it with "
+                 "the command line)\n";
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "geoloc: internal error: " << e.what() << " (please report it)\n";
+    return kExitInternal;
   }
-  return 0;
+  return kExitOk;
 }

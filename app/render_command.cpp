@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/renderer/scenario_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"
@@ -69,19 +70,19 @@ int Run(const RenderArgs& a) {
     std::cerr << "geoloc render: " << a.scenario_path
               << ": no world: block; add world: {ground: ..., tags: [...]} "
                  "(docs/scenario-format.md)\n";
-    return 2;
+    return kExitBadInput;
   }
   int first = 0, last = 0;
   if (const std::string bad = ParseFrames(a.frames, renderer::FrameCount(scenario), &first, &last);
       !bad.empty()) {
     std::cerr << "geoloc render: " << bad << "\n";
-    return 2;
+    return kExitBadInput;
   }
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
     std::cerr << "geoloc render: cannot create " << a.out_dir << ": " << ec.message() << "\n";
-    return 2;
+    return kExitBadInput;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const std::unique_ptr<renderer::FrameRenderer> backend =
@@ -122,7 +123,7 @@ int Run(const RenderArgs& a) {
                 frame.time_s, frame.render_ms, frame.develop_ms, in_view,
                 (dir / image).string().c_str());
   }
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -132,11 +133,11 @@ CommandRunner AddRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Render a scenario's camera frames (truth poses) with JSON sidecars");
   cmd->add_option("scenario", args->scenario_path, "Scenario YAML file with a world: block")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("--frames", args->frames, "Frames A:B (A to B-1), A, A: or :B; default all");
   cmd->add_option("--out", args->out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--threads", args->threads, "Rendering threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   args->overrides.AddTo(cmd);
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "exit_codes.h"
+#include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/rendered_source.h"
@@ -20,6 +22,7 @@
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "input_paths.h"
 #include "progress.h"
 
 namespace geoloc::app {
@@ -35,6 +38,13 @@ struct RunArgs {
 
 int Run(const RunArgs& a) {
   const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
+  // Everything is written into a staging directory claimed now, before the
+  // flight (a bad --out fails at once), and swapped in place of --out as one
+  // unit at the end: a kill at any point leaves the old set or the new one.
+  namespace fs = std::filesystem;
+  harness::RefuseDirectoryHoldingInputs(a.out_dir, InputPaths(a.scenario_path, scenario), "--out");
+  harness::StagedDirectory staged(a.out_dir, "report.md", "--out");
+  const fs::path frames_dir = fs::path(staged.staging()) / "frames";
   const std::string mode =
       a.mode == "auto" ? (scenario.has_world ? "rendered" : "synthetic") : a.mode;
   std::unique_ptr<harness::ObservationSource> source;
@@ -49,17 +59,11 @@ int Run(const RunArgs& a) {
     source = std::make_unique<harness::SyntheticObservationSource>(scenario, a.seed, 0);
   }
 
-  // Frames go to a staging directory, moved into place only on success.
-  namespace fs = std::filesystem;
-  const fs::path frames_staging = fs::path(a.out_dir) / ".frames-staging";
-  if (a.save_frames) {
-    if (!rendered) {
-      std::cerr << "geoloc run: --save-frames needs the rendered mode\n";
-      return 2;
-    }
-    fs::remove_all(frames_staging);
-    fs::create_directories(frames_staging);
+  if (a.save_frames && !rendered) {
+    std::cerr << "geoloc run: --save-frames needs the rendered mode\n";
+    return kExitBadInput;
   }
+  if (a.save_frames) fs::create_directories(frames_dir);
   Progress progress(source->frame_count(), "frames");
   double render_ms = 0, wait_ms = 0, detect_ms = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -72,7 +76,7 @@ int Run(const RunArgs& a) {
           if (a.save_frames) {
             char name[32];
             std::snprintf(name, sizeof name, "frame_%06d.png", f.frame_index);
-            renderer::WritePng((frames_staging / name).string(), rendered->last_frame().image);
+            renderer::WritePng((frames_dir / name).string(), rendered->last_frame().image);
           }
         }
         progress.Update(f.frame_index + 1);
@@ -111,21 +115,28 @@ int Run(const RunArgs& a) {
     std::printf(" target err N %6.2f E %6.2f U %5.2f m\n", m.target_error_ned_m.x(),
                 m.target_error_ned_m.y(), 0.0 - m.target_error_ned_m.z());
   }
+  std::string failure;
   if (!any_ok) {
-    fs::remove_all(frames_staging);
-    std::cerr << "geoloc run: no method calibrated and located the target; nothing written to "
-              << a.out_dir << "\n";
-    return 3;
+    failure = "no method calibrated and located the target";
+    for (const harness::MethodResult& m : result.methods) {
+      if (!m.ok) {
+        failure += "; " + m.name + ": " + m.message;
+        break;
+      }
+    }
   }
-  harness::WriteRunOutputs(a.out_dir, harness::FormatRunOutputs(scenario, obs, result, mode));
-  if (a.save_frames) {
-    const fs::path frames = fs::path(a.out_dir) / "frames";
-    fs::remove_all(frames);
-    fs::rename(frames_staging, frames);
+  harness::WriteRunOutputs(staged.staging(),
+                           harness::FormatRunOutputs(scenario, obs, result, mode, failure));
+  staged.Publish();
+  if (!any_ok) {
+    std::cerr << "geoloc run: " << failure << "\nwrote " << a.out_dir
+              << "/{detections.csv,measurements.csv,report.md" << (a.save_frames ? ",frames/" : "")
+              << "} marked FAILED (no estimate.json)\n";
+    return kExitEstimation;
   }
   std::cout << "wrote " << a.out_dir << "/{detections.csv,measurements.csv,estimate.json,report.md"
             << (a.save_frames ? ",frames/" : "") << "}\n";
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace
@@ -134,17 +145,18 @@ CommandRunner AddRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
       "run", "One flight: observe, calibrate, locate the target, score; write the outputs");
-  cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")->required();
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
   cmd->add_option("--mode", args->mode,
                   "Frame source: rendered (render + AprilTag), synthetic (analytic), or auto "
                   "(rendered when the scenario has a world)")
       ->check(CLI::IsMember({"auto", "rendered", "synthetic"}))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the sensor noise")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the sensor noise")
+      ->check(NonNegativeInteger())
+      ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Render threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_flag("--save-frames", args->save_frames, "Also write the rendered frames as PNG");
   args->overrides.AddTo(cmd);

@@ -16,6 +16,7 @@ find_package(yaml-cpp REQUIRED)                                   # yaml-cpp
 find_package(CLI11 REQUIRED)                                      # CLI11::CLI11
 find_package(Ceres REQUIRED)                                      # Ceres::ceres
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)                                       # ZLIB::ZLIB (crc32 of journal records)
 
 # GeographicLib ships a Find module but no config on Debian.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

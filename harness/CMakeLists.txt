@@ -6,6 +6,7 @@ add_library(geoloc_harness
   src/geodetic.cpp
   src/monte_carlo.cpp
   src/report.cpp
+  src/run_journal.cpp
   src/sensor_simulator.cpp
   src/statistics.cpp
   src/evaluation.cpp
@@ -19,5 +20,5 @@ add_library(geoloc_harness
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness
   PUBLIC geoloc_estimator geoloc_scenes geoloc_renderer nlohmann_json::nlohmann_json
-  PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings apriltag::apriltag
+  PRIVATE geoloc_geographiclib Threads::Threads ZLIB::ZLIB geoloc_warnings apriltag::apriltag
           apriltag::apriltag-utils)

@@ -26,8 +26,22 @@ add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)
 
+# Interrupted work (SIGINT, SIGKILL at random points) resumes to the same
+# bytes and never leaves a half-written --out. Rendered Monte Carlo in the
+# release build; the sanitizer build, where rendering is slow, interrupts a
+# synthetic one through the same journal and publishing code.
+if(GEOLOC_SANITIZE)
+  set(interrupt_study synthetic 200)
+else()
+  set(interrupt_study rendered 8)
+endif()
+add_test(NAME geoloc_cli_interrupt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt ${interrupt_study})
+set_tests_properties(geoloc_cli_interrupt PROPERTIES TIMEOUT 1200)
+
 # The renderer's acceptance grid end to end (108 tag views, AprilTag against
-# the analytic pixels; about 3 s in a release build): `geoloc check` exits 1
+# the analytic pixels; about 3 s in a release build): `geoloc check` exits 4
 # when a bound fails.
 add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
+#include <new>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -11,14 +14,19 @@
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/run_journal.h"
 #include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/scenes/input_file.h"
 
 namespace geoloc::harness {
 
 std::string MonteCarloOptions::Check() const {
-  if (runs < 1) return "--runs must be >= 1 (got " + std::to_string(runs) + ")";
-  if (threads < 0) return "--threads must be >= 0 (0 = all cores)";
+  if (runs < 1 || runs > kMaxMonteCarloRuns) {
+    return "--runs must be in [1, " + std::to_string(kMaxMonteCarloRuns) + "] (got " +
+           std::to_string(runs) + ")";
+  }
+  if (threads < 0 || threads > 1024) return "--threads must be in [0, 1024] (0 = all cores)";
   if (mode != "synthetic" && mode != "rendered") {
     return "--mode must be synthetic or rendered (got '" + mode + "')";
   }
@@ -120,42 +128,126 @@ const MethodStats* MonteCarloResult::Find(const std::string& name) const {
 }
 
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options) {
+  if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
   MonteCarloResult out;
   out.scenario_name = scenario.name;
   out.maneuver = scenario.maneuver;
   out.options = options;
   const auto start = std::chrono::steady_clock::now();
 
-  std::vector<RunResult> runs(options.runs);
-  if (options.mode == "rendered") {
-    const RenderedSourceOptions render_options =
-        RenderedSourceOptionsFor(scenario, options.threads);
-    for (int i = 0; i < options.runs; ++i) {
-      RenderedObservationSource source(scenario, options.seed, static_cast<std::uint64_t>(i),
-                                       render_options);
-      const Observations obs = CollectObservations(scenario, source);
-      Accumulate(out.detection, SummarizeDetections(obs));
-      runs[i] = EstimateAndScore(scenario, obs, static_cast<std::uint64_t>(i));
-      if (options.on_run) options.on_run(i + 1);
+  std::vector<std::optional<RunRecord>> records(options.runs);
+  std::optional<RunJournal> journal;
+  if (!options.journal_path.empty()) {
+    journal.emplace(options.journal_path, options.study, options.resume);
+    out.journal_dropped = journal->dropped_records();
+    for (const auto& [index, record] : journal->loaded()) {
+      if (index < records.size()) {
+        records[index] = record;
+        ++out.runs_resumed;
+      }
     }
   }
-  std::atomic<int> finished{0};
-  const int threads = std::max(
-      1, std::min(options.runs, options.threads > 0
-                                    ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency())));
+  const bool rendered = options.mode == "rendered";
+  if (rendered && !scenario.has_world) {
+    throw scenes::InputError(
+        (scenario.source_path.empty() ? std::string("scenario") : scenario.source_path) +
+        ": --mode rendered needs a `world:` block with the GOI's and the target's tags "
+        "(docs/scenario-format.md); use --mode synthetic for analytic projection");
+  }
+  const RenderedSourceOptions render_options =
+      rendered ? RenderedSourceOptionsFor(scenario, options.threads) : RenderedSourceOptions{};
+  // One run, whatever it throws: a run's failure is a counted outcome, and
+  // an exception must never escape a worker thread (std::terminate).
+  auto compute = [&](int i) {
+    RunRecord r;
+    r.run_index = static_cast<std::uint64_t>(i);
+    try {
+      if (rendered) {
+        RenderedObservationSource source(scenario, options.seed, r.run_index, render_options);
+        const Observations obs = CollectObservations(scenario, source);
+        r.detection = SummarizeDetections(obs);
+        r.result = EstimateAndScore(scenario, obs, r.run_index);
+      } else {
+        r.result = RunSynthetic(scenario, options.seed, r.run_index);
+      }
+      return r;
+    } catch (const scenes::InputError& e) {
+      r.failure_cause = "bad_input";
+      r.failure_message = e.what();
+    } catch (const std::bad_alloc&) {
+      r.failure_cause = "out_of_memory";
+      r.failure_message = "out of memory";
+    } catch (const std::exception& e) {
+      r.failure_cause = "internal_error";
+      r.failure_message = e.what();
+    } catch (...) {
+      r.failure_cause = "internal_error";
+      r.failure_message = "unknown exception";
+    }
+    r.failed = true;
+    r.result = RunResult{};
+    return r;
+  };
+  std::atomic<int> finished{out.runs_resumed};
+  std::atomic<int> computed{0};
+  if (options.on_run && out.runs_resumed > 0) options.on_run(out.runs_resumed);
+  auto stopped = [&] { return options.stop && options.stop->load(); };
   std::atomic<int> next{0};
-  if (options.mode == "rendered") next = options.runs;  // done above
+  std::mutex journal_error_mutex;
+  std::exception_ptr journal_error;
   auto worker = [&] {
-    for (int i = next++; i < options.runs; i = next++) {
-      runs[i] = RunSynthetic(scenario, options.seed, static_cast<std::uint64_t>(i));
-      if (options.on_run) options.on_run(++finished);
+    for (int i = next++; i < options.runs && !stopped(); i = next++) {
+      if (records[i]) continue;  // from the journal
+      RunRecord r = compute(i);
+      try {
+        if (journal) journal->Append(r);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(journal_error_mutex);
+        if (!journal_error) journal_error = std::current_exception();
+      }
+      records[i] = std::move(r);
+      ++computed;
+      const int done = ++finished;
+      if (options.on_run) options.on_run(done);
     }
   };
+  // Rendered runs go one after another (the renderer's threads work inside
+  // a frame); synthetic runs in parallel.
+  const int threads =
+      rendered ? 1
+               : std::max(1, std::min(options.runs,
+                                      options.threads > 0
+                                          ? options.threads
+                                          : static_cast<int>(std::thread::hardware_concurrency())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (journal_error) std::rethrow_exception(journal_error);
+  if (journal) journal->Sync();
+  out.runs_computed = computed;
+  out.runs_finished = finished;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (out.runs_finished < options.runs) {
+    out.interrupted = true;
+    return out;
+  }
+
+  std::vector<RunResult> runs;
+  runs.reserve(options.runs);
+  for (std::optional<RunRecord>& r : records) {
+    if (r->failed) {
+      ++out.run_failures[r->failure_cause];
+      if (out.run_failure_messages.size() < 10) {
+        out.run_failure_messages.push_back("run " + std::to_string(r->run_index) + " (seed " +
+                                           std::to_string(options.seed) +
+                                           "): " + r->failure_message);
+      }
+      continue;
+    }
+    if (rendered) Accumulate(out.detection, r->detection);
+    runs.push_back(std::move(r->result));
+  }
 
   // Gather in run order, so the statistics do not depend on scheduling.
   std::vector<Samples> samples;
@@ -212,9 +304,15 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       m.nees = estimator::SummarizeNees(samples[k].nees, samples[k].nees_dof);
     }
   }
-  out.crlb = ComputeCrlb(scenario);
-  out.mean_goi_bearings = goi_bearings / options.runs;
-  out.mean_target_bearings = target_bearings / options.runs;
+  try {
+    out.crlb = ComputeCrlb(scenario);
+  } catch (const std::exception& e) {  // a scenario built in code may not set up
+    out.crlb.ok = false;
+    out.crlb.message = e.what();
+  }
+  const double with_result = std::max<size_t>(1, runs.size());
+  out.mean_goi_bearings = goi_bearings / with_result;
+  out.mean_target_bearings = target_bearings / with_result;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.runs = std::move(runs);
   return out;
@@ -241,6 +339,16 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   }
   j["runs"] = r.options.runs;
   j["seed"] = r.options.seed;
+  {
+    int failed = 0;
+    nlohmann::json causes = nlohmann::json::object();
+    for (const auto& [cause, count] : r.run_failures) {
+      causes[cause] = count;
+      failed += count;
+    }
+    j["runs_failed"] = {
+        {"count", failed}, {"causes", causes}, {"messages", r.run_failure_messages}};
+  }
   j["mean_goi_bearings"] = r.mean_goi_bearings;
   j["settings"] = {
       {"linearization", scenario.estimator.linearization == scenes::WlsLinearization::kPaperSingle

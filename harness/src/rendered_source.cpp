@@ -6,6 +6,7 @@
 
 #include "geoloc/harness/source_config.h"
 #include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
@@ -52,20 +53,20 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
       frame_count_(FrameCount(scenario)) {
   const std::string where = scenario.source_path.empty() ? "scenario" : scenario.source_path;
   if (!scenario.has_world) {
-    throw std::invalid_argument(where +
-                                ": the rendered mode needs a `world:` block with the GOI's and "
-                                "the target's tags (docs/scenario-format.md); use --mode "
-                                "synthetic for analytic projection");
+    throw scenes::InputError(where +
+                             ": the rendered mode needs a `world:` block with the GOI's and "
+                             "the target's tags (docs/scenario-format.md); use --mode "
+                             "synthetic for analytic projection");
   }
   goi_tag_ = FindRole(scenario_, scenes::TagRole::kGoi);
   target_tag_ = FindRole(scenario_, scenes::TagRole::kTarget);
   if (goi_tag_ < 0 || target_tag_ < 0) {
-    throw std::invalid_argument(where +
-                                ": world.tags needs one tag with role: goi and one with "
-                                "role: target (the rendered mode detects them)");
+    throw scenes::InputError(where +
+                             ": world.tags needs one tag with role: goi and one with "
+                             "role: target (the rendered mode detects them)");
   }
   if (const std::string bad = options_.Check(); !bad.empty()) {
-    throw std::invalid_argument(where + ": " + bad);
+    throw scenes::InputError(where + ": " + bad);
   }
   options_.detector.families.clear();
   for (const scenes::TagSpec& t : scenario_.world.tags) {

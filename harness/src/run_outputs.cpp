@@ -42,7 +42,8 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& obs,
-                            const RunResult& result, const std::string& mode) {
+                            const RunResult& result, const std::string& mode,
+                            const std::string& failure) {
   RunOutputs out;
   {
     std::ostringstream os;
@@ -127,12 +128,19 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     c["h_trace_m"] = cal.h_trace_m;
     j["calibration"] = c;
   }
-  out.estimate_json = j.dump(2) + "\n";
+  if (failure.empty()) {
+    out.estimate_json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  }
 
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << "# geoloc run: " << scenario.name << "\n\n"
-     << "Scenario `" << scenario.source_path << "`, " << mode << " frames: " << obs.frames_flown
+  md << "# geoloc run: " << scenario.name << (failure.empty() ? "" : ": FAILED") << "\n\n";
+  if (!failure.empty()) {
+    md << "**FAILED: " << failure
+       << ".** No estimate.json was written; detections.csv and measurements.csv hold what was "
+          "observed. Each method's reason is in the table below.\n\n";
+  }
+  md << "Scenario `" << scenario.source_path << "`, " << mode << " frames: " << obs.frames_flown
      << " flown, GOI seen in " << result.goi_bearings << ", target in " << result.target_bearings
      << "; single shot at t = " << obs.target_shot_time_s << " s.\n\n"
      << "| method | δψ̂, deg | ĥ, m | target north err, m | east err, m | up err, m |\n"
@@ -157,31 +165,17 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   return out;
 }
 
-void WriteRunOutputs(const std::string& out_dir, const RunOutputs& o) {
+void WriteRunOutputs(const std::string& dir, const RunOutputs& o) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create output directory " + out_dir + ": " + ec.message());
-  const fs::path staging = fs::path(out_dir) / (".staging-" + std::to_string(::getpid()));
-  fs::create_directories(staging);
   const std::pair<const char*, const std::string*> files[] = {
       {"detections.csv", &o.detections_csv},
       {"measurements.csv", &o.measurements_csv},
       {"estimate.json", &o.estimate_json},
       {"report.md", &o.report_md}};
-  try {
-    for (const auto& [name, content] : files) {
-      WriteFileAtomically((staging / name).string(), *content);
-    }
-    for (const auto& [name, content] : files) {
-      fs::rename(staging / name, fs::path(out_dir) / name);
-    }
-  } catch (...) {
-    fs::remove_all(staging, ec);
-    throw;
+  for (const auto& [name, content] : files) {
+    if (content->empty()) continue;  // estimate.json of a failed run
+    StagedFile((fs::path(dir) / name).string(), "--out").Commit(*content);
   }
-  fs::remove_all(staging, ec);
 }
 
 }  // namespace geoloc::harness

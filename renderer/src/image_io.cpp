@@ -9,7 +9,55 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "geoloc/scenes/input_file.h"
+
 namespace geoloc::renderer {
+
+std::size_t CheckImageHeader(const std::string& where, int width, int height, int depth,
+                             int channels) {
+  using scenes::InputError;
+  const std::string size = std::to_string(width) + " x " + std::to_string(height) + " pixels";
+  if (width <= 0 || height <= 0 || depth != 1) {
+    throw InputError(where + ": the image header gives a size of " + size + " and depth " +
+                     std::to_string(depth) + "; a 2-D image of at least 1 x 1 pixels is needed");
+  }
+  if (width > kMaxImageSide || height > kMaxImageSide) {
+    throw InputError(where + ": the image is " + size + ", over the limit of " +
+                     std::to_string(kMaxImageSide) + " pixels a side; downscale the image");
+  }
+  std::size_t pixels = 0;
+  std::size_t values = 0;
+  if (__builtin_mul_overflow(static_cast<std::size_t>(width), static_cast<std::size_t>(height),
+                             &pixels) ||
+      pixels > kMaxImagePixels) {
+    throw InputError(where + ": the image is " + size + ", over the limit of " +
+                     std::to_string(kMaxImagePixels) + " (2^26) pixels; downscale the image");
+  }
+  if (channels < 1 || channels > 4) {
+    throw InputError(where + ": the image has " + std::to_string(channels) +
+                     " channels; 1 to 4 channels (grey, grey + alpha, RGB, RGBA) are read");
+  }
+  if (__builtin_mul_overflow(pixels, static_cast<std::size_t>(channels), &values)) {
+    throw InputError(where + ": the image's size overflows; downscale the image");
+  }
+  return values;
+}
+
+void CheckImageFormat(const std::string& path, const std::string& what) {
+  static const unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char kJpeg[] = {0xff, 0xd8, 0xff};
+  unsigned char head[8] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  const size_t got = f ? std::fread(head, 1, sizeof head, f) : 0;
+  if (f) std::fclose(f);
+  const bool png = got >= sizeof kPng && std::memcmp(head, kPng, sizeof kPng) == 0;
+  const bool jpeg = got >= sizeof kJpeg && std::memcmp(head, kJpeg, sizeof kJpeg) == 0;
+  if (!png && !jpeg) {
+    throw scenes::InputError(path + ": the " + what +
+                             " is not a PNG or JPEG file (by its first bytes); save it as PNG "
+                             "(8 or 16 bit, grey or colour) or JPEG");
+  }
+}
 
 void WriteImageAtomically(const std::string& path, int width, int height, int channels,
                           const std::string& type, const void* data) {
@@ -55,15 +103,22 @@ void WritePng(const std::string& path, const ImageU8& image) {
 }
 
 ImageU8 ReadImageU8(const std::string& path) {
+  // Refuses a FIFO or device (which would hang OpenImageIO) and huge files.
+  scenes::CheckInputFile(path, scenes::kMaxImageFileBytes, "image file");
+  CheckImageFormat(path, "image file");
   auto in = OIIO::ImageInput::open(path);
-  if (!in) throw std::runtime_error("cannot read " + path + ": " + OIIO::geterror());
+  if (!in) throw scenes::InputError(path + ": cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  // The header alone, before anything is allocated or decoded.
+  const std::size_t values =
+      CheckImageHeader(path, spec.width, spec.height, spec.depth, spec.nchannels);
   ImageU8 image;
-  image.width = in->spec().width;
-  image.height = in->spec().height;
-  image.channels = in->spec().nchannels;
-  image.pixels.resize(static_cast<size_t>(image.width) * image.height * image.channels);
+  image.width = spec.width;
+  image.height = spec.height;
+  image.channels = spec.nchannels;
+  image.pixels.resize(values);
   if (!in->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, image.pixels.data())) {
-    throw std::runtime_error("cannot read " + path + ": " + in->geterror());
+    throw scenes::InputError(path + ": cannot decode the image: " + in->geterror());
   }
   return image;
 }

@@ -199,7 +199,7 @@ void PacketHitsPortable(const PoseF& pose, const RTCRayHit16& rh, const PacketRa
     const float d0 = rays.dir[0][i], d1 = rays.dir[1][i], d2 = rays.dir[2][i];
     const float gx = rh.hit.Ng_x[i], gy = rh.hit.Ng_y[i], gz = rh.hit.Ng_z[i];
     const float len2 = gx * gx + gy * gy + gz * gz;
-    const float inv_len = 1.0f / std::sqrt(on & (len2 > 0.0f) ? len2 : 1.0f);
+    const float inv_len = 1.0f / std::sqrt((on & (len2 > 0.0f)) ? len2 : 1.0f);
     const float dn_raw = (d0 * gx + d1 * gy + d2 * gz) * inv_len;
     const float sign = dn_raw > 0.0f ? -inv_len : inv_len;  // face the incoming ray
     const float n0 = gx * sign, n1 = gy * sign, n2 = gz * sign;

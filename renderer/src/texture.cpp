@@ -7,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "geoloc/renderer/image_io.h"
+#include "geoloc/scenes/input_file.h"
 #include "texture_filter.h"
 
 namespace geoloc::renderer {
@@ -264,23 +266,28 @@ Rgb MipTexture::SampleImpl(float u, float v, float dudx, float dvdx, float dudy,
 }
 
 MipTexture LoadTexture(const std::string& path, TextureWrap wrap) {
+  // Refuses a FIFO or device (which would hang OpenImageIO) and huge files.
+  scenes::CheckInputFile(path, scenes::kMaxImageFileBytes, "texture");
+  CheckImageFormat(path, "texture");
   auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    throw std::runtime_error("cannot read the texture " + path + ": " + OIIO::geterror());
-  }
+  if (!in) throw scenes::InputError(path + ": cannot read the texture: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  // The header alone, before anything is allocated or decoded: a small
+  // compressed file can claim gigapixels.
+  const size_t values =
+      CheckImageHeader(path + " (texture)", spec.width, spec.height, spec.depth, spec.nchannels);
   const int w = spec.width;
   const int h = spec.height;
   const int channels = spec.nchannels;
-  std::vector<float> pixels(static_cast<size_t>(w) * h * channels);
+  std::vector<float> pixels(values);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data())) {
-    throw std::runtime_error("cannot read the texture " + path + ": " + in->geterror());
+    throw scenes::InputError(path + ": cannot decode the texture: " + in->geterror());
   }
   in->close();
   const bool encoded = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
                        spec.format.basetype == OIIO::TypeDesc::UINT16;
   const auto lin = [&](float c) { return encoded ? SrgbToLinear(std::clamp(c, 0.0f, 1.0f)) : c; };
-  std::vector<Rgb> texels(static_cast<size_t>(w) * h);
+  std::vector<Rgb> texels(values / channels);
   for (size_t i = 0; i < texels.size(); ++i) {
     const float* p = &pixels[i * channels];
     texels[i] = channels >= 3 ? Rgb(lin(p[0]), lin(p[1]), lin(p[2])) : Rgb(lin(p[0]));

@@ -108,7 +108,7 @@ void SampleGreyPortable(const LevelTable& t, const float* texels, bool repeat,
     const float inv_n = 1.0f / static_cast<float>(n);
     inv[l] = inv_n;
     const float width_texels = std::max(major * inv_n, minor);
-    const float lod = ok & (width_texels > 1.0f) ? FastLog2(width_texels) + kLodBias : 0.0f;
+    const float lod = (ok & (width_texels > 1.0f)) ? FastLog2(width_texels) + kLodBias : 0.0f;
     // Trilinear: the two levels around lod (one at either end of the chain).
     const bool top = lod >= static_cast<float>(last);
     const bool inside = !top & (lod > 0.0f);

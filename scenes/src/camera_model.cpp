@@ -44,6 +44,16 @@ std::string CameraIntrinsics::Check() const {
     return "height_px must be > 0 (got " + std::to_string(height_px) +
            "); use the image height in pixels";
   }
+  // Bounds before any image is allocated: 16384 px a side and 64 Mpx cover
+  // every machine-vision camera and keep one film under 1 GiB.
+  if (width_px > kMaxImageSidePx || height_px > kMaxImageSidePx ||
+      static_cast<long long>(width_px) * height_px > kMaxImagePixels) {
+    return "width_px x height_px: " + std::to_string(width_px) + " x " + std::to_string(height_px) +
+           " px is over the limit of " + std::to_string(kMaxImageSidePx) + " px a side and " +
+           std::to_string(kMaxImagePixels >> 20) +
+           " Mpx; give width_px and height_px of a real "
+           "camera";
+  }
   if (!std::isfinite(fx_px) || !(fx_px > 0.0)) {
     return "fx_px must be finite and > 0 (got " + Num(fx_px) +
            "); use the focal length in pixels, (width_px / 2) / tan(horizontal fov / 2)";
@@ -147,6 +157,32 @@ std::vector<Eigen::Vector2d> CameraModel::NormalizedFromPixels(
 Eigen::Vector3d CameraModel::RayFromPixel(const Eigen::Vector2d& pixel) const {
   const Eigen::Vector2d xy = NormalizedFromPixel(pixel);
   return Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+}
+
+std::string CameraModel::CheckInvertible() const {
+  constexpr int kSteps = 8;  // a 9 x 9 grid of pixels over the image
+  std::vector<Eigen::Vector2d> pixels;
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int j = 0; j <= kSteps; ++j) {
+      pixels.emplace_back(-0.5 + intrinsics_.width_px * i / double(kSteps),
+                          -0.5 + intrinsics_.height_px * j / double(kSteps));
+    }
+  }
+  const std::vector<Eigen::Vector2d> normalized = NormalizedFromPixels(pixels);
+  for (size_t n = 0; n < pixels.size(); ++n) {
+    const Eigen::Vector2d& xy = normalized[n];
+    const bool finite = xy.allFinite();
+    const Eigen::Vector2d back = finite ? PixelFromNormalized(xy) : Eigen::Vector2d::Zero();
+    if (!finite || !back.allFinite() || (back - pixels[n]).norm() > 0.01) {
+      return "distortion: the lens model cannot be inverted over the image: pixel (" +
+             Num(pixels[n].x()) + ", " + Num(pixels[n].y()) + ") undistorts to (" + Num(xy.x()) +
+             ", " + Num(xy.y()) + "), which projects back to (" + Num(back.x()) + ", " +
+             Num(back.y()) +
+             "); the coefficients k1, k2, p1, p2, k3 are far from any real lens. Check the "
+             "calibration (OpenCV's units: normalised image coordinates)";
+    }
+  }
+  return "";
 }
 
 bool CameraModel::InImage(const Eigen::Vector2d& pixel, double margin_px) const {

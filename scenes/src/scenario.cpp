@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "geoloc/scenes/camera_model.h"
+
 namespace geoloc::scenes {
 namespace {
 
@@ -48,27 +50,42 @@ std::string FirstProblem(std::initializer_list<std::string> problems) {
   return "";
 }
 
+// (0, hi]: positive and at most `hi`, with the unit in the message.
+std::string PositiveAtMost(const std::string& field, double value, double hi,
+                           const std::string& unit, const std::string& why) {
+  if (std::isfinite(value) && value > 0.0 && value <= hi) return "";
+  return field + " must be in (0, " + Num(hi) + "] " + unit + " (got " + Num(value) + "); " + why;
+}
+
 std::string CheckFlight(const FlightSpec& f, double* duration_s) {
-  std::string p = FirstProblem(
-      {Positive("flight.altitude_m", f.altitude_m), Positive("flight.speed_mps", f.speed_mps)});
+  std::string p = FirstProblem({PositiveAtMost("flight.altitude_m", f.altitude_m, kMaxAltitudeM,
+                                               "m", "the UAV's height above the navigation origin"),
+                                PositiveAtMost("flight.speed_mps", f.speed_mps, kMaxSpeedMps, "m/s",
+                                               "a UAV's ground speed")});
   if (!p.empty()) return p;
   if (f.path == PathKind::kLine) {
     p = FirstProblem({Finite("flight.line.start_north_m", f.line.start_north_m),
                       Finite("flight.line.start_east_m", f.line.start_east_m),
                       Finite("flight.line.heading_deg", f.line.heading_deg),
-                      Positive("flight.line.length_m", f.line.length_m)});
+                      PositiveAtMost("flight.line.length_m", f.line.length_m, kMaxPathLengthM, "m",
+                                     "one pass of a study flight")});
     if (!p.empty()) return p;
     *duration_s = f.line.length_m / f.speed_mps;
   } else {
     p = FirstProblem({Finite("flight.arc.center_north_m", f.arc.center_north_m),
                       Finite("flight.arc.center_east_m", f.arc.center_east_m),
-                      Positive("flight.arc.radius_m", f.arc.radius_m),
+                      PositiveAtMost("flight.arc.radius_m", f.arc.radius_m, kMaxPathLengthM, "m",
+                                     "a loiter radius"),
                       Finite("flight.arc.start_angle_deg", f.arc.start_angle_deg)});
     if (!p.empty()) return p;
     if (!(f.arc.sweep_deg > 0.0 && f.arc.sweep_deg <= 4 * 360.0)) {
       return "flight.arc.sweep_deg must be in (0, 1440] degrees (got " + Num(f.arc.sweep_deg) + ")";
     }
     *duration_s = f.arc.radius_m * (f.arc.sweep_deg * kPi / 180.0) / f.speed_mps;
+  }
+  if (!(*duration_s <= kMaxDurationS)) {
+    return "the flight lasts " + Num(*duration_s) + " s, over the limit of " + Num(kMaxDurationS) +
+           " s; shorten flight.line.length_m or flight.arc.sweep_deg, or fly faster";
   }
   return "";
 }
@@ -178,17 +195,29 @@ std::string Scenario::Check() const {
     return "camera.depression_deg must be in [0, 90) degrees (got " + Num(camera.depression_deg) +
            ")";
   }
-  p = Positive("camera.frame_rate_hz", camera.frame_rate_hz);
+  p = PositiveAtMost("camera.frame_rate_hz", camera.frame_rate_hz, kMaxRateHz, "Hz",
+                     "a camera's frame rate");
   if (!p.empty()) return p;
   p = camera.intrinsics.Check();
+  if (!p.empty()) return "camera." + p;
+  p = CameraModel(camera.intrinsics).CheckInvertible();
   if (!p.empty()) return "camera." + p;
 
   double duration_s = 0.0;
   p = CheckFlight(flight, &duration_s);
   if (!p.empty()) return p;
+  // The counts the frame and GPS loops allocate, bounded before any int
+  // conversion (the flight and rate bounds above keep them finite).
+  if (duration_s * camera.frame_rate_hz > kMaxFrames) {
+    return "the flight has " + Num(std::floor(duration_s * camera.frame_rate_hz) + 1) +
+           " camera frames, over the limit of " + Num(kMaxFrames) + " (" + Num(duration_s) +
+           " s at camera.frame_rate_hz " + Num(camera.frame_rate_hz) +
+           "); lower the frame rate or shorten the flight";
+  }
 
   p = FirstProblem({
-      Positive("sensors.gps_rate_hz", sensors.gps_rate_hz),
+      PositiveAtMost("sensors.gps_rate_hz", sensors.gps_rate_hz, kMaxRateHz, "Hz",
+                     "a GPS receiver's output rate"),
       NonNegative("sensors.sigma_horizontal_m", sensors.sigma_horizontal_m),
       NonNegative("sensors.sigma_baro_m", sensors.sigma_baro_m),
       Finite("sensors.yaw_bias_deg", sensors.yaw_bias_deg),
@@ -198,6 +227,12 @@ std::string Scenario::Check() const {
       NonNegative("sensors.sigma_px", sensors.sigma_px),
   });
   if (!p.empty()) return p;
+
+  if (duration_s * sensors.gps_rate_hz > kMaxGpsSamples) {
+    return "the flight has " + Num(std::floor(duration_s * sensors.gps_rate_hz) + 1) +
+           " GPS samples, over the limit of " + Num(kMaxGpsSamples) +
+           "; lower sensors.gps_rate_hz or shorten the flight";
+  }
 
   p = FirstProblem({
       Finite("goi.north_m", goi.p_in_nav.x()),

@@ -16,6 +16,9 @@
 namespace geoloc::scenes {
 namespace {
 
+constexpr size_t kMaxTags = 1000;    // world.tags
+constexpr size_t kMaxModels = 1000;  // world.models
+
 std::string Num(double value) {
   std::ostringstream out;
   out.precision(10);
@@ -37,6 +40,43 @@ std::string Trim(const std::string& s) {
   if (first == std::string::npos) return "";
   const auto last = s.find_last_not_of(" \t");
   return s.substr(first, last - first + 1);
+}
+
+// Strict UTF-8 (RFC 3629): no overlong forms, surrogates or code points past
+// U+10FFFF. Outputs are JSON, which needs it; checked on load, not when the
+// first output is written after the whole flight.
+bool IsUtf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int extra = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3;
+      cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + extra >= s.size()) return false;  // truncated sequence
+    for (int k = 1; k <= extra; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    static const std::uint32_t kMin[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[extra] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += extra + 1;
+  }
+  return true;
 }
 
 size_t EditDistance(const std::string& a, const std::string& b) {
@@ -174,6 +214,9 @@ class Block {
     const YAML::Node* value = Find(key);
     if (!value) return;
     if (!value->IsScalar()) Fail(key, PathOf(key) + ": expected a string, got " + Describe(*value));
+    if (!IsUtf8(value->Scalar())) {
+      Fail(key, PathOf(key) + ": is not valid UTF-8 text; save the file as UTF-8");
+    }
     *out = value->Scalar();
   }
 
@@ -261,6 +304,15 @@ class Block {
     }
     if (names.empty()) Fail(key, PathOf(key) + ": the list is empty; name at least one");
     *out = names;
+  }
+
+  // Fails when the list under `key` holds more than `max` items.
+  void MaxItems(const std::string& key, size_t max) const {
+    const YAML::Node* value = Find(key);
+    if (value && value->IsSequence() && value->size() > max) {
+      Fail(key, PathOf(key) + ": " + std::to_string(value->size()) + " items, over the limit of " +
+                    std::to_string(max));
+    }
   }
 
   // The maps of a list value, each checked against `known`; paths key[i].
@@ -460,6 +512,8 @@ void ReadWorld(const Block& w, WorldSpec* world) {
       g.Require("gltf", " (world.ground.kind is gltf)");
     }
   }
+  w.MaxItems("tags", kMaxTags);
+  w.MaxItems("models", kMaxModels);
   for (const Block& t : w.Items("tags", {"family", "id", "size_m", "north_m", "east_m", "down_m",
                                          "yaw_deg", "role", "black_albedo", "white_albedo"})) {
     TagSpec tag;
@@ -709,20 +763,13 @@ Scenario Load(const std::string& yaml_text, const std::string& source_name,
 }  // namespace
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ScenarioError(path + ": cannot read the scenario file (it is a directory)");
+  std::string text;
+  try {
+    text = ReadInputFile(path, kMaxScenarioBytes, "scenario file");
+  } catch (const InputError& e) {
+    throw ScenarioError(e.what());
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ScenarioError(path + ": cannot read the scenario file (" + std::strerror(errno) + ")");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    throw ScenarioError(path + ": cannot read the scenario file (read error)");
-  }
-  Scenario scenario = Load(text.str(), path, overrides);
+  Scenario scenario = Load(text, path, overrides);
   scenario.source_path = path;
   return scenario;
 }

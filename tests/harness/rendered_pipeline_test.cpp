@@ -101,7 +101,7 @@ TEST(RenderedSource, ScenarioWithoutAWorldIsAClearError) {
   try {
     RenderedObservationSource source(s, 1, 0);
     FAIL() << "expected an error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const scenes::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("world"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("overflight.yaml"), std::string::npos) << e.what();
   }

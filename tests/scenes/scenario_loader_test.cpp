@@ -294,9 +294,9 @@ TEST(ScenarioLoader, PathBlockMustMatchThePath) {
 
 TEST(ScenarioLoader, CheckFailuresNameTheFile) {
   EXPECT_EQ(ErrorOf(std::string(kMinimal) + "  \n", {"flight.speed_mps=-1"}),
-            "x.yaml: flight.speed_mps must be > 0 (got -1)");
+            "x.yaml: flight.speed_mps must be in (0, 300] m/s (got -1); a UAV's ground speed");
   EXPECT_EQ(ErrorOf(Edited("  path: line\n", "  path: line\n  speed_mps: -1\n")),
-            "x.yaml: flight.speed_mps must be > 0 (got -1)");
+            "x.yaml: flight.speed_mps must be in (0, 300] m/s (got -1); a UAV's ground speed");
   EXPECT_THAT(ErrorOf(Edited("  shot_time_s: 5\n", "  shot_time_s: 40\n")),
               StartsWith("x.yaml: target.shot_time_s must be within the flight, [0, 29.06976744] "
                          "s (got 40)"));
@@ -375,13 +375,16 @@ TEST(ScenarioCheck, CodeBuiltScenario) {
   EXPECT_EQ(bad.Check(), "camera.depression_deg must be in [0, 90) degrees (got 90)");
   bad = s;
   bad.camera.frame_rate_hz = 0.0;
-  EXPECT_EQ(bad.Check(), "camera.frame_rate_hz must be > 0 (got 0)");
+  EXPECT_EQ(bad.Check(),
+            "camera.frame_rate_hz must be in (0, 1000] Hz (got 0); a camera's frame rate");
   bad = s;
   bad.sensors.gps_rate_hz = std::nan("");
-  EXPECT_EQ(bad.Check(), "sensors.gps_rate_hz must be > 0 (got nan)");
+  EXPECT_EQ(bad.Check(),
+            "sensors.gps_rate_hz must be in (0, 1000] Hz (got nan); a GPS receiver's output rate");
   bad = s;
   bad.flight.line.length_m = 0.0;
-  EXPECT_EQ(bad.Check(), "flight.line.length_m must be > 0 (got 0)");
+  EXPECT_EQ(bad.Check(),
+            "flight.line.length_m must be in (0, 100000] m (got 0); one pass of a study flight");
   bad = s;
   bad.estimator.l1 = -1;
   EXPECT_EQ(bad.Check(), "estimator.l1 must be >= 0 (got -1)");
@@ -405,7 +408,7 @@ TEST(ScenarioCheck, CodeBuiltScenario) {
   EXPECT_EQ(arc.Check(), "flight.arc.sweep_deg must be in (0, 1440] degrees (got 0)");
   arc.flight.arc.sweep_deg = 90.0;
   arc.flight.arc.radius_m = 0.0;
-  EXPECT_EQ(arc.Check(), "flight.arc.radius_m must be > 0 (got 0)");
+  EXPECT_EQ(arc.Check(), "flight.arc.radius_m must be in (0, 100000] m (got 0); a loiter radius");
   arc.flight.arc.radius_m = 10.0;  // 15.7 m of arc at 3.44 m/s: 4.57 s
   arc.target.shot_time_s = 4.5;
   EXPECT_EQ(arc.Check(), "");

@@ -2,6 +2,7 @@
 // Monte Carlo over synthetic runs, in parallel, deterministic: run i always
 // uses generator (seed, i) and results are gathered by index, so the figures
 // are the same for any thread count.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -26,10 +27,22 @@ struct MonteCarloOptions {
   // on `threads` cores (frames are parallel inside a run).
   std::string mode = "synthetic";
   // If set, called with the number of runs finished after each run (from
-  // the worker threads in synthetic mode; the callee serialises).
+  // the worker threads in synthetic mode; the callee serialises). Runs read
+  // back from the journal count as finished.
   std::function<void(int done)> on_run;
+  // The study journal (run_journal.h); "" = none. `study` is what its header
+  // must match (scenario, overrides, seed, mode: the CLI builds it). With
+  // `resume`, the runs it holds are reused, not recomputed.
+  std::string journal_path;
+  nlohmann::json study;
+  bool resume = false;
+  // When set and true (a signal handler sets it), no new run starts; runs in
+  // flight finish and are journaled, and the result says it was interrupted.
+  const std::atomic<bool>* stop = nullptr;
   std::string Check() const;  // empty when valid
 };
+
+inline constexpr int kMaxMonteCarloRuns = 1000000;
 
 struct MethodStats {
   std::string name;                  // "usual", "paper", ...
@@ -72,11 +85,28 @@ struct MonteCarloResult {
   std::vector<double> h_trace_m;
   double seconds = 0.0;         // wall time of the runs
   DetectionStats detection;     // rendered mode: over every run and frame
-  std::vector<RunResult> runs;  // every run, in run order
+  std::vector<RunResult> runs;  // every run that gave a result, in run order
+
+  // Runs that threw instead of giving a result, counted by cause
+  // ("bad_input", "out_of_memory", "internal_error"), and the first few
+  // messages, each naming the run index and seed.
+  std::map<std::string, int> run_failures;
+  std::vector<std::string> run_failure_messages;
+
+  // Stopped by options.stop before every run had finished: the figures above
+  // are not computed; the finished runs are in the journal.
+  bool interrupted = false;
+  int runs_finished = 0;    // runs with a result or a failure (this call and the journal)
+  int runs_computed = 0;    // run by this call
+  int runs_resumed = 0;     // read back from the journal
+  int journal_dropped = 0;  // journal records that failed their check (recomputed)
 
   const MethodStats* Find(const std::string& name) const;
 };
 
+// Throws scenes::InputError when options.Check() fails, and OutputError /
+// OutputPathError (atomic_file.h) when the journal cannot be used. A run that
+// throws is counted in run_failures, never ends the study.
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options);
 
 // The JSON report: a block per method ("usual", "paper", ...) with north_m,

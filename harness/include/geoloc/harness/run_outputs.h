@@ -1,8 +1,10 @@
 #pragma once
 // The outputs of `geoloc run`: detections.csv, measurements.csv,
-// estimate.json and report.md. They are staged in a hidden directory and
-// moved into place only when the run succeeded, so a failed run leaves no
-// file that looks complete.
+// estimate.json and report.md. The command writes them into a staging
+// directory (atomic_file.h, StagedDirectory) that replaces --out as one unit.
+// A run whose estimation failed still writes the detections, the
+// measurements and a report marked FAILED saying why, but no estimate.json,
+// so nothing that reads estimates mistakes it for a result.
 #include <string>
 
 #include "geoloc/harness/evaluation.h"
@@ -13,15 +15,19 @@ namespace geoloc::harness {
 struct RunOutputs {
   std::string detections_csv;    // one line per frame and object: truth vs detected pixel
   std::string measurements_csv;  // one line per frame: measured nav and the pixels used
-  std::string estimate_json;     // per method: delta psi, h, target (NED and WGS84), errors
+  std::string estimate_json;     // per method: delta psi, h, target (NED and WGS84), errors;
+                                 // empty for a failed run
   std::string report_md;         // summary table for people
 };
 
+// `failure`: "" for a run that located the target; else why not, and the
+// outputs are those of a failed run.
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& observations,
-                            const RunResult& result, const std::string& mode);
+                            const RunResult& result, const std::string& mode,
+                            const std::string& failure = "");
 
-// Writes the four files into `out_dir` (created if missing) through a
-// staging directory renamed file by file at the end. Throws on I/O errors.
-void WriteRunOutputs(const std::string& out_dir, const RunOutputs& outputs);
+// Writes the files into the existing directory `dir` (the staging directory
+// of the run). Throws OutputError naming the file on I/O errors.
+void WriteRunOutputs(const std::string& dir, const RunOutputs& outputs);
 
 }  // namespace geoloc::harness

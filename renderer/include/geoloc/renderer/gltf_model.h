@@ -27,8 +27,17 @@ struct GltfModel {
   std::vector<std::shared_ptr<const MipTexture>> textures;
 };
 
-// Throws std::runtime_error naming the file and what is wrong (tinygltf's
-// message for malformed files, missing images, unsupported primitives).
+// Throws geoloc::scenes::InputError, the message starting with the path and
+// naming the element at fault (e.g. "accessors[3].count"), for anything
+// wrong with the file: a file that is not a regular file or is over
+// scenes::kMaxGltfBytes (the glTF itself, external buffers and images),
+// an index, offset or count out of range, an accessor over 2^26 elements, a
+// node reached twice (a cycle or a shared node: glTF gives a node at most
+// one parent) or a hierarchy over 64 levels, more than 2^20 nodes or
+// primitives, 2^24 vertices or 2^26 indices in all, an image over the
+// limits of image_io.h (checked on its header, before decoding), an image
+// that is not PNG or JPEG, an unimplemented required extension (we
+// implement none), a non-triangle primitive or a sparse accessor.
 GltfModel LoadGltf(const std::string& path);
 
 }  // namespace geoloc::renderer

@@ -2,9 +2,12 @@
 // Image files through OpenImageIO, written atomically: to a temporary name
 // in the same directory, then renamed over the target (as
 // harness/atomic_file.h does for text).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "geoloc/scenes/camera_model.h"
 
 namespace geoloc::renderer {
 
@@ -22,7 +25,30 @@ void WriteImageAtomically(const std::string& path, int width, int height, int ch
                           const std::string& type, const void* data);
 void WritePng(const std::string& path, const ImageU8& image);
 
-// Reads an 8-bit image (tests, tools). Throws std::runtime_error naming the path.
+// Caps on an image read from the user's files (textures, glTF images),
+// checked on the header before a pixel is allocated or decoded: a small
+// compressed file can claim a size that would take gigabytes to decode.
+// The same bounds as a camera's image (scenes/camera_model.h): one source.
+inline constexpr int kMaxImageSide = scenes::kMaxImageSidePx;              // pixels a side
+inline constexpr std::uint64_t kMaxImagePixels = scenes::kMaxImagePixels;  // pixels in all
+
+// Throws geoloc::scenes::InputError, the message starting with `where` (the
+// file, and the image in it), unless width and height are in
+// [1, kMaxImageSide] with at most kMaxImagePixels pixels, depth is 1 and
+// channels is in [1, 4]. Returns width * height * channels (values, computed
+// with checked arithmetic).
+std::size_t CheckImageHeader(const std::string& where, int width, int height, int depth,
+                             int channels);
+
+// Throws geoloc::scenes::InputError unless the file at `path` starts with the
+// signature of a PNG or a JPEG, the formats read from user files. Others
+// (EXR, TIFF, ...) go to decoders whose headers can claim gigabytes before
+// any size is known (an EXR string attribute of 2 GB, found by fuzzing).
+void CheckImageFormat(const std::string& path, const std::string& what);
+
+// Reads an 8-bit image (tests, tools). Throws geoloc::scenes::InputError
+// naming the path when the file is not a regular file, is too large, claims
+// a size over the caps above or cannot be decoded.
 ImageU8 ReadImageU8(const std::string& path);
 
 }  // namespace geoloc::renderer

@@ -128,8 +128,11 @@ class MipTexture {
 
 // Reads an image file (PNG, JPEG, EXR, ... through OpenImageIO). 8- and
 // 16-bit files are taken as sRGB-encoded and linearised; float files as
-// linear. Grey images give r = g = b. Throws std::runtime_error naming the
-// file when it cannot be read.
+// linear. Grey images give r = g = b. Throws geoloc::scenes::InputError
+// naming the file when it is not a regular file, is over
+// scenes::kMaxImageFileBytes, claims more than kMaxImageSide pixels a side
+// or kMaxImagePixels in all, or more than 4 channels (image_io.h; checked on
+// the header, before decoding), or cannot be decoded.
 MipTexture LoadTexture(const std::string& path, TextureWrap wrap);
 
 }  // namespace geoloc::renderer

@@ -21,6 +21,7 @@
 
 #include "geoloc/renderer/embree_device.h"
 #include "geoloc/renderer/texture.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
 
 struct RTCSceneTy;
@@ -33,9 +34,9 @@ constexpr double kGroundPlaneHalfSizeM = 4000.0;  // the plane spans +-this arou
 
 // Thrown for a world that cannot be built; the message names the scenario
 // file and the field ("FILE: world.tags[2].id: ...").
-class WorldError : public std::runtime_error {
+class WorldError : public scenes::InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using scenes::InputError::InputError;
 };
 
 // One triangle's texture mapping.

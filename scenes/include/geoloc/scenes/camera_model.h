@@ -26,6 +26,10 @@ struct Distortion {
   bool IsZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
 };
 
+// Largest image the testbed renders or reads: pixels a side, pixels in all.
+inline constexpr int kMaxImageSidePx = 16384;
+inline constexpr long long kMaxImagePixels = 1ll << 26;
+
 struct CameraIntrinsics {
   int width_px = 0;    // image width, pixels
   int height_px = 0;   // image height, pixels
@@ -67,6 +71,12 @@ class CameraModel {
 
   // Distorted pixel -> unit ray direction in the camera frame.
   Eigen::Vector3d RayFromPixel(const Eigen::Vector2d& pixel) const;
+
+  // "" when the lens model can be inverted over the whole image: every pixel
+  // of a grid over it (border and corners included) undistorts to a finite
+  // ray that projects back to within 0.01 px. Otherwise a message naming the
+  // first pixel that fails: coefficients such as k1 = 1e300 describe no lens.
+  std::string CheckInvertible() const;
 
   // Whether a pixel lies inside the image, `margin_px` away from its border.
   bool InImage(const Eigen::Vector2d& pixel, double margin_px = 0.0) const;

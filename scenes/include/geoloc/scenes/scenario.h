@@ -14,6 +14,16 @@
 
 namespace geoloc::scenes {
 
+// Bounds on what a scenario may ask for, checked by Scenario::Check before
+// anything is allocated; each is far beyond a real small-UAV study.
+inline constexpr double kMaxRateHz = 1000.0;         // camera frame and GPS rates, Hz
+inline constexpr double kMaxAltitudeM = 20000.0;     // flight.altitude_m
+inline constexpr double kMaxSpeedMps = 300.0;        // flight.speed_mps
+inline constexpr double kMaxPathLengthM = 100000.0;  // line length and arc radius, m
+inline constexpr double kMaxDurationS = 36000.0;     // one flight, s (10 h)
+inline constexpr double kMaxFrames = 100000;         // camera frames in one flight
+inline constexpr double kMaxGpsSamples = 1000000;    // GPS samples in one flight
+
 enum class Maneuver { kOverflight, kLoiter };
 enum class CameraMountKind { kForward, kSide };  // side = starboard (right)
 enum class PathKind { kLine, kArc };

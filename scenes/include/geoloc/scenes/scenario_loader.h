@@ -6,14 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::scenes {
 
 // Thrown for any problem with a scenario file or an override.
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // `overrides` are "path.to.key=value" strings (the CLI's --set), applied to

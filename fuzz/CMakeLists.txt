@@ -1,0 +1,35 @@
+# libFuzzer targets for the input readers (docs/testing.md). Configure with the
+# "fuzz" preset (clang++, GEOLOC_SANITIZE=ON, GEOLOC_FUZZ=ON); scripts/fuzz.sh
+# builds and runs them.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GEOLOC_FUZZ needs clang++ (libFuzzer): cmake --preset fuzz")
+endif()
+
+# Our libraries get libFuzzer's coverage instrumentation (without its main),
+# so that the fuzzer sees the branches of the readers it drives, not just
+# those of the harness. Third-party libraries (yaml-cpp, tinygltf,
+# OpenImageIO) are Debian's and uninstrumented.
+foreach(lib geoloc_estimator geoloc_scenes geoloc_renderer)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
+
+# The temporary-file helper, compiled once for the three targets.
+add_library(geoloc_fuzz_util OBJECT fuzz_util.cpp)
+target_compile_options(geoloc_fuzz_util PRIVATE -fsanitize=fuzzer-no-link -Werror)
+target_link_libraries(geoloc_fuzz_util PRIVATE geoloc_warnings)
+
+function(geoloc_fuzz_target name)
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:geoloc_fuzz_util>)
+  # The preset builds the libraries without -Werror (clang 14 warns where
+  # GCC does not); the harnesses themselves stay warning-free.
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer -Werror)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE geoloc_warnings ${ARGN})
+endfunction()
+
+geoloc_fuzz_target(scenario_loader_fuzz geoloc_scenes)
+geoloc_fuzz_target(gltf_fuzz geoloc_renderer geoloc_scenes)
+geoloc_fuzz_target(texture_fuzz geoloc_renderer geoloc_scenes)
+
+# Builds the three and nothing else (scripts/fuzz.sh).
+add_custom_target(geoloc_fuzz DEPENDS scenario_loader_fuzz gltf_fuzz texture_fuzz)
