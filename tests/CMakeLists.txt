@@ -18,7 +18,7 @@ endfunction()
 
 geoloc_module_tests(estimator geoloc_estimator)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
-geoloc_module_tests(renderer geoloc_renderer geoloc_harness)
+geoloc_module_tests(renderer geoloc_renderer geoloc_harness ZLIB::ZLIB TinyGLTF::TinyGLTF)
 geoloc_module_tests(harness geoloc_harness)
 
 # The command line on bad input: clear messages, non-zero exits, no outputs.

@@ -21,14 +21,17 @@
 #include "geoloc/renderer/gltf_model.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc_test/png_bytes.h"
 
 namespace geoloc::renderer {
 namespace {
 
 using nlohmann::json;
+using test::Base64;
+using test::Bytes;
+using test::PngClaiming;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using Bytes = std::vector<std::uint8_t>;
 
 std::string TempDir() {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -48,96 +51,15 @@ Bytes ReadFile(const std::string& path) {
   return Bytes(std::istreambuf_iterator<char>(in), {});
 }
 
-std::string Base64(const Bytes& in) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < in.size(); i += 3) {
-    const std::uint32_t n = (in[i] << 16) | (i + 1 < in.size() ? in[i + 1] << 8 : 0) |
-                            (i + 2 < in.size() ? in[i + 2] : 0);
-    out += k[(n >> 18) & 63];
-    out += k[(n >> 12) & 63];
-    out += i + 1 < in.size() ? k[(n >> 6) & 63] : '=';
-    out += i + 2 < in.size() ? k[n & 63] : '=';
-  }
-  return out;
-}
-
 template <typename T>
 void Append(Bytes& out, const std::vector<T>& values) {
   const auto* p = reinterpret_cast<const std::uint8_t*>(values.data());
   out.insert(out.end(), p, p + values.size() * sizeof(T));
 }
 
-// zlib's CRC-32, for patching PNG chunks.
-std::uint32_t Crc32(const std::uint8_t* p, std::size_t n) {
-  std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = 0; i < n; ++i) {
-    c ^= p[i];
-    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
-  }
-  return ~c;
-}
-
-void PutBe32(Bytes& b, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<std::uint8_t>(v >> (24 - 8 * i));
-}
-
-// A valid small PNG whose IHDR then claims width x height (CRC fixed): the
-// header of a decompression bomb.
-Bytes PngClaiming(const std::string& dir, std::uint32_t width, std::uint32_t height) {
-  const ImageU8 tiny{2, 2, 3, Bytes(12, 7)};
-  WritePng(dir + "/tiny.png", tiny);
-  Bytes png = ReadFile(dir + "/tiny.png");
-  PutBe32(png, 16, width);  // IHDR: length 8..11, "IHDR" 12..15, data 16..28, CRC 29..32
-  PutBe32(png, 20, height);
-  PutBe32(png, 29, Crc32(&png[12], 17));
-  return png;
-}
-
 Bytes RealPng(const std::string& dir, const ImageU8& image) {
   WritePng(dir + "/real.png", image);
   return ReadFile(dir + "/real.png");
-}
-
-void PutChunk(Bytes& png, const char* type, const Bytes& data) {
-  const std::size_t at = png.size();
-  png.resize(at + 8);
-  PutBe32(png, at, static_cast<std::uint32_t>(data.size()));
-  png.insert(png.end(), data.begin(), data.end());
-  std::memcpy(&png[at + 4], type, 4);
-  png.resize(png.size() + 4);
-  PutBe32(png, png.size() - 4, Crc32(&png[at + 4], data.size() + 4));
-}
-
-// An 8-bit RGBA PNG of exactly these bytes (stored deflate blocks), which no
-// writer has converted, e.g. by un-multiplying by alpha.
-Bytes RgbaPng(std::uint32_t width, std::uint32_t height, const Bytes& rgba) {
-  Bytes raw;  // filter byte 0 per row
-  for (std::uint32_t y = 0; y < height; ++y) {
-    raw.push_back(0);
-    raw.insert(raw.end(), rgba.begin() + 4 * width * y, rgba.begin() + 4 * width * (y + 1));
-  }
-  Bytes z = {0x78, 0x01, 0x01};  // zlib header; one final stored block
-  const auto n = static_cast<std::uint16_t>(raw.size());
-  for (std::uint16_t v : {n, static_cast<std::uint16_t>(~n)}) {
-    z.push_back(static_cast<std::uint8_t>(v));
-    z.push_back(static_cast<std::uint8_t>(v >> 8));
-  }
-  z.insert(z.end(), raw.begin(), raw.end());
-  std::uint32_t a = 1, b = 0;  // Adler-32
-  for (std::uint8_t c : raw) a = (a + c) % 65521, b = (b + a) % 65521;
-  z.resize(z.size() + 4);
-  PutBe32(z, z.size() - 4, (b << 16) | a);
-  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  Bytes ihdr(13, 0);
-  PutBe32(ihdr, 0, width);
-  PutBe32(ihdr, 4, height);
-  ihdr[8] = 8;  // bits
-  ihdr[9] = 6;  // RGBA
-  PutChunk(png, "IHDR", ihdr);
-  PutChunk(png, "IDAT", z);
-  PutChunk(png, "IEND", {});
-  return png;
 }
 
 // One textured triangle: accessors 0 POSITION, 1 TEXCOORD_0, 2 indices, in
@@ -391,10 +313,10 @@ TEST(GltfHostile, ExternalBuffersAndImagesAreReadBounded) {
 
 TEST(GltfHostile, ImageBombsAreRefusedOnTheirHeader) {
   const std::string dir = TempDir();
-  std::string e = ErrorOf(Textured(PngClaiming(dir, 30000, 30000)));
+  std::string e = ErrorOf(Textured(PngClaiming(30000, 30000)));
   EXPECT_THAT(e, HasSubstr("images[0] 'bomb'"));
   EXPECT_THAT(e, HasSubstr("30000 x 30000 pixels, over the limit of 16384 pixels a side"));
-  e = ErrorOf(Textured(PngClaiming(dir, 10000, 10000)));
+  e = ErrorOf(Textured(PngClaiming(10000, 10000)));
   EXPECT_THAT(e, HasSubstr("over the limit of 67108864 (2^26) pixels"));
   e = ErrorOf(Textured(Bytes{'G', 'I', 'F', '8', '9', 'a', 0, 0}));
   EXPECT_THAT(e, HasSubstr("images[0] 'bomb': the image is neither PNG nor JPEG"));
@@ -410,7 +332,7 @@ TEST(GltfHostile, AllImagesTogetherAreBounded) {
   const std::string dir = TempDir();
   const Bytes big = RealPng(dir, ImageU8{8192, 4096, 1, Bytes(std::size_t{8192} * 4096, 0)});
   json g = Textured(big);
-  g["images"].push_back({{"uri", "data:image/png;base64," + Base64(PngClaiming(dir, 8192, 8192))}});
+  g["images"].push_back({{"uri", "data:image/png;base64," + Base64(PngClaiming(8192, 8192))}});
   EXPECT_THAT(ErrorOf(g), HasSubstr("images[1]: the file's images total more than 67108864"));
 }
 
@@ -437,9 +359,9 @@ TEST(GltfHostile, TruncatedGlbBinChunk) {
 
 // Texels keep their stored values: not multiplied by alpha, as stb_image gave them.
 TEST(GltfHostile, EmbeddedImagesDecodeAsStored) {
-  const Bytes png = RgbaPng(2, 2,
-                            Bytes{200, 100, 50, 128, 200, 100, 50, 128,  //
-                                  200, 100, 50, 128, 200, 100, 50, 128});
+  const Bytes png = test::PngOf(2, 2, 4,
+                                Bytes{200, 100, 50, 128, 200, 100, 50, 128,  //
+                                      200, 100, 50, 128, 200, 100, 50, 128});
   const GltfModel m = LoadGltf(Write("rgba.gltf", Textured(png)));
   ASSERT_EQ(m.textures.size(), 1u);
   const Rgb t = m.textures[0]->Bilinear(0, 0.25f, 0.25f);

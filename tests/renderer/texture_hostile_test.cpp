@@ -17,13 +17,14 @@
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/renderer/texture.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc_test/png_bytes.h"
 
 namespace geoloc::renderer {
 namespace {
 
+using test::Bytes;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using Bytes = std::vector<std::uint8_t>;
 
 std::string TempDir() {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -32,30 +33,11 @@ std::string TempDir() {
   return dir.string();
 }
 
-// zlib's CRC-32, for patching PNG chunks.
-std::uint32_t Crc32(const std::uint8_t* p, std::size_t n) {
-  std::uint32_t c = 0xffffffffu;
-  for (std::size_t i = 0; i < n; ++i) {
-    c ^= p[i];
-    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
-  }
-  return ~c;
-}
-
-void PutBe32(Bytes& b, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<std::uint8_t>(v >> (24 - 8 * i));
-}
-
 // A valid 2x2 PNG whose IHDR then claims width x height (CRC fixed): the
 // header of a decompression bomb, a few dozen bytes long.
 std::string PngClaiming(const std::string& name, std::uint32_t width, std::uint32_t height) {
   const std::string path = TempDir() + "/" + name;
-  WritePng(path, ImageU8{2, 2, 3, Bytes(12, 7)});
-  std::ifstream in(path, std::ios::binary);
-  Bytes png{std::istreambuf_iterator<char>(in), {}};
-  PutBe32(png, 16, width);  // IHDR: length 8..11, "IHDR" 12..15, data 16..28, CRC 29..32
-  PutBe32(png, 20, height);
-  PutBe32(png, 29, Crc32(&png[12], 17));
+  const Bytes png = test::PngClaiming(width, height);
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   return path;
