@@ -118,12 +118,12 @@ bool WriteWholeFile(std::string* err, const std::string& path, const std::vector
 
 // The format from the first bytes: glTF 2.0 images are PNG or JPEG.
 std::string ImageFormat(const unsigned char* bytes, int size, const std::string& where) {
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  static const unsigned char kJpeg[3] = {0xff, 0xd8, 0xff};
-  if (size >= 8 && std::memcmp(bytes, kPng, 8) == 0) return "png";
-  if (size >= 3 && std::memcmp(bytes, kJpeg, 3) == 0) return "jpeg";
-  throw InputError(where + ": the image is neither PNG nor JPEG (the formats of glTF 2.0); " +
-                   "convert it to PNG");
+  const std::string format = ImageFormatOf(bytes, static_cast<std::size_t>(size));
+  if (format.empty()) {
+    throw InputError(where + ": the image is neither PNG nor JPEG (the formats of glTF 2.0); " +
+                     "convert it to PNG");
+  }
+  return format;
 }
 
 // An image in a buffer view: tinygltf hands over the view's bytes without

@@ -43,16 +43,20 @@ std::size_t CheckImageHeader(const std::string& where, int width, int height, in
   return values;
 }
 
-void CheckImageFormat(const std::string& path, const std::string& what) {
+std::string ImageFormatOf(const unsigned char* bytes, std::size_t size) {
   static const unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   static const unsigned char kJpeg[] = {0xff, 0xd8, 0xff};
+  if (size >= sizeof kPng && std::memcmp(bytes, kPng, sizeof kPng) == 0) return "png";
+  if (size >= sizeof kJpeg && std::memcmp(bytes, kJpeg, sizeof kJpeg) == 0) return "jpeg";
+  return "";
+}
+
+void CheckImageFormat(const std::string& path, const std::string& what) {
   unsigned char head[8] = {};
   std::FILE* f = std::fopen(path.c_str(), "rb");
   const size_t got = f ? std::fread(head, 1, sizeof head, f) : 0;
   if (f) std::fclose(f);
-  const bool png = got >= sizeof kPng && std::memcmp(head, kPng, sizeof kPng) == 0;
-  const bool jpeg = got >= sizeof kJpeg && std::memcmp(head, kJpeg, sizeof kJpeg) == 0;
-  if (!png && !jpeg) {
+  if (ImageFormatOf(head, got).empty()) {
     throw scenes::InputError(path + ": the " + what +
                              " is not a PNG or JPEG file (by its first bytes); save it as PNG "
                              "(8 or 16 bit, grey or colour) or JPEG");

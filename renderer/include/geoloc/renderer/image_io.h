@@ -45,6 +45,8 @@ std::size_t CheckImageHeader(const std::string& where, int width, int height, in
 // (EXR, TIFF, ...) go to decoders whose headers can claim gigabytes before
 // any size is known (an EXR string attribute of 2 GB, found by fuzzing).
 void CheckImageFormat(const std::string& path, const std::string& what);
+// The same test on bytes in memory: "png", "jpeg", or "" for anything else.
+std::string ImageFormatOf(const unsigned char* bytes, std::size_t size);
 
 // Reads an 8-bit image (tests, tools). Throws geoloc::scenes::InputError
 // naming the path when the file is not a regular file, is too large, claims
