@@ -28,6 +28,23 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
+# The source revision `geoloc --version` and estimate.json report: what git
+# says of the tree at configure time ("-dirty" with uncommitted changes;
+# re-run cmake to refresh it), or "unknown" outside a git checkout.
+set(GEOLOC_SOURCE_REVISION "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  RESULT_VARIABLE git_result OUTPUT_VARIABLE git_revision ERROR_QUIET
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(git_result EQUAL 0 AND NOT git_revision STREQUAL "")
+    # A tag may hold '"' (git refuses '\\' in names); it becomes a C++ string.
+    string(REPLACE "\"" "\\\"" GEOLOC_SOURCE_REVISION "${git_revision}")
+  endif()
+endif()
+configure_file(app/version.h.in ${PROJECT_BINARY_DIR}/generated/geoloc/version.h @ONLY)
+
 add_subdirectory(estimator)
 add_subdirectory(scenes)
 add_subdirectory(renderer)

@@ -9,12 +9,18 @@
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc/version.h"
 
 int main(int argc, char** argv) {
   using namespace geoloc::app;
   CLI::App app{"Geoloc: end-to-end validation of UAV target geolocation (Zhang et al. 2018)"};
   app.require_subcommand(1);
   app.footer(kExitCodesHelp);
+  // "geoloc 0.1.0 (5d19543-dirty)": the revision says which source built
+  // it, for a bug report or a result to reproduce.
+  app.set_version_flag("--version",
+                       std::string("geoloc ") + kVersion + " (" + kSourceRevision + ")",
+                       "Print the version and source revision, and exit");
   // Each runner returns -1 when its subcommand was not the one parsed.
   const std::vector<CommandRunner> commands = {
       AddMonteCarloCommand(app),

@@ -88,6 +88,10 @@ int Run(const MonteCarloArgs& a) {
   options.study = StudyKey(a);
   options.resume = a.resume;
   options.stop = InstallInterruptHandler();
+  if (!options.journal_path.empty()) {  // from here on, Ctrl-C loses nothing
+    std::cerr << "geoloc montecarlo: journal " << options.journal_path
+              << (a.resume ? " (resuming)" : "") << "\n";
+  }
 
   Progress progress(options.runs, "runs");
   options.on_run = [&progress](int done) { progress.Update(done); };
@@ -96,8 +100,10 @@ int Run(const MonteCarloArgs& a) {
     std::cerr << "geoloc montecarlo: " << result.journal_dropped
               << " damaged journal record(s) dropped and recomputed\n";
   }
-  std::cerr << "geoloc montecarlo: computed " << result.runs_computed << " run(s), reused "
-            << result.runs_resumed << " from the journal\n";
+  if (!options.journal_path.empty()) {  // what the journal saved
+    std::cerr << "geoloc montecarlo: computed " << result.runs_computed << " run(s), reused "
+              << result.runs_resumed << " from the journal\n";
+  }
   if (result.interrupted) {
     std::cerr << "geoloc montecarlo: interrupted after " << result.runs_finished << " of "
               << options.runs << " runs; ";

@@ -8,20 +8,25 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.h"
 #include "exit_codes.h"
+#include "expectations.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/geo_exports.h"
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/run_outputs.h"
 #include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/version.h"
 #include "input_paths.h"
 #include "progress.h"
 
@@ -29,20 +34,77 @@ namespace geoloc::app {
 namespace {
 
 struct RunArgs {
-  std::string scenario_path, out_dir, mode = "auto";
+  std::string scenario_path, out_dir, mode = "auto", junit_path;
+  std::vector<std::string> expectations;  // --expect, as typed
   ScenarioOverrides overrides;
   std::uint64_t seed = 1;
   bool save_frames = false;
   int threads = 0;
 };
 
+// --expect, parsed before anything else runs: a typo is bad input at once.
+std::vector<Expectation> ParseExpectations(const RunArgs& a) {
+  std::vector<Expectation> out;
+  for (const std::string& text : a.expectations) {
+    out.push_back(ParseExpectation(text, scenes::EstimatorSpec::AllMethods()));
+    if (const std::string note = SignedBoundNote(out.back()); !note.empty()) {
+      std::cerr << "geoloc run: note: " << note << "\n";
+    }
+  }
+  return out;
+}
+
+// --junit is claimed with the other outputs, before the flight. It may not
+// lie inside --out, which is replaced whole when the run publishes.
+std::optional<harness::StagedFile> ClaimJunit(const RunArgs& a,
+                                              const std::vector<std::string>& inputs) {
+  if (a.junit_path.empty()) return std::nullopt;
+  namespace fs = std::filesystem;
+  harness::RefuseOverwritingInputs(a.junit_path, inputs, "--junit");
+  const fs::path out = fs::weakly_canonical(fs::absolute(a.out_dir));
+  const fs::path junit = fs::weakly_canonical(fs::absolute(a.junit_path));
+  const fs::path rel = junit.lexically_relative(out);
+  if (!rel.empty() && *rel.begin() != "..") {
+    throw harness::OutputPathError("--junit " + a.junit_path + " is inside --out " + a.out_dir +
+                                   ", which the run replaces as a whole; write it elsewhere");
+  }
+  return harness::StagedFile(a.junit_path, "--junit");
+}
+
+// What the JUnit report says of the run, to reproduce it.
+std::vector<std::pair<std::string, std::string>> JunitProperties(const scenes::Scenario& scenario,
+                                                                 const std::string& mode,
+                                                                 std::uint64_t seed) {
+  return {{"scenario", scenario.name},
+          {"source", scenario.source_path},
+          {"mode", mode},
+          {"seed", std::to_string(seed)},
+          {"version", kVersion},
+          {"source_revision", kSourceRevision}};
+}
+
+// Prints each expectation with its measured value; true when all passed.
+bool ReportExpectations(const std::vector<ExpectationOutcome>& outcomes) {
+  bool all = true;
+  for (const ExpectationOutcome& o : outcomes) {
+    std::cout << "  expect " << FormatOutcome(o) << "\n";
+    all = all && o.passed;
+  }
+  return all;
+}
+
 int Run(const RunArgs& a) {
+  const std::vector<Expectation> expectations = ParseExpectations(a);
   const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
+  CheckExpectationMethods(expectations, scenario.estimator.methods);
+  const harness::RunProvenance provenance{kVersion, kSourceRevision, a.seed};
   // Everything is written into a staging directory claimed now, before the
   // flight (a bad --out fails at once), and swapped in place of --out as one
   // unit at the end: a kill at any point leaves the old set or the new one.
   namespace fs = std::filesystem;
-  harness::RefuseDirectoryHoldingInputs(a.out_dir, InputPaths(a.scenario_path, scenario), "--out");
+  const std::vector<std::string> inputs = InputPaths(a.scenario_path, scenario);
+  harness::RefuseDirectoryHoldingInputs(a.out_dir, inputs, "--out");
+  std::optional<harness::StagedFile> junit = ClaimJunit(a, inputs);
   harness::StagedDirectory staged(a.out_dir, "report.md", "--out");
   const fs::path frames_dir = fs::path(staged.staging()) / "frames";
   const std::string mode =
@@ -125,17 +187,34 @@ int Run(const RunArgs& a) {
       }
     }
   }
-  harness::WriteRunOutputs(staged.staging(),
-                           harness::FormatRunOutputs(scenario, obs, result, mode, failure));
+  std::vector<ExpectationOutcome> outcomes;
+  for (const Expectation& x : expectations) outcomes.push_back(EvaluateExpectation(x, result));
+  const bool expectations_met = ReportExpectations(outcomes);
+  harness::WriteRunOutputs(staged.staging(), harness::FormatRunOutputs(scenario, obs, result, mode,
+                                                                       failure, provenance));
+  // Like estimate.json, the map exports exist only for a run that located
+  // the target, so nothing reading them mistakes a failure for a fix.
+  if (any_ok) {
+    harness::WriteGeoExports(staged.staging(),
+                             harness::FormatGeoExports(scenario, obs, result, provenance));
+  }
   staged.Publish();
+  if (junit) junit->Commit(JUnitReport(outcomes, JunitProperties(scenario, mode, a.seed)));
+  const std::string frames = a.save_frames ? ",frames/" : "";
   if (!any_ok) {
     std::cerr << "geoloc run: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,report.md" << (a.save_frames ? ",frames/" : "")
+              << "/{detections.csv,measurements.csv,report.md" << frames
               << "} marked FAILED (no estimate.json)\n";
-    return kExitEstimation;
+    return kExitEstimation;  // before kExitExpectation: the more basic failure
   }
-  std::cout << "wrote " << a.out_dir << "/{detections.csv,measurements.csv,estimate.json,report.md"
-            << (a.save_frames ? ",frames/" : "") << "}\n";
+  std::cout << "wrote " << a.out_dir
+            << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
+               "target.cot.xml,report.md"
+            << frames << "}" << (junit ? " and " + a.junit_path : "") << "\n";
+  if (!expectations_met) {
+    std::cerr << "geoloc run: an expectation failed (see above)\n";
+    return kExitExpectation;
+  }
   return kExitOk;
 }
 
@@ -159,6 +238,17 @@ CommandRunner AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_flag("--save-frames", args->save_frames, "Also write the rendered frames as PNG");
+  cmd->add_option("--expect", args->expectations,
+                  "A bound on the result, 'METHOD.FIELD OP NUMBER' (OP: < <= > >= ==), e.g. "
+                  "'joint_fused.horizontal_error_m < 6'; repeatable; exit 6 when one fails. "
+                  "Fields: horizontal_error_m, vertical_error_m, error_north_m, error_east_m, "
+                  "error_up_m, yaw_bias_error_deg, abs_yaw_bias_error_deg, h_error_m, "
+                  "abs_h_error_m, ok (1/0); docs/outputs.md")
+      ->expected(1)
+      ->allow_extra_args(false)  // one expression per --expect: it never swallows the scenario
+      ->take_all();
+  cmd->add_option("--junit", args->junit_path,
+                  "Write the --expect results as a JUnit XML report to this file");
   args->overrides.AddTo(cmd);
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
 }

@@ -4,6 +4,7 @@ add_library(geoloc_harness
   src/atomic_file.cpp
   src/estimator_config.cpp
   src/geodetic.cpp
+  src/geo_exports.cpp
   src/monte_carlo.cpp
   src/report.cpp
   src/run_journal.cpp

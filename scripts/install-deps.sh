@@ -15,6 +15,8 @@ PACKAGES=(
   # scripts/fuzz.sh: clang++ 14 builds the libFuzzer targets (fuzz/); libFuzzer's
   # runtime (libclang_rt.fuzzer) is in libclang-rt-14-dev, which clang only recommends
   clang libclang-rt-14-dev
+  # tests/cli/exports.sh validates estimate.geojson with its is_valid (run with /usr/bin/python3)
+  python3-geojson
 )
 
 missing=()

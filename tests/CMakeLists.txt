@@ -20,11 +20,21 @@ geoloc_module_tests(estimator geoloc_estimator)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness ZLIB::ZLIB TinyGLTF::TinyGLTF)
 geoloc_module_tests(harness geoloc_harness)
+# The `geoloc run --expect` evaluator is app code, compiled into its test.
+geoloc_module_tests(app geoloc_harness)
+target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)
+target_include_directories(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 
 # The command line on bad input: clear messages, non-zero exits, no outputs.
 add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)
+
+# The files other tools read (GeoJSON checked by python3-geojson, KML, CoT
+# and JUnit parsed as XML), --expect's exit codes and --version.
+add_test(NAME geoloc_cli_exports
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exports.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_exports)
 
 # Interrupted work (SIGINT, SIGKILL at random points) resumes to the same
 # bytes and never leaves a half-written --out. Rendered Monte Carlo in the

@@ -216,6 +216,8 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
       ScoreCalibrated(scenario, joint.calibration, t.p_in_nav, fused);
       fused.nees = estimator::Nees(fused.target_error_ned_m, t.covariance);
       fused.nees_dof = 3;
+      fused.has_covariance = true;
+      fused.target_covariance_ned_m2 = t.covariance;
     } else {
       Fail(fused, estimator::StatusName(t.status), t.message);
     }

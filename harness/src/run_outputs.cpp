@@ -43,7 +43,7 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& obs,
                             const RunResult& result, const std::string& mode,
-                            const std::string& failure) {
+                            const std::string& failure, const RunProvenance& provenance) {
   RunOutputs out;
   {
     std::ostringstream os;
@@ -86,6 +86,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   j["goi_bearings"] = result.goi_bearings;
   j["target_bearings"] = result.target_bearings;
   j["target_shot_time_s"] = obs.target_shot_time_s;
+  j["version"] = provenance.version;
+  j["source_revision"] = provenance.source_revision;
+  j["seed"] = provenance.seed;
   j["truth"] = {{"target_in_nav_m", Vec(scenario.target.p_in_nav)},
                 {"yaw_bias_deg", scenario.sensors.yaw_bias_deg},
                 {"h_m", -scenario.flight.altitude_m - scenario.goi.p_in_nav.z()}};
@@ -101,7 +104,8 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
       b["target_in_nav_m"] = Vec(m.target_in_nav);
       b["target_wgs84"] = {{"latitude_deg", w.latitude_deg},
                            {"longitude_deg", w.longitude_deg},
-                           {"height_m", w.height_m}};
+                           {"height_m", w.height_m},
+                           {"height_datum", "WGS84 ellipsoid"}};
       b["target_error_ned_m"] = Vec(m.target_error_ned_m);
       if (m.calibrates) {
         b["yaw_bias_deg"] = m.yaw_bias_deg;

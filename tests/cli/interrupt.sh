@@ -50,7 +50,13 @@ interrupted_study() {
     (mc --json "$out.json" --csv "$out.csv" "${resume[@]}" >"$out.$attempt.out" 2>"$out.$attempt.log") &
     local pid=$!
     if [ "$sig" != none ]; then
-      local delay_ms=$(( 150 + RANDOM % (whole_ms * 3 / 4 + 1) ))
+      # From the moment the command has its handler (it names its journal),
+      # so the signal meets the study, not the dynamic loader.
+      local waited=0
+      until grep -q "geoloc montecarlo: journal" "$out.$attempt.log" 2>/dev/null || [ $waited -ge 600 ]; do
+        sleep 0.1; waited=$((waited + 1))
+      done
+      local delay_ms=$(( RANDOM % (whole_ms * 3 / 4 + 1) ))
       sleep "$(printf '%d.%03d' $((delay_ms / 1000)) $((delay_ms % 1000)))"
       kill -"$sig" "$pid" 2>/dev/null
     fi

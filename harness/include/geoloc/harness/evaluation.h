@@ -49,6 +49,11 @@ struct MethodResult {
   // joint_fused: the target, 3 dof.
   double nees = 0.0;
   int nees_dof = 0;
+  // The method's own covariance of its target estimate, NED m^2, when it
+  // reports one (joint_fused; the single shots report none). The run's map
+  // exports draw its error ellipse and CE90/LE90 from it (geo_exports.h).
+  bool has_covariance = false;
+  Eigen::Matrix3d target_covariance_ned_m2 = Eigen::Matrix3d::Zero();
   double h_error_m = 0.0;           // h hat - h (calibrating methods)
   double yaw_bias_error_deg = 0.0;  // delta psi hat - delta psi (calibrating methods)
 };

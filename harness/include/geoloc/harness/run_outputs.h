@@ -5,6 +5,7 @@
 // A run whose estimation failed still writes the detections, the
 // measurements and a report marked FAILED saying why, but no estimate.json,
 // so nothing that reads estimates mistakes it for a result.
+#include <cstdint>
 #include <string>
 
 #include "geoloc/harness/evaluation.h"
@@ -20,11 +21,20 @@ struct RunOutputs {
   std::string report_md;         // summary table for people
 };
 
+// What produced a run, so a reader of estimate.json can reproduce it: the
+// program's version and source revision (the app knows them; the harness
+// does not) and the seed of the sensor noise.
+struct RunProvenance {
+  std::string version = "unknown";          // geoloc's project version
+  std::string source_revision = "unknown";  // `git describe --always --dirty` at configure time
+  std::uint64_t seed = 0;                   // --seed
+};
+
 // `failure`: "" for a run that located the target; else why not, and the
 // outputs are those of a failed run.
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& observations,
                             const RunResult& result, const std::string& mode,
-                            const std::string& failure = "");
+                            const std::string& failure = "", const RunProvenance& provenance = {});
 
 // Writes the files into the existing directory `dir` (the staging directory
 // of the run). Throws OutputError naming the file on I/O errors.
