@@ -59,12 +59,8 @@ std::vector<Expectation> ParseExpectations(const RunArgs& a) {
 std::optional<harness::StagedFile> ClaimJunit(const RunArgs& a,
                                               const std::vector<std::string>& inputs) {
   if (a.junit_path.empty()) return std::nullopt;
-  namespace fs = std::filesystem;
   harness::RefuseOverwritingInputs(a.junit_path, inputs, "--junit");
-  const fs::path out = fs::weakly_canonical(fs::absolute(a.out_dir));
-  const fs::path junit = fs::weakly_canonical(fs::absolute(a.junit_path));
-  const fs::path rel = junit.lexically_relative(out);
-  if (!rel.empty() && *rel.begin() != "..") {
+  if (harness::PathWithin(a.junit_path, a.out_dir)) {
     throw harness::OutputPathError("--junit " + a.junit_path + " is inside --out " + a.out_dir +
                                    ", which the run replaces as a whole; write it elsewhere");
   }

@@ -79,22 +79,27 @@ void RefuseOverwritingInputs(const std::string& path, const std::vector<std::str
   }
 }
 
+bool PathWithin(const std::string& path, const std::string& dir) {
+  // Both as written and with symbolic links resolved, so neither a relative
+  // spelling nor a link hides that the path lies in the directory.
+  const auto within = [](const fs::path& p, const fs::path& d) {
+    const std::string ps = p.string(), ds = d.string();
+    return ps == ds || ps.rfind(ds + "/", 0) == 0;
+  };
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(path, ec);
+  const bool have_p = !ec;
+  const fs::path d = fs::weakly_canonical(dir, ec);
+  return within(Normal(path), Normal(dir)) || (have_p && !ec && within(p, d));
+}
+
 void RefuseDirectoryHoldingInputs(const std::string& dir, const std::vector<std::string>& inputs,
                                   const std::string& option) {
-  const std::string d = Normal(dir).string();
-  std::error_code ec;
   for (const std::string& input : inputs) {
-    if (input.empty()) continue;
-    std::string in = Normal(input).string();
-    const fs::path canonical = fs::weakly_canonical(input, ec);
-    const std::string c = ec ? in : canonical.string();
-    const std::string dc = fs::weakly_canonical(dir, ec).string();
-    for (const auto& [i, o] : {std::pair{in, d}, std::pair{c, ec ? d : dc}}) {
-      if (i == o || i.rfind(o + "/", 0) == 0) {
-        throw OutputPathError(option + " " + dir + ": it holds an input (" + input +
-                              "), and the directory is replaced whole by the outputs. Choose "
-                              "another directory");
-      }
+    if (!input.empty() && PathWithin(input, dir)) {
+      throw OutputPathError(option + " " + dir + ": it holds an input (" + input +
+                            "), and the directory is replaced whole by the outputs. Choose "
+                            "another directory");
     }
   }
 }

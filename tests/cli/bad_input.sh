@@ -185,6 +185,8 @@ expect out_is_foreign $BAD_INPUT "is not a geoloc output directory (it has no re
 mkdir -p "$work/holds"; cp "$paper" "$work/holds/s.yaml"; : >"$work/holds/report.md"
 expect out_holds_the_scenario $BAD_INPUT "it holds an input" "$work/holds/estimate.json" -- \
   run "$work/holds/s.yaml" --out "$work/holds"
+expect junit_inside_out $BAD_INPUT "is inside --out $work/jo, which the run replaces as a whole" "$work/jo" -- \
+  run "$paper" --out "$work/jo" --junit "$work/jo/../jo/junit.xml"
 expect out_parent_missing $BAD_INPUT "the directory $work/nodir does not exist" "$work/nodir" -- \
   run "$paper" --out "$work/nodir/run"
 expect resume_without_journal $BAD_INPUT "--resume needs a journal" "" -- \

@@ -33,6 +33,10 @@ class OutputPathError : public OutputError {
 void RefuseOverwritingInputs(const std::string& path, const std::vector<std::string>& inputs,
                              const std::string& option);
 
+// Whether `path` is `dir` or lies below it (as written, or with symbolic
+// links resolved).
+bool PathWithin(const std::string& path, const std::string& dir);
+
 // Throws OutputPathError if `dir`, a directory of outputs that will be
 // replaced whole, is one of `inputs` or holds one.
 void RefuseDirectoryHoldingInputs(const std::string& dir, const std::vector<std::string>& inputs,
