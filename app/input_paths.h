@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/renderer/world.h"
+#include "geoloc/renderer/scene_mesh.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::app {

@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
-#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::app {
@@ -73,7 +73,7 @@ int Run(const RenderArgs& a) {
     return kExitBadInput;
   }
   int first = 0, last = 0;
-  if (const std::string bad = ParseFrames(a.frames, renderer::FrameCount(scenario), &first, &last);
+  if (const std::string bad = ParseFrames(a.frames, scenes::FrameCount(scenario), &first, &last);
       !bad.empty()) {
     std::cerr << "geoloc render: " << bad << "\n";
     return kExitBadInput;
@@ -90,7 +90,7 @@ int Run(const RenderArgs& a) {
   const renderer::FrameRenderer& r = *backend;
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "scene: " << r.world().triangle_count() << " triangles, " << r.world().tags().size()
+  std::cout << "scene: " << r.mesh().triangle_count << " triangles, " << r.mesh().tags.size()
             << " tags; "
             << (scenario.renderer == scenes::RendererBackend::kOsmesa ? "osmesa" : "embree")
             << " backend, " << r.camera_model().intrinsics().width_px << "x"
@@ -116,8 +116,8 @@ int Run(const RenderArgs& a) {
     const std::string sidecar = FrameName("frame", k, "json");
     harness::WriteFileAtomically((dir / sidecar).string(), r.Sidecar(frame, files).dump(2) + "\n");
     int in_view = 0;
-    for (const auto& tag : r.world().tags()) {
-      in_view += renderer::ProjectTag(r.camera_model(), frame.pose, tag).in_view;
+    for (const auto& tag : r.mesh().tags) {
+      in_view += renderer::ProjectTag(r.camera_model(), frame.nav_from_camera, tag).in_view;
     }
     std::printf("frame %d t=%.2f s: %.1f ms render + %.1f ms develop, %d tag(s) in view -> %s\n", k,
                 frame.time_s, frame.render_ms, frame.develop_ms, in_view,

@@ -21,14 +21,14 @@
 #include <vector>
 
 #include "geoloc/harness/apriltag_detector.h"
-#include "geoloc/renderer/osmesa_renderer.h"
-#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
+#include "geoloc/renderer/osmesa_frame_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace {
 
-using geoloc::renderer::OsmesaScenarioRenderer;
-using geoloc::renderer::ScenarioRenderer;
+using geoloc::renderer::EmbreeFrameRenderer;
+using geoloc::renderer::OsmesaFrameRenderer;
 
 geoloc::scenes::Scenario Load(const std::string& path, int spp, bool noise) {
   std::vector<std::string> o = {"camera.width_px=1280", "camera.height_px=960",
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       path = a;
     }
   }
-  const int mid = geoloc::renderer::FrameCount(Load(path, 1, true)) / 2;
+  const int mid = geoloc::scenes::FrameCount(Load(path, 1, true)) / 2;
   std::map<std::pair<int, int>, double> osmesa_ms;  // (threads, spp)
   for (const int threads : {1, 2}) {
     int fds[2];
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       std::string out;
       try {
         for (const int spp : {1, 4}) {
-          const OsmesaScenarioRenderer r(Load(path, spp, true), threads);
+          const OsmesaFrameRenderer r(Load(path, spp, true), threads);
           out += std::to_string(spp) + " " + std::to_string(MsPerFrame(r, mid, frames)) + "\n";
         }
       } catch (const std::exception& e) {
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   std::printf("%-8s %4s %8s %14s\n", "backend", "spp", "threads", "ms/frame");
   for (const int spp : {1, 4}) {
     for (const int threads : {1, 2}) {
-      const ScenarioRenderer r(Load(path, spp, true), threads);
+      const EmbreeFrameRenderer r(Load(path, spp, true), threads);
       std::printf("%-8s %4d %8d %14.1f\n", "embree", spp, threads, MsPerFrame(r, mid, frames));
       std::printf("%-8s %4d %8d %14.1f\n", "osmesa", spp, threads, osmesa_ms[{threads, spp}]);
       std::fflush(stdout);
@@ -121,12 +121,12 @@ int main(int argc, char** argv) {
       "|embree-truth|, |osmesa-truth| centre px)\n");
   for (const int spp : {1, 4}) {
     const geoloc::scenes::Scenario s = Load(path, spp, false);
-    const ScenarioRenderer embree(s, 2);
-    const OsmesaScenarioRenderer osmesa(s, 2);
+    const EmbreeFrameRenderer embree(s, 2);
+    const OsmesaFrameRenderer osmesa(s, 2);
     geoloc::harness::AprilTagDetectorOptions options;
     options.families = {"tag36h11", "tag25h9"};
     geoloc::harness::AprilTagDetector detector(options);
-    const int count = geoloc::renderer::FrameCount(s);
+    const int count = geoloc::scenes::FrameCount(s);
     double worst_diff = 0.0, worst_between = 0.0, worst_truth = 0.0;
     for (int frame = 0; frame < count; frame += std::max(1, count / 8)) {
       const auto a = embree.Render(frame);
@@ -140,8 +140,9 @@ int main(int argc, char** argv) {
       std::printf("spp %d frame %3d: grey diff %.3f", spp, frame, diff);
       const auto da = detector.Detect(a.image.pixels.data(), a.image.width, a.image.height);
       const auto db = detector.Detect(b.image.pixels.data(), b.image.width, b.image.height);
-      for (const auto& tag : embree.world().tags()) {
-        const auto truth = geoloc::renderer::ProjectTag(embree.camera_model(), a.pose, tag);
+      for (const auto& tag : embree.mesh().tags) {
+        const auto truth =
+            geoloc::renderer::ProjectTag(embree.camera_model(), a.nav_from_camera, tag);
         if (!truth.in_view) continue;
         const auto find = [&](const std::vector<geoloc::harness::AprilTagDetection>& d) {
           for (const auto& x : d) {

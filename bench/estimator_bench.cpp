@@ -10,6 +10,7 @@
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace {
@@ -30,7 +31,7 @@ void BM_PaperCalibrationOverflight(benchmark::State& state) {
   const harness::Observations obs = Observe(s);
   for (auto _ : state) {
     benchmark::DoNotOptimize(estimator::CalibrateOverflight(
-        obs.goi_bearings, harness::BodyFromCameraFor(s), harness::NoiseModelFor(s),
+        obs.goi_bearings, scenes::BodyFromCamera(s.camera), harness::NoiseModelFor(s),
         harness::OverflightOptionsFor(s)));
   }
   state.counters["bearings"] = static_cast<double>(obs.goi_bearings.size());
@@ -41,7 +42,7 @@ void BM_PaperCalibrationLoiter(benchmark::State& state) {
   const harness::Observations obs = Observe(s);
   for (auto _ : state) {
     benchmark::DoNotOptimize(
-        estimator::CalibrateLoiter(obs.goi_bearings, harness::BodyFromCameraFor(s),
+        estimator::CalibrateLoiter(obs.goi_bearings, scenes::BodyFromCamera(s.camera),
                                    harness::NoiseModelFor(s), harness::LoiterOptionsFor(s)));
   }
   state.counters["bearings"] = static_cast<double>(obs.goi_bearings.size());
@@ -51,7 +52,7 @@ void BM_PaperCalibrationLoiter(benchmark::State& state) {
 void BM_JointEstimatorLoiter(benchmark::State& state) {
   const scenes::Scenario s = Paper("loiter");
   const harness::Observations obs = Observe(s);
-  const auto R = harness::BodyFromCameraFor(s);
+  const auto R = scenes::BodyFromCamera(s.camera);
   const auto noise = harness::NoiseModelFor(s);
   const auto paper =
       estimator::CalibrateLoiter(obs.goi_bearings, R, noise, harness::LoiterOptionsFor(s));

@@ -19,13 +19,13 @@
 #include <vector>
 
 #include "geoloc/harness/tag_grid_check.h"
-#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/renderer/tag_view.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace {
 
-using geoloc::renderer::ScenarioRenderer;
+using geoloc::renderer::EmbreeFrameRenderer;
 
 constexpr int kFrame = 100;      // the UAV 14 m before the GOI; the tags ahead
 constexpr int kCrateFrame = 70;  // the crate and its shadow in view (shadow rays traced)
@@ -45,23 +45,22 @@ const geoloc::scenes::Scenario& Scenario(int spp) {
 }
 
 // One renderer per (spp, threads), built outside the timing.
-const ScenarioRenderer& RendererFor(int spp, int threads) {
-  static std::map<std::pair<int, int>, std::unique_ptr<ScenarioRenderer>> cache;
+const EmbreeFrameRenderer& RendererFor(int spp, int threads) {
+  static std::map<std::pair<int, int>, std::unique_ptr<EmbreeFrameRenderer>> cache;
   auto& r = cache[{spp, threads}];
-  if (!r) r = std::make_unique<ScenarioRenderer>(Scenario(spp), threads);
+  if (!r) r = std::make_unique<EmbreeFrameRenderer>(Scenario(spp), threads);
   return *r;
 }
 
 void BM_Render(benchmark::State& state) {
   const int spp = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  const ScenarioRenderer& r = RendererFor(spp, threads);
-  const auto poses =
-      geoloc::renderer::SamplePoses(r.scenario(), state.range(2) != 0 ? kCrateFrame : kFrame);
+  const EmbreeFrameRenderer& r = RendererFor(spp, threads);
+  const auto poses = r.setup().SamplePoses(state.range(2) != 0 ? kCrateFrame : kFrame);
   double ms = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    geoloc::renderer::Film film = r.renderer().Render(poses);
+    geoloc::renderer::Film film = r.tracer().Render(poses);
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     benchmark::DoNotOptimize(film);
   }
@@ -80,7 +79,7 @@ BENCHMARK(BM_Render)
 // Frame including the sensor model (noise, 8-bit), as `geoloc render` times it.
 void BM_RenderAndDevelop(benchmark::State& state) {
   const int spp = static_cast<int>(state.range(0));
-  const ScenarioRenderer& r = RendererFor(spp, 2);
+  const EmbreeFrameRenderer& r = RendererFor(spp, 2);
   double ms = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -98,9 +97,8 @@ BENCHMARK(BM_RenderAndDevelop)
 
 // The sensor stage alone (shot and read noise, 8-bit), 1280 x 960.
 void BM_Develop(benchmark::State& state) {
-  const ScenarioRenderer& r = RendererFor(1, 2);
-  const geoloc::renderer::Film film =
-      r.renderer().Render(geoloc::renderer::SamplePoses(r.scenario(), kFrame));
+  const EmbreeFrameRenderer& r = RendererFor(1, 2);
+  const geoloc::renderer::Film film = r.tracer().Render(r.setup().SamplePoses(kFrame));
   geoloc::renderer::SensorOptions options = geoloc::renderer::SensorOptionsFor(r.scenario().render);
   options.threads = static_cast<int>(state.range(0));
   std::uint64_t frame = 0;
@@ -116,9 +114,9 @@ BENCHMARK(BM_Develop)
 void BM_BareEmbree(benchmark::State& state) {
   const bool packets = state.range(0) == 16;
   const int threads = static_cast<int>(state.range(1));
-  const ScenarioRenderer& r = RendererFor(1, threads);
-  const auto pose = geoloc::renderer::SamplePoses(r.scenario(), kFrame)[0];
-  for (auto _ : state) benchmark::DoNotOptimize(r.renderer().TraceOnly(pose, packets));
+  const EmbreeFrameRenderer& r = RendererFor(1, threads);
+  const auto pose = r.setup().SamplePoses(kFrame)[0];
+  for (auto _ : state) benchmark::DoNotOptimize(r.tracer().TraceOnly(pose, packets));
   state.counters["Mrays/s"] =
       benchmark::Counter(1280.0 * 960.0 * 1e-6 * state.iterations(), benchmark::Counter::kIsRate);
 }

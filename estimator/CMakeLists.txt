@@ -2,7 +2,6 @@
 # for the joint estimator and the target fusion), nothing of ours.
 add_library(geoloc_estimator
   src/status.cpp
-  src/rotation.cpp
   src/geolocation_equation.cpp
   src/yaw_bias_wls.cpp
   src/overflight_altitude.cpp
@@ -17,4 +16,4 @@ add_library(geoloc_estimator
   src/terrain_geolocation.cpp
 )
 target_include_directories(geoloc_estimator PUBLIC include)
-target_link_libraries(geoloc_estimator PUBLIC Eigen3::Eigen PRIVATE geoloc_warnings Ceres::ceres)
+target_link_libraries(geoloc_estimator PUBLIC geoloc_geometry Eigen3::Eigen PRIVATE geoloc_warnings Ceres::ceres)

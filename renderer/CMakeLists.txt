@@ -1,26 +1,35 @@
-# Headless image formation: an Embree ray tracer (docs/renderer.md).
+# Headless image formation (docs/renderer.md): one frame set-up (the scene
+# mesh, the camera rays, the poses, the sidecar) under two peer backends,
+# the Embree ray tracer (embree_*) and the OSMesa rasteriser (osmesa_*).
 add_library(geoloc_renderer
   src/apriltag_family.cpp
   src/camera.cpp
   src/embree_device.cpp
+  src/embree_frame_renderer.cpp
+  src/embree_packet_kernels.cpp
+  src/embree_scene.cpp
+  src/embree_tracer.cpp
   src/film.cpp
   src/frame_renderer.cpp
+  src/frame_setup.cpp
   src/gltf_model.cpp
   src/image_io.cpp
   src/integrator.cpp
   src/osmesa_context.cpp
-  src/osmesa_renderer.cpp
-  src/renderer.cpp
-  src/scenario_renderer.cpp
+  src/osmesa_frame_renderer.cpp
+  src/osmesa_passes.cpp
+  src/osmesa_scene.cpp
+  src/osmesa_shadow_map.cpp
+  src/scene_mesh.cpp
   src/sensor.cpp
   src/sensor_lanes.cpp
+  src/sun_sky.cpp
   src/tag_view.cpp
   src/texture.cpp
   src/texture_lanes.cpp
-  src/world.cpp
 )
 target_include_directories(geoloc_renderer PUBLIC include)
 target_link_libraries(geoloc_renderer
-  PUBLIC geoloc_scenes geoloc_estimator Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC geoloc_scenes geoloc_geometry Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE embree TBB::tbb PkgConfig::OSMESA OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF
           apriltag::apriltag apriltag::apriltag-utils geoloc_warnings)

@@ -1,6 +1,7 @@
 # Scenario description: YAML files, the camera model, truth trajectories.
 add_library(geoloc_scenes
   src/camera_model.cpp
+  src/camera_pose.cpp
   src/input_file.cpp
   src/scenario.cpp
   src/scenario_loader.cpp
@@ -8,5 +9,5 @@ add_library(geoloc_scenes
 )
 target_include_directories(geoloc_scenes PUBLIC include)
 target_link_libraries(geoloc_scenes
-  PUBLIC Eigen3::Eigen
+  PUBLIC geoloc_geometry Eigen3::Eigen
   PRIVATE geoloc_opencv yaml-cpp geoloc_warnings)

@@ -16,6 +16,7 @@ function(geoloc_module_tests module)
   endif()
 endfunction()
 
+geoloc_module_tests(geometry geoloc_geometry)
 geoloc_module_tests(estimator geoloc_estimator)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness ZLIB::ZLIB TinyGLTF::TinyGLTF)

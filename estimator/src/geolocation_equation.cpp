@@ -34,10 +34,10 @@ std::string GeolocationEquationOptions::Check() const {
 
 Eigen::Vector3d RayInNav(const Bearing& bearing, const Eigen::Matrix3d& R_body_from_camera,
                          double yaw_bias_rad) {
-  Attitude a = bearing.nav.attitude;
+  geometry::Attitude a = bearing.nav.attitude;
   a.yaw_rad -= yaw_bias_rad;
   const Eigen::Vector3d ray_in_camera(bearing.xy_image.x(), bearing.xy_image.y(), 1.0);
-  return RotationNavFromBody(a) * (R_body_from_camera * ray_in_camera);
+  return geometry::RotationNavFromBody(a) * (R_body_from_camera * ray_in_camera);
 }
 
 GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
@@ -45,9 +45,10 @@ GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
                                               double goi_down_m, double yaw_bias_rad,
                                               const GeolocationEquationOptions& options) {
   GeolocationLinearization out;
-  Attitude a = bearing.nav.attitude;
+  geometry::Attitude a = bearing.nav.attitude;
   a.yaw_rad -= yaw_bias_rad;
-  const RotationNavFromBodyDerivatives R = RotationNavFromBodyWithDerivatives(a);
+  const geometry::RotationNavFromBodyDerivatives R =
+      geometry::RotationNavFromBodyWithDerivatives(a);
   const Eigen::Vector3d c =
       R_body_from_camera * Eigen::Vector3d(bearing.xy_image.x(), bearing.xy_image.y(), 1.0);
   const Eigen::Vector3d d = R.R * c;  // ray in NED; eq (1)'s C_b^n [x_f y_f f]

@@ -49,9 +49,9 @@ RelativeAltitudeResult EstimateOverflightAltitude(const std::vector<Bearing>& be
     const Bearing& b = bearings[i];
     Eigen::Vector3d r = R_body_from_camera * Eigen::Vector3d(b.xy_image.x(), b.xy_image.y(), 1.0);
     if (options.rectification == OverflightRectification::kMeasuredAttitude) {
-      Attitude level = b.nav.attitude;
+      geometry::Attitude level = b.nav.attitude;
       level.yaw_rad = 0.0;  // heading-aligned view: only pitch and roll rotate it
-      r = RotationNavFromBody(level) * r;
+      r = geometry::RotationNavFromBody(level) * r;
     }
     if (r.z() > 1e-9) {
       a[i] = r.x() / r.z();

@@ -1,10 +1,11 @@
 #include "geoloc/harness/estimator_config.h"
 
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
+#include "geoloc/scenes/camera_pose.h"
 
 namespace geoloc::harness {
 
-using estimator::DegToRad;
+using geometry::DegToRad;
 
 estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
   estimator::MeasurementNoise n;
@@ -13,17 +14,10 @@ estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
   n.sigma_down_m = s.sensors.sigma_baro_m;
   n.sigma_image_x = s.sensors.sigma_px / s.camera.intrinsics.fx_px;
   n.sigma_image_y = s.sensors.sigma_px / s.camera.intrinsics.fy_px;
-  n.sigma_pitch_rad = DegToRad(s.sensors.sigma_pitch_deg);
-  n.sigma_roll_rad = DegToRad(s.sensors.sigma_roll_deg);
-  n.sigma_yaw_rad = DegToRad(s.sensors.sigma_yaw_deg);
+  n.sigma_pitch_rad = geometry::DegToRad(s.sensors.sigma_pitch_deg);
+  n.sigma_roll_rad = geometry::DegToRad(s.sensors.sigma_roll_deg);
+  n.sigma_yaw_rad = geometry::DegToRad(s.sensors.sigma_yaw_deg);
   return n;
-}
-
-Eigen::Matrix3d BodyFromCameraFor(const scenes::Scenario& s) {
-  const auto mount = s.camera.mount == scenes::CameraMountKind::kForward
-                         ? estimator::CameraMount::kForward
-                         : estimator::CameraMount::kSide;
-  return estimator::RotationBodyFromCamera(mount, DegToRad(s.camera.depression_deg));
 }
 
 namespace {
@@ -33,7 +27,7 @@ estimator::YawBiasWlsOptions WlsOptionsFor(const scenes::Scenario& s) {
                         ? estimator::WlsLinearization::kPaperSingle
                         : estimator::WlsLinearization::kIterated;
   w.max_iterations = s.estimator.max_wls_iterations;
-  w.step_tolerance_rad = DegToRad(s.estimator.wls_step_tolerance_deg);
+  w.step_tolerance_rad = geometry::DegToRad(s.estimator.wls_step_tolerance_deg);
   return w;
 }
 }  // namespace
@@ -57,14 +51,10 @@ estimator::LoiterCalibrationOptions LoiterOptionsFor(const scenes::Scenario& s) 
   o.altitude.gps_rate_hz = s.sensors.gps_rate_hz;
   o.altitude.l2 = s.estimator.l2;
   o.wls = WlsOptionsFor(s);
-  o.initial_yaw_bias_rad = DegToRad(s.estimator.initial_yaw_bias_deg);
-  o.tolerance_rad = DegToRad(s.estimator.fixed_point_tolerance_deg);
+  o.initial_yaw_bias_rad = geometry::DegToRad(s.estimator.initial_yaw_bias_deg);
+  o.tolerance_rad = geometry::DegToRad(s.estimator.fixed_point_tolerance_deg);
   o.max_iterations = s.estimator.fixed_point_max_iterations;
   return o;
-}
-
-estimator::Attitude AttitudeOf(const scenes::TruthPose& pose) {
-  return {pose.yaw_rad, pose.pitch_rad, pose.roll_rad};
 }
 
 }  // namespace geoloc::harness

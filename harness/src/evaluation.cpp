@@ -4,13 +4,14 @@
 
 #include "geoloc/estimator/consistency.h"
 #include "geoloc/estimator/joint_estimator.h"
-#include "geoloc/estimator/rotation.h"
 #include "geoloc/estimator/target_fusion.h"
 #include "geoloc/estimator/target_geolocation.h"
 #include "geoloc/estimator/terrain_geolocation.h"
+#include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
@@ -65,7 +66,7 @@ void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalib
   m.target_in_nav = target_in_nav;
   m.target_error_ned_m = target_in_nav - scenario.target.p_in_nav;
   m.h_m = cal.h_m;
-  m.yaw_bias_deg = estimator::RadToDeg(cal.yaw_bias_rad);
+  m.yaw_bias_deg = geometry::RadToDeg(cal.yaw_bias_rad);
   // The truth of h: the GOI below the (constant) flight altitude, paper sign.
   const double true_h = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
   m.h_error_m = cal.h_m - true_h;
@@ -189,7 +190,7 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
   // NEES of [GOI north, east, down, delta psi] against the solver's covariance.
   Eigen::Vector4d error;
   error << joint.goi_in_nav - scenario.goi.p_in_nav,
-      joint.calibration.yaw_bias_rad - estimator::DegToRad(scenario.sensors.yaw_bias_deg);
+      joint.calibration.yaw_bias_rad - geometry::DegToRad(scenario.sensors.yaw_bias_deg);
   const double calibration_nees = estimator::Nees(error, joint.covariance.topLeftCorner<4, 4>());
 
   if (NeedShot(obs, single)) {
@@ -240,7 +241,7 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   r.run_index = run_index;
   r.goi_bearings = static_cast<int>(obs.goi_bearings.size());
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
-  const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
+  const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);
 
   // The paper's calibration also starts the joint estimator, so it runs
   // whenever either is asked for; only the selected methods are reported,

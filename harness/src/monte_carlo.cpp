@@ -10,13 +10,14 @@
 #include <thread>
 
 #include "geoloc/estimator/cramer_rao.h"
-#include "geoloc/estimator/rotation.h"
 #include "geoloc/estimator/yaw_bias_wls.h"
+#include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/run_journal.h"
 #include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
 
 namespace geoloc::harness {
@@ -51,7 +52,7 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
     estimator::CrlbFrame c;
     c.true_nav.time_s = f.time_s;
     c.true_nav.p_in_nav = f.truth.p_in_nav;
-    c.true_nav.attitude = AttitudeOf(f.truth);
+    c.true_nav.attitude = scenes::AttitudeOf(f.truth);
     if (f.goi.in_view) {
       c.points_seen.push_back(0);
       goi_poses.push_back(c.true_nav);
@@ -63,7 +64,7 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   points[0].p_in_nav = scenario.goi.p_in_nav;
   points[1].p_in_nav = scenario.target.p_in_nav;
   points[1].down_tied_to_goi = true;
-  const Eigen::Matrix3d R_body_from_camera = BodyFromCameraFor(scenario);
+  const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);
   const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
   // Calibration (Table IV): the GOI's bearings alone, as every calibrating
   // method uses them.
@@ -80,7 +81,7 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
     }
   }
   out.ok = true;
-  out.yaw_bias_sigma_deg = estimator::RadToDeg(goi.yaw_bias_sigma_rad);
+  out.yaw_bias_sigma_deg = geometry::RadToDeg(goi.yaw_bias_sigma_rad);
   out.h_sigma_m = goi.h_sigma_m;
   out.goi_sigma_ned_m = goi.point_covariance_ned[0].diagonal().cwiseSqrt();
   out.target_sigma_ned_m = all.point_covariance_ned[1].diagonal().cwiseSqrt();
@@ -288,7 +289,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       have_trace = true;
       out.trace_run = r.run_index;
       for (double y : r.calibration.yaw_bias_trace_rad) {
-        out.yaw_bias_trace_deg.push_back(estimator::RadToDeg(y));
+        out.yaw_bias_trace_deg.push_back(geometry::RadToDeg(y));
       }
       out.h_trace_m = r.calibration.h_trace_m;
     }

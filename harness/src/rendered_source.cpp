@@ -5,7 +5,8 @@
 #include <stdexcept>
 
 #include "geoloc/harness/source_config.h"
-#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/trajectory.h"
 
@@ -50,7 +51,7 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
       options_(options),
       nav_(SimulateNavigation(scenes::Trajectory(scenario.flight), scenario.sensors, seed,
                               run_index)),
-      frame_count_(FrameCount(scenario)) {
+      frame_count_(scenes::FrameCount(scenario)) {
   const std::string where = scenario.source_path.empty() ? "scenario" : scenario.source_path;
   if (!scenario.has_world) {
     throw scenes::InputError(where +
@@ -86,9 +87,9 @@ RenderedObservationSource::~RenderedObservationSource() {
 
 PointSighting RenderedObservationSource::Sight(
     int tag_index, const std::vector<AprilTagDetection>& detections) const {
-  const renderer::TagInstance& tag = renderer_->world().tags()[tag_index];
+  const renderer::TagInstance& tag = renderer_->mesh().tags[tag_index];
   const renderer::TagProjection p =
-      renderer::ProjectTag(renderer_->camera_model(), last_frame_->pose, tag);
+      renderer::ProjectTag(renderer_->camera_model(), last_frame_->nav_from_camera, tag);
   PointSighting s;
   s.in_view = p.centre.in_image;
   if (s.in_view) s.truth_px = p.centre.px;
@@ -119,7 +120,7 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   using Clock = std::chrono::steady_clock;
   FrameObservation f;
   f.frame_index = k;
-  f.time_s = FrameTime(scenario_, k);
+  f.time_s = scenes::FrameTime(scenario_, k);
   f.truth = scenes::Trajectory(scenario_.flight).At(f.time_s);
   f.nav = nav_.At(f.time_s);
 
@@ -161,7 +162,7 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   last_stats_.detections = static_cast<int>(detections.size());
   for (const AprilTagDetection& d : detections) {
     bool known = false;
-    for (const renderer::TagInstance& t : renderer_->world().tags()) {
+    for (const renderer::TagInstance& t : renderer_->mesh().tags) {
       known = known || (t.spec.family == d.family && t.spec.id == d.id);
     }
     last_stats_.unknown_detections += !known;

@@ -9,14 +9,14 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/geodetic.h"
 
 namespace geoloc::harness {
 namespace {
 
-using estimator::RadToDeg;
+using geometry::RadToDeg;
 
 void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
               const PointSighting& s) {
@@ -64,8 +64,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     for (const FrameObservation& f : obs.frames) {
       os << f.frame_index << ',' << f.time_s << ',' << f.nav.p_in_nav.x() << ','
          << f.nav.p_in_nav.y() << ',' << f.nav.p_in_nav.z() << ','
-         << RadToDeg(f.nav.attitude.yaw_rad) << ',' << RadToDeg(f.nav.attitude.pitch_rad) << ','
-         << RadToDeg(f.nav.attitude.roll_rad);
+         << geometry::RadToDeg(f.nav.attitude.yaw_rad) << ','
+         << geometry::RadToDeg(f.nav.attitude.pitch_rad) << ','
+         << geometry::RadToDeg(f.nav.attitude.roll_rad);
       for (const PointSighting* s : {&f.goi, &f.target}) {
         if (s->detected) {
           os << ',' << s->measured_px.x() << ',' << s->measured_px.y();
@@ -127,7 +128,7 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     c["wls_iterations"] = cal.wls.iterations;
     c["bearings_rejected"] = cal.wls.bearings_rejected;
     std::vector<double> trace;
-    for (double y : cal.yaw_bias_trace_rad) trace.push_back(RadToDeg(y));
+    for (double y : cal.yaw_bias_trace_rad) trace.push_back(geometry::RadToDeg(y));
     c["yaw_bias_trace_deg"] = trace;
     c["h_trace_m"] = cal.h_trace_m;
     j["calibration"] = c;

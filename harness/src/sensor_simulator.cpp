@@ -4,11 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 namespace geoloc::harness {
 
-using estimator::DegToRad;
+using geometry::DegToRad;
 
 std::mt19937_64 MakeRunRng(std::uint64_t seed, std::uint64_t run_index, std::uint32_t stream) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed),
@@ -39,7 +39,7 @@ estimator::NavMeasurement NavTimeline::At(double t) const {
   m.time_s = t;
   m.p_in_nav = (1.0 - w) * a.p_in_nav + w * b.p_in_nav;
   auto lerp_angle = [w](double x, double y) {
-    return estimator::WrapAngle(x + w * estimator::WrapAngle(y - x));
+    return geometry::WrapAngle(x + w * geometry::WrapAngle(y - x));
   };
   m.attitude.yaw_rad = lerp_angle(a.attitude.yaw_rad, b.attitude.yaw_rad);
   m.attitude.pitch_rad = lerp_angle(a.attitude.pitch_rad, b.attitude.pitch_rad);
@@ -65,9 +65,9 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
     const double dn = gauss(sensors.sigma_horizontal_m);
     const double de = gauss(sensors.sigma_horizontal_m);
     const double dd = gauss(sensors.sigma_baro_m);
-    const double dyaw = gauss(DegToRad(sensors.sigma_yaw_deg));
-    const double dpitch = gauss(DegToRad(sensors.sigma_pitch_deg));
-    const double droll = gauss(DegToRad(sensors.sigma_roll_deg));
+    const double dyaw = gauss(geometry::DegToRad(sensors.sigma_yaw_deg));
+    const double dpitch = gauss(geometry::DegToRad(sensors.sigma_pitch_deg));
+    const double droll = gauss(geometry::DegToRad(sensors.sigma_roll_deg));
     estimator::NavMeasurement m;
     m.time_s = t;
     // The truth keeps moving past the end of the path only in time; At()
@@ -75,7 +75,7 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
     m.p_in_nav = truth.p_in_nav + Eigen::Vector3d(dn, de, dd);
     // Eq (5): z_2 = psi + delta psi + w_2.
     m.attitude.yaw_rad =
-        estimator::WrapAngle(truth.yaw_rad + DegToRad(sensors.yaw_bias_deg) + dyaw);
+        geometry::WrapAngle(truth.yaw_rad + geometry::DegToRad(sensors.yaw_bias_deg) + dyaw);
     m.attitude.pitch_rad = truth.pitch_rad + dpitch;
     m.attitude.roll_rad = truth.roll_rad + droll;
     samples.push_back(m);

@@ -2,26 +2,17 @@
 
 #include <cmath>
 
-#include "geoloc/estimator/rotation.h"
 #include "geoloc/harness/estimator_config.h"
+#include "geoloc/scenes/camera_pose.h"
 
 namespace geoloc::harness {
-
-int FrameCount(const scenes::Scenario& s) {
-  const double duration = scenes::Trajectory(s.flight).duration_s();
-  return static_cast<int>(std::floor(duration * s.camera.frame_rate_hz + 1e-9)) + 1;
-}
-
-double FrameTime(const scenes::Scenario& s, int k) { return k / s.camera.frame_rate_hz; }
 
 std::optional<Eigen::Vector2d> ProjectAtTruth(const scenes::CameraModel& camera,
                                               const Eigen::Matrix3d& R_body_from_camera,
                                               const scenes::TruthPose& pose,
                                               const Eigen::Vector3d& p_in_nav) {
-  const Eigen::Matrix3d R_nav_from_camera =
-      estimator::RotationNavFromBody(AttitudeOf(pose)) * R_body_from_camera;
-  const Eigen::Vector3d p_in_camera = R_nav_from_camera.transpose() * (p_in_nav - pose.p_in_nav);
-  auto pixel = camera.Project(p_in_camera);
+  auto pixel =
+      scenes::ProjectFromNav(camera, scenes::NavFromCamera(pose, R_body_from_camera), p_in_nav);
   if (!pixel || !camera.InImage(*pixel)) return std::nullopt;
   return pixel;
 }
@@ -31,15 +22,15 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
     : scenario_(scenario),
       trajectory_(scenario.flight),
       camera_(scenario.camera.intrinsics),
-      R_body_from_camera_(BodyFromCameraFor(scenario)),
+      R_body_from_camera_(scenes::BodyFromCamera(scenario.camera)),
       nav_(SimulateNavigation(trajectory_, scenario.sensors, seed, run_index)),
       pixel_noise_(scenario.sensors.sigma_px, seed, run_index),
-      frame_count_(FrameCount(scenario)) {}
+      frame_count_(scenes::FrameCount(scenario)) {}
 
 FrameObservation SyntheticObservationSource::Observe(int k) {
   FrameObservation f;
   f.frame_index = k;
-  f.time_s = FrameTime(scenario_, k);
+  f.time_s = scenes::FrameTime(scenario_, k);
   f.truth = trajectory_.At(f.time_s);
   f.nav = nav_.At(f.time_s);
   // Both draws happen every frame, in view or not (determinism contract).

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <optional>
 
-#include "geoloc/renderer/osmesa_renderer.h"
+#include "geoloc/renderer/osmesa_frame_renderer.h"
 
 namespace geoloc::harness {
 namespace {
@@ -101,8 +101,8 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
     }
   }
   if (!options.both_backends) return out;
-  const renderer::OsmesaScenarioRenderer osmesa(view.scenario, options.threads, view.window);
-  const renderer::ImageU8 osmesa_image = osmesa.RenderAt(view.pose, 0).image;
+  const renderer::OsmesaFrameRenderer osmesa(view.scenario, options.threads, view.window);
+  const renderer::ImageU8 osmesa_image = osmesa.RenderAt(view.nav_from_camera, 0).image;
   out.grey_diff = MeanAbsDiff(embree_image, osmesa_image);
   const std::optional<AprilTagDetection> b = DetectTheTag(detector, osmesa_image, c.id);
   if (b) {

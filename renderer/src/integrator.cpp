@@ -11,7 +11,6 @@
 
 namespace geoloc::renderer {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr float kBoundsPadM = 0.01f;  // the shadow casters' bounds, widened by this, metres
 // Bounds of the shadow-ray origins p + offset n over the lanes in `lanes`
 // (min and max are exact, so both kernels give the same bits).
@@ -74,36 +73,16 @@ void OriginBounds(const float (*p)[kPacketSize], const float (*n)[kPacketSize], 
 
 }  // namespace
 
-std::string SunSkyOptions::Check() const {
-  if (!std::isfinite(sun_azimuth_deg)) return "sun_azimuth_deg must be finite";
-  if (!(sun_elevation_deg > 0.0 && sun_elevation_deg <= 90.0)) {
-    return "sun_elevation_deg must be in (0, 90]";
-  }
-  if (!(sun_irradiance >= 0.0) || !std::isfinite(sun_irradiance)) {
-    return "sun_irradiance must be >= 0";
-  }
-  if (!(sky_ambient >= 0.0) || !std::isfinite(sky_ambient)) return "sky_ambient must be >= 0";
-  if (!(sky_radiance >= 0.0) || !std::isfinite(sky_radiance)) return "sky_radiance must be >= 0";
-  if (!(shadow_offset_m > 0.0) || !std::isfinite(shadow_offset_m)) {
-    return "shadow_offset_m must be > 0";
-  }
-  return "";
-}
-
 SunSkyIntegrator::SunSkyIntegrator(const SunSkyOptions& options) : options_(options) {
   if (const std::string bad = options_.Check(); !bad.empty()) {
     throw std::invalid_argument("SunSkyOptions: " + bad);
   }
-  const double az = options_.sun_azimuth_deg * kPi / 180.0;
-  const double el = options_.sun_elevation_deg * kPi / 180.0;
-  sun_ = Eigen::Vector3f(static_cast<float>(std::cos(el) * std::cos(az)),
-                         static_cast<float>(std::cos(el) * std::sin(az)),
-                         static_cast<float>(-std::sin(el)));
+  sun_ = SunInNav(options_);
   for (int c = 0; c < 3; ++c) sun_inv_[c] = sun_[c] != 0.0f ? 1.0f / sun_[c] : 0.0f;
 }
 
-void Integrator::ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits, int count,
-                           float* radiance) const {
+void Integrator::ShadeGrey(const EmbreeScene& world, const ShadingLanes& lanes, unsigned hits,
+                           int count, float* radiance) const {
   ShadingPoint points[kPacketSize];
   Rgb rgb[kPacketSize];
   for (int i = 0; i < count; ++i) {
@@ -120,9 +99,9 @@ void Integrator::ShadeGrey(const World& world, const ShadingLanes& lanes, unsign
   for (int i = 0; i < count; ++i) radiance[i] = rgb[i].r;
 }
 
-unsigned SunSkyIntegrator::SunVisible(const World& world, const float (*p)[kPacketSize],
+unsigned SunSkyIntegrator::SunVisible(const EmbreeScene& world, const float (*p)[kPacketSize],
                                       const float (*n)[kPacketSize], unsigned facing) const {
-  // Shadow rays go only to what can cast a shadow (World::shadow_scene, which
+  // Shadow rays go only to what can cast a shadow (EmbreeScene::shadow_scene, which
   // leaves out the flat ground and its tags: exact when the rays start more
   // than kTagLiftM off the surface), and only where the ray towards the sun
   // passes through that scene's bounds.
@@ -206,7 +185,7 @@ unsigned SunSkyIntegrator::SunVisible(const World& world, const float (*p)[kPack
   return visible;
 }
 
-void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int count,
+void SunSkyIntegrator::Shade(const EmbreeScene& world, const ShadingPoint* points, int count,
                              Rgb* radiance) const {
   const float e_sun = static_cast<float>(options_.sun_irradiance);
   const float e_sky = static_cast<float>(options_.sky_ambient);
@@ -233,7 +212,7 @@ void SunSkyIntegrator::Shade(const World& world, const ShadingPoint* points, int
   }
 }
 
-void SunSkyIntegrator::ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits,
+void SunSkyIntegrator::ShadeGrey(const EmbreeScene& world, const ShadingLanes& lanes, unsigned hits,
                                  int count, float* radiance) const {
   const float e_sun = static_cast<float>(options_.sun_irradiance);
   const float e_sky = static_cast<float>(options_.sky_ambient);

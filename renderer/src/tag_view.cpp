@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geoloc/scenes/camera_pose.h"
+
 namespace geoloc::renderer {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -54,8 +56,8 @@ TagView RenderTagView(const TagViewCase& c) {
   const Eigen::Matrix3d q =
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d_c).toRotationMatrix();
   const Eigen::Vector3d tag_centre(0.0, 0.0, -kTagLiftM);
-  view.pose.p_in_nav = tag_centre - c.slant_range_m * l;
-  view.pose.R_nav_from_camera = base * q.transpose();
+  view.nav_from_camera.translation = tag_centre - c.slant_range_m * l;
+  view.nav_from_camera.rotation = base * q.transpose();
 
   // Window: around the whole printed tag, with a margin.
   const scenes::CameraModel model(k);
@@ -65,8 +67,7 @@ TagView RenderTagView(const TagViewCase& c) {
   for (int i = 0; i < 4; ++i) {
     const double sx = (i & 1) ? 1.0 : -1.0, sy = (i & 2) ? 1.0 : -1.0;
     const Eigen::Vector3d p = tag_centre + Eigen::Vector3d(sx * half_print, sy * half_print, 0.0);
-    const auto px =
-        model.Project(view.pose.R_nav_from_camera.transpose() * (p - view.pose.p_in_nav));
+    const auto px = scenes::ProjectFromNav(model, view.nav_from_camera, p);
     if (!px) continue;
     u0 = std::min(u0, px->x());
     u1 = std::max(u1, px->x());
@@ -81,10 +82,10 @@ TagView RenderTagView(const TagViewCase& c) {
   view.window.height =
       std::min(k.height_px, static_cast<int>(std::ceil(v1)) + margin) - view.window.y0;
 
-  const ScenarioRenderer renderer(s, c.threads, view.window);
-  const RenderedFrame frame = renderer.RenderAt(view.pose, 0);
+  const EmbreeFrameRenderer renderer(s, c.threads, view.window);
+  const RenderedFrame frame = renderer.RenderAt(view.nav_from_camera, 0);
   view.image = frame.image;
-  view.truth = ProjectTag(renderer.camera_model(), view.pose, renderer.world().tags()[0]);
+  view.truth = ProjectTag(renderer.camera_model(), view.nav_from_camera, renderer.mesh().tags[0]);
   return view;
 }
 

@@ -13,7 +13,8 @@ using test::IsNear;
 const double kBias = 30.0 * M_PI / 180;
 
 TEST(OverflightCalibration, IteratedRecoversNoiseFreeTruth) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   OverflightCalibrationOptions o;
@@ -26,7 +27,8 @@ TEST(OverflightCalibration, IteratedRecoversNoiseFreeTruth) {
 }
 
 TEST(LoiterCalibration, IteratedFixedPointRecoversNoiseFreeTruth) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::LoiterFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   LoiterCalibrationOptions o;
@@ -44,7 +46,8 @@ TEST(LoiterCalibration, IteratedFixedPointRecoversNoiseFreeTruth) {
 TEST(LoiterCalibration, PaperFixedPointConvergesFastToItsOwnFixedPoint) {
   // Table III shape: from delta psi_0 = 0 the iterate is within 0.05 deg of
   // its limit after at most 6 steps.
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::LoiterFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   LoiterCalibrationOptions o;
@@ -59,7 +62,8 @@ TEST(LoiterCalibration, PaperFixedPointConvergesFastToItsOwnFixedPoint) {
 }
 
 TEST(LoiterCalibration, IterationCapIsReported) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::LoiterFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   LoiterCalibrationOptions o;
@@ -71,7 +75,8 @@ TEST(LoiterCalibration, IterationCapIsReported) {
 }
 
 TEST(TargetGeolocation, SingleShotWithTrueCalibrationIsExact) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const test::TruthFrame frame{0.0, {10.0, 0.0, -45.0}, {0.0, 0.0, 0.0}};
   const Eigen::Vector3d target(58.0, 5.0, 0.0);
   const auto bearings = test::ExactBearings({frame}, Rbc, target, kBias);
@@ -88,7 +93,8 @@ TEST(TargetGeolocation, SingleShotWithTrueCalibrationIsExact) {
 TEST(TargetGeolocation, UsualApproachRotatesTheFixAboutTheUavByTheBias) {
   // Level flight: a yaw error turns the ray about the vertical through the
   // UAV, so the ground fix is the truth rotated by delta psi about the UAV.
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const test::TruthFrame frame{0.0, {10.0, 0.0, -45.0}, {0.0, 0.0, 0.0}};
   const Eigen::Vector3d target(58.0, 5.0, 0.0);
   const auto bearings = test::ExactBearings({frame}, Rbc, target, kBias);
@@ -102,7 +108,8 @@ TEST(TargetGeolocation, UsualApproachRotatesTheFixAboutTheUavByTheBias) {
 }
 
 TEST(TargetGeolocation, RayAboveTheHorizonIsAnError) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, 0.0);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, 0.0);
   Bearing b;
   b.nav.p_in_nav = {0, 0, -45};
   b.xy_image = {0.0, -0.3};

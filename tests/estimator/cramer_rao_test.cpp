@@ -27,7 +27,8 @@ Eigen::Vector2d Project(const Eigen::Vector3d& X, const Eigen::Matrix<double, 6,
 // The marginal Fisher information sum_k H_k^T S_k^-1 H_k with numeric
 // Jacobians: the Schur-complement form of the bound must equal it.
 TEST(CramerRao, SchurFormEqualsTheMarginalInformation) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   const Eigen::Vector3d goi(1.0, -2.0, 0.5);
   const auto poses = test::TruePosesSeeing(test::LoiterFrames(), Rbc, goi);
   const MeasurementNoise noise = test::PaperNoise();
@@ -67,7 +68,8 @@ TEST(CramerRao, SchurFormEqualsTheMarginalInformation) {
 }
 
 TEST(CramerRao, MoreViewsTightenTheBound) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto poses = test::TruePosesSeeing(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero());
   std::vector<NavMeasurement> half;
   for (size_t i = 0; i < poses.size(); i += 2) half.push_back(poses[i]);
@@ -81,7 +83,8 @@ TEST(CramerRao, MoreViewsTightenTheBound) {
 }
 
 TEST(CramerRao, TargetWithTiedDownAndFailures) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto frames = test::OverflightFrames();
   const Eigen::Vector3d goi = Eigen::Vector3d::Zero(), target(30.0, 8.0, 0.0);
   std::vector<CrlbFrame> crlb_frames;

@@ -20,10 +20,10 @@ Bearing BearingFrom(const Vec7& y1, double yaw) {
   return b;
 }
 
-class GeolocationEquation : public ::testing::TestWithParam<CameraMount> {};
+class GeolocationEquation : public ::testing::TestWithParam<geometry::CameraMount> {};
 
 TEST_P(GeolocationEquation, ExactBearingMeetsTheGoi) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(GetParam(), 45.0 * M_PI / 180);
+  const Eigen::Matrix3d Rbc = geometry::RotationBodyFromCamera(GetParam(), 45.0 * M_PI / 180);
   const Eigen::Vector3d goi(3.0, -2.0, 1.5);
   const test::TruthFrame frame{0.0, {-40.0, -45.0, -45.0}, {0.6, 0.05, -0.03}};
   Eigen::Vector2d xy;
@@ -38,7 +38,7 @@ TEST_P(GeolocationEquation, ExactBearingMeetsTheGoi) {
 }
 
 TEST_P(GeolocationEquation, JacobiansMatchFiniteDifferences) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(GetParam(), 40.0 * M_PI / 180);
+  const Eigen::Matrix3d Rbc = geometry::RotationBodyFromCamera(GetParam(), 40.0 * M_PI / 180);
   Vec7 y1;
   y1 << 10.0, -5.0, -45.0, 0.05, -0.08, 0.04, -0.06;
   const double yaw = 0.7, goi_down = 2.0;
@@ -60,7 +60,7 @@ TEST_P(GeolocationEquation, JacobiansMatchFiniteDifferences) {
 }
 
 TEST_P(GeolocationEquation, YawBiasCorrectionEqualsRemovingItFromTheMeasurement) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(GetParam(), 45.0 * M_PI / 180);
+  const Eigen::Matrix3d Rbc = geometry::RotationBodyFromCamera(GetParam(), 45.0 * M_PI / 180);
   Vec7 y1;
   y1 << 0, 0, -45, 0.1, 0.05, 0.02, 0.01;
   const auto a = LinearizeGeolocation(BearingFrom(y1, 0.9), Rbc, 0.0, 0.3);
@@ -70,11 +70,13 @@ TEST_P(GeolocationEquation, YawBiasCorrectionEqualsRemovingItFromTheMeasurement)
 }
 
 INSTANTIATE_TEST_SUITE_P(Mounts, GeolocationEquation,
-                         ::testing::Values(CameraMount::kForward, CameraMount::kSide));
+                         ::testing::Values(geometry::CameraMount::kForward,
+                                           geometry::CameraMount::kSide));
 
 TEST(GeolocationEquationSingular, NadirViewHasFiniteJacobians) {
   // Straight down: the range is zero and B_k (dF/dpsi) vanishes at the centre.
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 2);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 2);
   Vec7 y1;
   y1 << 5, 6, -45, 0, 0, 0, 0;
   const auto lin = LinearizeGeolocation(BearingFrom(y1, 0.4), Rbc, 0.0, 0.0);
@@ -85,7 +87,8 @@ TEST(GeolocationEquationSingular, NadirViewHasFiniteJacobians) {
 }
 
 TEST(GeolocationEquationSingular, RayAboveTheHorizonIsAnError) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, 0.0);  // level axis
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, 0.0);  // level axis
   Vec7 y1;
   y1 << 0, 0, -45, 0, -0.2, 0, 0;  // image y < 0: above the axis, above the horizon
   const auto lin = LinearizeGeolocation(BearingFrom(y1, 0.0), Rbc, 0.0, 0.0);
@@ -95,7 +98,8 @@ TEST(GeolocationEquationSingular, RayAboveTheHorizonIsAnError) {
 }
 
 TEST(GeolocationEquationSingular, GrazingRayIsAnError) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, 0.0);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, 0.0);
   Vec7 y1;
   y1 << 0, 0, -45, 0, 1e-5, 0, 0;  // 0.0006 deg below the horizon
   EXPECT_EQ(LinearizeGeolocation(BearingFrom(y1, 0.0), Rbc, 0.0, 0.0).status,

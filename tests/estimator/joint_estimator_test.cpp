@@ -19,9 +19,11 @@ const double kBias = 30.0 * M_PI / 180;
 const double kDeg = M_PI / 180;
 
 Eigen::Matrix3d OverflightCamera() {
-  return RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  return geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
 }
-Eigen::Matrix3d LoiterCamera() { return RotationBodyFromCamera(CameraMount::kSide, M_PI / 4); }
+Eigen::Matrix3d LoiterCamera() {
+  return geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
+}
 
 // Noise-free bearings weighted by the paper's noise model: the bias
 // correction (a property of noisy data) is off.

@@ -40,7 +40,7 @@ inline NoisyObservations SimulateBearings(const std::vector<TruthFrame>& frames,
     const double dyaw = noise.sigma_yaw_rad * n01(rng), dpitch = noise.sigma_pitch_rad * n01(rng),
                  droll = noise.sigma_roll_rad * n01(rng);
     nav.p_in_nav = f.p_in_nav + Eigen::Vector3d(dn, de, dd);
-    nav.attitude.yaw_rad = estimator::WrapAngle(f.attitude.yaw_rad + yaw_bias_rad + dyaw);
+    nav.attitude.yaw_rad = geometry::WrapAngle(f.attitude.yaw_rad + yaw_bias_rad + dyaw);
     nav.attitude.pitch_rad = f.attitude.pitch_rad + dpitch;
     nav.attitude.roll_rad = f.attitude.roll_rad + droll;
     for (size_t j = 0; j < points.size(); ++j) {

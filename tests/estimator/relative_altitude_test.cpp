@@ -10,7 +10,8 @@ namespace {
 const double kBias = 30.0 * M_PI / 180;
 
 TEST(OverflightAltitude, NoiseFreeRecoversHForBothRectifications) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d(0, 3, 0), kBias);
   for (auto rect :
@@ -31,7 +32,8 @@ TEST(OverflightAltitude, MeasuredAttitudeRectificationUsesPitch) {
   // A pitched truth frame: only the measured-attitude reading is exact.
   auto frames = test::OverflightFrames();
   for (auto& f : frames) f.attitude.pitch_rad = 3.0 * M_PI / 180;
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto bearings = test::ExactBearings(frames, Rbc, Eigen::Vector3d::Zero(), kBias);
   OverflightAltitudeOptions o;
   o.rectification = OverflightRectification::kMeasuredAttitude;
@@ -41,7 +43,8 @@ TEST(OverflightAltitude, MeasuredAttitudeRectificationUsesPitch) {
 }
 
 TEST(OverflightAltitude, NoPairOverTheBaselineIsAnError) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   OverflightAltitudeOptions o;
@@ -52,14 +55,16 @@ TEST(OverflightAltitude, NoPairOverTheBaselineIsAnError) {
 }
 
 TEST(OverflightAltitude, FewerThanTwoBearings) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings = test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), 0);
   bearings.resize(1);
   EXPECT_EQ(EstimateOverflightAltitude(bearings, Rbc, {}).status, Status::kTooFewBearings);
 }
 
 TEST(LoiterAltitude, NoiseFreeWithTheTrueBiasRecoversH) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   const auto bearings =
       test::ExactBearings(test::LoiterFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   ASSERT_GT(bearings.size(), 300u);
@@ -72,7 +77,8 @@ TEST(LoiterAltitude, NoiseFreeWithTheTrueBiasRecoversH) {
 }
 
 TEST(LoiterAltitude, ParallelRaysAreRejected) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kSide, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kSide, M_PI / 4);
   auto bearings = test::ExactBearings(test::LoiterFrames(), Rbc, Eigen::Vector3d::Zero(), 0);
   // The same view repeated at later times: every pair is parallel.
   std::vector<Bearing> same(4, bearings.front());

@@ -6,21 +6,21 @@
 #include <vector>
 
 #include "geoloc/estimator/bearing.h"
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 namespace geoloc::test {
 
 struct TruthFrame {
   double time_s;
   Eigen::Vector3d p_in_nav;
-  estimator::Attitude attitude;  // truth
+  geometry::Attitude attitude;  // truth
 };
 
 // Exact normalised image coordinates of `p_in_nav` seen from `frame`.
 inline bool Observe(const TruthFrame& frame, const Eigen::Matrix3d& R_body_from_camera,
                     const Eigen::Vector3d& p_in_nav, double half_fov_rad, Eigen::Vector2d* xy) {
   const Eigen::Matrix3d R_nav_from_camera =
-      estimator::RotationNavFromBody(frame.attitude) * R_body_from_camera;
+      geometry::RotationNavFromBody(frame.attitude) * R_body_from_camera;
   const Eigen::Vector3d c = R_nav_from_camera.transpose() * (p_in_nav - frame.p_in_nav);
   if (c.z() <= 0) return false;
   *xy = c.head<2>() / c.z();
@@ -67,7 +67,7 @@ inline std::vector<TruthFrame> LoiterFrames(double altitude_m = 45.0, double rad
     const double alpha = 1.5 * M_PI + rate * t;  // start west, clockwise
     frames.push_back({t,
                       {radius_m * std::cos(alpha), radius_m * std::sin(alpha), -altitude_m},
-                      {estimator::WrapAngle(alpha + M_PI / 2), 0.0, 0.0}});
+                      {geometry::WrapAngle(alpha + M_PI / 2), 0.0, 0.0}});
   }
   return frames;
 }

@@ -16,7 +16,9 @@ namespace {
 using test::IsNear;
 const double kBias = 30.0 * M_PI / 180;
 
-Eigen::Matrix3d Camera() { return RotationBodyFromCamera(CameraMount::kForward, M_PI / 4); }
+Eigen::Matrix3d Camera() {
+  return geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
+}
 
 GoiCalibration TrueCalibration() {
   GoiCalibration c;

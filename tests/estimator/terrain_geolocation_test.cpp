@@ -11,7 +11,8 @@ namespace {
 using test::IsNear;
 
 Bearing TargetBearing(const Eigen::Vector3d& target, double yaw_bias_rad = 0.0) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const test::TruthFrame frame{0.0, {10.0, 2.0, -45.0}, {0.2, 0.03, -0.02}};
   const auto b = test::ExactBearings({frame}, Rbc, target, yaw_bias_rad);
   EXPECT_EQ(b.size(), 1u);
@@ -19,7 +20,8 @@ Bearing TargetBearing(const Eigen::Vector3d& target, double yaw_bias_rad = 0.0) 
 }
 
 TEST(TerrainGeolocation, FlatTerrainIsTheUsualApproach) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const Bearing b = TargetBearing({60.0, 15.0, 1.5}, 30.0 * M_PI / 180);
   const TargetFix usual = LocateTargetUsualApproach(b, Rbc, 1.5);
   const TargetFix terrain = LocateTargetOnTerrain(b, Rbc, FlatTerrain(1.5));
@@ -29,7 +31,8 @@ TEST(TerrainGeolocation, FlatTerrainIsTheUsualApproach) {
 }
 
 TEST(TerrainGeolocation, SlopedTerrainWithTrueYawHitsTheTarget) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   // A slope rising 1 m per 10 m north, and a bump that the ray never reaches.
   const TerrainDownFunction terrain = [](double n, double e) {
     return -0.1 * n + 0.5 * std::sin(0.05 * e);
@@ -48,7 +51,8 @@ TEST(TerrainGeolocation, SlopedTerrainWithTrueYawHitsTheTarget) {
 }
 
 TEST(TerrainGeolocation, ReportsNoIntersectionAndBadInput) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   const Bearing b = TargetBearing({60.0, 15.0, 0.0});
   TerrainRayCastOptions o;
   o.max_range_m = 20.0;  // the ground is ~70 m away

@@ -16,18 +16,20 @@ const double kBias = 30.0 * M_PI / 180;
 
 struct Case {
   const char* name;
-  CameraMount mount;
+  geometry::CameraMount mount;
   std::vector<test::TruthFrame> frames;
 };
 
-Case Overflight() { return {"overflight", CameraMount::kForward, test::OverflightFrames()}; }
-Case Loiter() { return {"loiter", CameraMount::kSide, test::LoiterFrames()}; }
+Case Overflight() {
+  return {"overflight", geometry::CameraMount::kForward, test::OverflightFrames()};
+}
+Case Loiter() { return {"loiter", geometry::CameraMount::kSide, test::LoiterFrames()}; }
 
 class YawBiasWls : public ::testing::TestWithParam<Case> {};
 
 TEST_P(YawBiasWls, IteratedRecoversNoiseFreeTruth) {
   const Case c = GetParam();
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(c.mount, M_PI / 4);
+  const Eigen::Matrix3d Rbc = geometry::RotationBodyFromCamera(c.mount, M_PI / 4);
   const Eigen::Vector3d goi(0, 0, 0);
   const auto bearings = test::ExactBearings(c.frames, Rbc, goi, kBias);
   ASSERT_GE(bearings.size(), 20u);
@@ -49,7 +51,7 @@ TEST_P(YawBiasWls, PaperSingleLinearisationLeavesASecondOrderBias) {
   // (the even-order part is absorbed by the free GOI position gamma_1),
   // which is what we pin here.
   const Case c = GetParam();
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(c.mount, M_PI / 4);
+  const Eigen::Matrix3d Rbc = geometry::RotationBodyFromCamera(c.mount, M_PI / 4);
   auto residual = [&](double bias) {
     const auto bearings = test::ExactBearings(c.frames, Rbc, Eigen::Vector3d::Zero(), bias);
     const YawBiasWlsResult r =
@@ -72,7 +74,8 @@ INSTANTIATE_TEST_SUITE_P(Maneuvers, YawBiasWls, ::testing::Values(Overflight(), 
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(YawBiasWlsErrors, FewerThanTwoBearings) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings = test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), 0);
   bearings.resize(1);
   const auto r = EstimateYawBiasWls(bearings, Rbc, test::PaperNoise(), 0.0, {});
@@ -82,7 +85,8 @@ TEST(YawBiasWlsErrors, FewerThanTwoBearings) {
 
 TEST(YawBiasWlsErrors, RepeatedBearingIsSingular) {
   // N copies of one bearing cannot separate the GOI position from the bias.
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings = test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), 0);
   bearings.assign(10, bearings.front());
   const auto r = EstimateYawBiasWls(bearings, Rbc, test::PaperNoise(), 0.0, {});
@@ -94,14 +98,16 @@ TEST(YawBiasWlsErrors, InvalidOptionsAreReported) {
   YawBiasWlsOptions o;
   o.max_iterations = 0;
   EXPECT_NE(o.Check(), "");
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings = test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), 0);
   EXPECT_EQ(EstimateYawBiasWls(bearings, Rbc, test::PaperNoise(), 0.0, o).status,
             Status::kInvalidInput);
 }
 
 TEST(YawBiasWlsErrors, IterationCapIsNoConvergence) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings =
       test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   YawBiasWlsOptions o;
@@ -114,7 +120,8 @@ TEST(YawBiasWlsErrors, IterationCapIsNoConvergence) {
 }
 
 TEST(YawBiasWlsErrors, ZeroNoiseModelStillSolves) {
-  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  const Eigen::Matrix3d Rbc =
+      geometry::RotationBodyFromCamera(geometry::CameraMount::kForward, M_PI / 4);
   auto bearings =
       test::ExactBearings(test::OverflightFrames(), Rbc, Eigen::Vector3d::Zero(), kBias);
   MeasurementNoise zero;

@@ -45,7 +45,7 @@ TEST(SimulateNavigation, NoiseFreeSamplesAreTheTruthPlusTheBias) {
     const auto truth = trajectory.At(t);
     const auto m = nav.At(t);
     EXPECT_THAT(m.p_in_nav, IsNear(truth.p_in_nav, 1e-12)) << t;
-    EXPECT_NEAR(estimator::WrapAngle(m.attitude.yaw_rad - truth.yaw_rad), 30.0 * M_PI / 180, 1e-12);
+    EXPECT_NEAR(geometry::WrapAngle(m.attitude.yaw_rad - truth.yaw_rad), 30.0 * M_PI / 180, 1e-12);
   }
 }
 

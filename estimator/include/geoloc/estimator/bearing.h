@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 namespace geoloc::estimator {
 
@@ -14,7 +14,7 @@ namespace geoloc::estimator {
 struct NavMeasurement {
   double time_s = 0.0;                                 // seconds
   Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres (GPS north/east, baro down)
-  Attitude attitude;                                   // AHRS; yaw carries the bias delta psi
+  geometry::Attitude attitude;                         // AHRS; yaw carries the bias delta psi
 };
 
 struct Bearing {

@@ -15,13 +15,7 @@ namespace geoloc::harness {
 // becomes a normalised image sigma through fx and fy.
 estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& scenario);
 
-// R_body_from_camera for the scenario's mount and depression.
-Eigen::Matrix3d BodyFromCameraFor(const scenes::Scenario& scenario);
-
 estimator::OverflightCalibrationOptions OverflightOptionsFor(const scenes::Scenario& scenario);
 estimator::LoiterCalibrationOptions LoiterOptionsFor(const scenes::Scenario& scenario);
-
-// Truth attitude of a trajectory pose as the estimator's Attitude.
-estimator::Attitude AttitudeOf(const scenes::TruthPose& pose);
 
 }  // namespace geoloc::harness

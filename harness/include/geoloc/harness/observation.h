@@ -40,8 +40,7 @@ class ObservationSource {
   virtual FrameObservation Observe(int frame_index) = 0;
 };
 
-// Camera frames flown by a scenario: k / frame_rate_hz for k = 0 .. count-1.
-int FrameCount(const scenes::Scenario& scenario);
-double FrameTime(const scenes::Scenario& scenario, int frame_index);
+// Camera frames flown by a scenario: scenes::FrameCount and FrameTime
+// (scenes/camera_pose.h), the one frame timing of every source.
 
 }  // namespace geoloc::harness

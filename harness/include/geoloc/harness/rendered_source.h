@@ -15,7 +15,6 @@
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/renderer/frame_renderer.h"
-#include "geoloc/renderer/scenario_renderer.h"
 
 namespace geoloc::harness {
 

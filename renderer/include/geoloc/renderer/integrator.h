@@ -5,8 +5,9 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "geoloc/renderer/embree_scene.h"
+#include "geoloc/renderer/sun_sky.h"
 #include "geoloc/renderer/texture.h"
-#include "geoloc/renderer/world.h"
 
 namespace geoloc::renderer {
 
@@ -32,33 +33,22 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   // Radiance (unitless, 1 = full scale at exposure 1) for `count` points.
-  virtual void Shade(const World& world, const ShadingPoint* points, int count,
+  virtual void Shade(const EmbreeScene& world, const ShadingPoint* points, int count,
                      Rgb* radiance) const = 0;
   // Grey radiance of the first `count` lanes; `hits` has bit i set where
   // lane i met a surface. The default goes through Shade().
-  virtual void ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits, int count,
-                         float* radiance) const;
+  virtual void ShadeGrey(const EmbreeScene& world, const ShadingLanes& lanes, unsigned hits,
+                         int count, float* radiance) const;
 };
 
-struct SunSkyOptions {
-  double sun_azimuth_deg = 135.0;   // direction to the sun, degrees clockwise from north
-  double sun_elevation_deg = 50.0;  // degrees above the horizon, (0, 90]
-  double sun_irradiance = 0.8;      // on a surface facing the sun, unitless
-  double sky_ambient = 0.35;        // uniform sky irradiance, unitless
-  double sky_radiance = 0.9;        // what a ray that misses everything sees, unitless
-  bool shadows = true;              // occlusion rays towards the sun
-  double shadow_offset_m = 2e-3;    // shadow rays start this far off the surface, metres
-  std::string Check() const;        // empty when valid
-};
-
-// Lambertian surfaces lit by a directional sun (optionally shadowed) plus a
-// uniform sky ambient term: L = albedo * (E_sun * max(0, n . s) * V + E_sky).
+// The ray tracer's shading of the SunSky light (sun_sky.h): V by shadow
+// rays towards the sun, traced in packets.
 class SunSkyIntegrator final : public Integrator {
  public:
   explicit SunSkyIntegrator(const SunSkyOptions& options);
-  void Shade(const World& world, const ShadingPoint* points, int count,
+  void Shade(const EmbreeScene& world, const ShadingPoint* points, int count,
              Rgb* radiance) const override;
-  void ShadeGrey(const World& world, const ShadingLanes& lanes, unsigned hits, int count,
+  void ShadeGrey(const EmbreeScene& world, const ShadingLanes& lanes, unsigned hits, int count,
                  float* radiance) const override;
   const Eigen::Vector3f& sun_in_nav() const { return sun_; }
 
@@ -66,7 +56,7 @@ class SunSkyIntegrator final : public Integrator {
   // Of the lanes in `facing` (surfaces that face the sun), those the sun
   // reaches: all of them without shadows, else those whose occlusion ray
   // towards the sun meets nothing.
-  unsigned SunVisible(const World& world, const float (*p_in_nav)[kPacketSize],
+  unsigned SunVisible(const EmbreeScene& world, const float (*p_in_nav)[kPacketSize],
                       const float (*normal)[kPacketSize], unsigned facing) const;
 
   SunSkyOptions options_;

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "geoloc/renderer/scenario_renderer.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
 
 namespace geoloc::renderer {
 
@@ -34,7 +34,7 @@ struct TagViewCase {
 
 struct TagView {
   scenes::Scenario scenario;  // the code-built scenario
-  CameraPose pose;
+  geometry::Rigid3d nav_from_camera;
   PixelWindow window;   // rendered part of the image
   ImageU8 image;        // the window's pixels
   TagProjection truth;  // analytic pixels, full-image coordinates

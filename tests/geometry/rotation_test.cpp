@@ -1,4 +1,4 @@
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include "geoloc_test/eigen_matchers.h"
 #include "geoloc_test/numeric_jacobian.h"
 
-namespace geoloc::estimator {
+namespace geoloc::geometry {
 namespace {
 
 using test::IsNear;
@@ -82,4 +82,4 @@ TEST(WrapAngle, IntoHalfOpenInterval) {
 }
 
 }  // namespace
-}  // namespace geoloc::estimator
+}  // namespace geoloc::geometry

@@ -1,9 +1,9 @@
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-namespace geoloc::estimator {
+namespace geoloc::geometry {
 namespace {
 
 Eigen::Matrix3d Rz(double a) {
@@ -87,4 +87,4 @@ double WrapAngle(double a) {
 double DegToRad(double deg) { return deg * M_PI / 180.0; }
 double RadToDeg(double rad) { return rad * 180.0 / M_PI; }
 
-}  // namespace geoloc::estimator
+}  // namespace geoloc::geometry

@@ -2,7 +2,7 @@
 // sensor noise, differs by under 1 grey level on average, and the
 // AprilTag detector finds the tag within 0.1 px in both and of the analytic
 // centre, with and without lens distortion, at 1 and 4 spp.
-#include "geoloc/renderer/osmesa_renderer.h"
+#include "geoloc/renderer/osmesa_frame_renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -60,8 +60,8 @@ TEST(OsmesaBackend, ShadowsMatchTheRayTracer) {
       {"render.spp=4", "render.noise.electrons_at_white=0", "render.noise.read_noise_e=0"});
   scenes::Scenario unlit = s;
   unlit.render.shadows = false;
-  const ScenarioRenderer embree(s, 2), embree_unlit(unlit, 2);
-  const OsmesaScenarioRenderer osmesa(s, 2), osmesa_unlit(unlit, 2);
+  const EmbreeFrameRenderer embree(s, 2), embree_unlit(unlit, 2);
+  const OsmesaFrameRenderer osmesa(s, 2), osmesa_unlit(unlit, 2);
   ASSERT_TRUE(osmesa.draws_shadows());
   EXPECT_FALSE(osmesa_unlit.draws_shadows());
   const int frame = 70;

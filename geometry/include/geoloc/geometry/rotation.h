@@ -6,7 +6,7 @@
 //   camera frame c: x right, y down, z optical axis (OpenCV).
 #include <Eigen/Core>
 
-namespace geoloc::estimator {
+namespace geoloc::geometry {
 
 struct Attitude {
   double yaw_rad = 0.0;    // psi: heading, clockwise from north
@@ -42,4 +42,4 @@ double WrapAngle(double angle_rad);
 double DegToRad(double deg);
 double RadToDeg(double rad);
 
-}  // namespace geoloc::estimator
+}  // namespace geoloc::geometry

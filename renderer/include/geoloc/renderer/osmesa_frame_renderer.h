@@ -1,11 +1,11 @@
 #pragma once
 // The second image backend: the scenario's world rasterised with OSMesa
 // (Mesa's headless software GL, llvmpipe), cross-checking the Embree ray
-// tracer (docs/renderer.md, "OSMesa backend"). The same scene (the World's
-// triangles, textures and tag images), the same camera model, the same
-// sample positions, the same SunSky shading (shadows by a shadow map) and the same
-// sensor stage (Develop) as ScenarioRenderer; the sidecar is the Embree
-// backend's, with "renderer": "osmesa".
+// tracer (docs/renderer.md, "OSMesa backend"). Its peer over the same
+// FrameSetup: the same scene mesh (triangles, textures and tag images), the
+// same camera model, the same sample positions, the same SunSky light
+// (shadows by a shadow map) and the same sensor stage (Develop); the
+// sidecar is FrameSetup's, with "renderer": "osmesa".
 //
 // Image formation: an undistorted pinhole image is rasterised (fixed-function
 // GL, float colour buffer, mip-mapped float textures with trilinear and
@@ -26,7 +26,6 @@
 
 #include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/renderer/osmesa_context.h"
-#include "geoloc/renderer/scenario_renderer.h"
 
 namespace geoloc::renderer {
 
@@ -39,46 +38,41 @@ struct OsmesaOptions {
   std::string Check() const;           // empty when valid
 };
 
-class OsmesaScenarioRenderer final : public FrameRenderer {
+struct OsmesaScene;
+struct OsmesaView;
+
+class OsmesaFrameRenderer final : public FrameRenderer {
  public:
   // `threads` 0 = all cores (CPU stages and, unless options say otherwise,
   // llvmpipe). `window` renders part of the image. Throws WorldError for a
   // bad scenario and OsmesaError when no OSMesa context can be made.
-  explicit OsmesaScenarioRenderer(const scenes::Scenario& scenario, int threads = 0,
-                                  PixelWindow window = {}, OsmesaOptions options = {});
-  ~OsmesaScenarioRenderer() override;
+  explicit OsmesaFrameRenderer(const scenes::Scenario& scenario, int threads = 0,
+                               PixelWindow window = {}, OsmesaOptions options = {});
+  ~OsmesaFrameRenderer() override;
 
-  const scenes::Scenario& scenario() const { return reference_.scenario(); }
-  const World& world() const override { return reference_.world(); }
-  const scenes::CameraModel& camera_model() const override { return reference_.camera_model(); }
-  const TabulatedCamera& camera() const { return reference_.camera(); }
+  const FrameSetup& setup() const override { return setup_; }
   const OsmesaContext& context() const { return *context_; }
   // Whether sun shadows are drawn (the scenario asks for them and something
   // casts one): by a shadow map, rasterised once along the sun.
   bool draws_shadows() const;
 
   RenderedFrame Render(int frame) const override;
-  RenderedFrame RenderAt(const CameraPose& pose, int frame) const override;
-
-  // ScenarioRenderer's sidecar (the same truth), with "renderer": "osmesa".
+  RenderedFrame RenderAt(const geometry::Rigid3d& nav_from_camera, int frame) const override;
+  // FrameSetup's sidecar (the same truth), with "renderer": "osmesa".
   nlohmann::json Sidecar(
       const RenderedFrame& frame,
       const std::vector<std::pair<std::string, std::string>>& files) const override;
 
  private:
-  struct Scene;
-  struct View;
-  RenderedFrame Finish(std::vector<CameraPose> poses, const CameraPose& pose, int frame) const;
-  Film RenderFilm(const std::vector<CameraPose>& sample_poses) const;
-  void BuildShadowMap(double offset_m);
-  // Marks the pinhole pixels in shadow (Scene::shadowed); false when none is.
-  bool ShadowMask(const View& view, const CameraPose& pose) const;
+  RenderedFrame Finish(const std::vector<geometry::Rigid3d>& sample_poses,
+                       const geometry::Rigid3d& nav_from_camera, int frame) const;
+  Film RenderFilm(const std::vector<geometry::Rigid3d>& sample_poses) const;
 
-  ScenarioRenderer reference_;  // world, ray tables, sidecar (never traces)
+  FrameSetup setup_;
   int threads_;
   OsmesaOptions options_;
   std::unique_ptr<OsmesaContext> context_;
-  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<OsmesaScene> scene_;
   mutable std::mutex mutex_;  // one GL context: one frame at a time
 };
 

@@ -1,21 +1,23 @@
 #pragma once
-// Puts the stages together: for every band of rows of the film (in
+// The ray tracer's render loop: for every band of rows of the film (in
 // parallel, TBB; whole rows keep the camera table and the film sequential),
-// for every sample, the Camera makes the ray, Embree intersects the World in
-// packets of 16, the Integrator shades, the Film accumulates. Every pixel is
+// for every sample, the Camera makes the ray, Embree intersects the
+// EmbreeScene in packets of 16 (embree_packet_kernels.h), the Integrator
+// shades, the Film accumulates. Every pixel is
 // computed alone, in a fixed order, so the result does not depend on the
 // thread count.
 #include <string>
 #include <vector>
 
+#include "geoloc/geometry/rigid3.h"
 #include "geoloc/renderer/camera.h"
+#include "geoloc/renderer/embree_scene.h"
 #include "geoloc/renderer/film.h"
 #include "geoloc/renderer/integrator.h"
-#include "geoloc/renderer/world.h"
 
 namespace geoloc::renderer {
 
-struct RenderOptions {
+struct EmbreeTracerOptions {
   int threads = 0;            // worker threads (0 = all cores)
   int tile_px = 16;           // rows per task (bands the width of the film), pixels
   bool packets = true;        // Embree ray packets of 16 (false: one ray at a time)
@@ -23,26 +25,26 @@ struct RenderOptions {
   std::string Check() const;  // empty when valid
 };
 
-class Renderer {
+class EmbreeTracer {
  public:
   // The stages must outlive the renderer.
-  Renderer(const World& world, const Camera& camera, const Integrator& integrator,
-           RenderOptions options = {});
+  EmbreeTracer(const EmbreeScene& scene, const Camera& camera, const Integrator& integrator,
+               EmbreeTracerOptions options = {});
 
-  // `sample_poses` holds one pose per sample index (all the same without
+  // `sample_poses` (nav_from_camera) holds one pose per sample index (all the same without
   // motion blur), or a single pose for all samples.
-  Film Render(const std::vector<CameraPose>& sample_poses) const;
+  Film Render(const std::vector<geometry::Rigid3d>& sample_poses) const;
 
   // The bare Embree loop: the same primary rays, tiles and threads, nothing
   // but intersection (rtcIntersect1 or rtcIntersect16). Returns the number of
   // rays that hit, so the work cannot be optimised away.
-  long long TraceOnly(const CameraPose& pose, bool packets) const;
+  long long TraceOnly(const geometry::Rigid3d& nav_from_camera, bool packets) const;
 
  private:
-  const World& world_;
+  const EmbreeScene& scene_;
   const Camera& camera_;
   const Integrator& integrator_;
-  RenderOptions options_;
+  EmbreeTracerOptions options_;
 };
 
 }  // namespace geoloc::renderer

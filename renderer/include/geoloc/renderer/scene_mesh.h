@@ -1,0 +1,102 @@
+#pragma once
+// The scene of a scenario's `world:` block, built once and drawn by every
+// image backend (docs/renderer.md, "Scene"): the ground (a flat textured
+// plane or a glTF terrain), AprilTag quads and extra glTF models, as
+// triangle meshes in our own buffers, with their texture mappings and the
+// tags' analytic geometry. A backend only turns this into its own
+// structures (Embree's BVH, GL vertex arrays).
+//
+// Tags lie flat, face up, at their centre; `size_m` is the edge of the black
+// border square (the quad the detector finds); the whole printed tag with its
+// white margin is total_width / width_at_border times larger. With yaw 0 the
+// printed image's top edge faces north and its right edge east. The tag
+// surface is lifted kTagLiftM above its `down_m` so that it never shares a
+// plane with the ground; the tag positions reported here (and in the
+// sidecar) are those of the rendered, lifted surface.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geoloc/renderer/texture.h"
+#include "geoloc/scenes/input_file.h"
+#include "geoloc/scenes/scenario.h"
+
+namespace geoloc::renderer {
+
+constexpr double kTagLiftM = 0.001;               // tag surface above its down_m, metres
+constexpr int kTagTexelsPerCell = 32;             // tag texture resolution, texels per code cell
+constexpr double kGroundPlaneHalfSizeM = 4000.0;  // the plane spans +-this around the origin, m
+
+// Thrown for a world that cannot be built; the message names the scenario
+// file and the field ("FILE: world.tags[2].id: ...").
+class WorldError : public scenes::InputError {
+ public:
+  using scenes::InputError::InputError;
+};
+
+// One triangle's texture mapping.
+struct SurfaceTriangle {
+  float uv0[2];        // texture coordinates at vertex 0
+  float duv1[2];       // uv1 - uv0
+  float duv2[2];       // uv2 - uv0
+  float duv_dp[2][3];  // d(u, v) / d(position in nav) within the triangle's plane, 1/m
+};
+
+// One mesh of the scene (the ground, a tag, a glTF primitive): its
+// triangles in nav metres, as float (what every backend draws), and what
+// they are made of. A backend's geometry k is surfaces[k].
+struct Surface {
+  std::vector<float> positions;               // x, y, z per vertex, NED metres
+  std::vector<std::uint32_t> indices;         // three vertices per triangle
+  std::shared_ptr<const MipTexture> texture;  // base colour, nullptr = uniform
+  Rgb factor{1.0f};                           // multiplies the texture (or is the albedo)
+  int tag_index = -1;                         // index into SceneMesh::tags, -1 = not a tag
+  bool casts_shadow = false;                  // can shadow others (SceneMesh::any_shadow_caster)
+  std::vector<SurfaceTriangle> triangles;     // per triangle, in index order
+};
+
+struct TagInstance {
+  scenes::TagSpec spec;
+  int index = 0;                  // in world.tags
+  int total_width_cells = 0;      // printed tag, cells across
+  int width_at_border_cells = 0;  // detected quad, cells across
+  Eigen::Vector3d centre_in_nav;  // rendered surface, NED m
+  Eigen::Vector3d right_in_nav;   // unit, printed image's +x
+  Eigen::Vector3d down_in_nav;    // unit, printed image's +y (towards its bottom edge)
+  // The detected quad's corners in AprilTag's detection order (p[0..3]):
+  // printed bottom-left, bottom-right, top-right, top-left.
+  std::array<Eigen::Vector3d, 4> corners_in_nav;
+};
+
+struct SceneMesh {
+  std::vector<Surface> surfaces;
+  std::vector<TagInstance> tags;  // world.tags, in order
+  // Grey render (render.output grey): every texture holds one channel, the
+  // luminance of factor * texel, and every factor is 1 (or the luminance).
+  bool grey = false;
+  size_t triangle_count = 0;
+
+  // What can cast a shadow: every surface but the plane ground and the tags
+  // lying on it (flat, face up, within kTagLiftM of the ground: they can only
+  // shadow what lies less than kTagLiftM above them).
+  bool any_shadow_caster() const;
+  // Whether any triangle meets the segment origin + t direction, t in
+  // (0, t_max): the sidecar's line of sight, the same for every backend
+  // (double precision, Moller-Trumbore, on the float vertices).
+  bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                double t_max) const;
+};
+
+// Loads every file the world names, relative to the scenario file's
+// directory. Throws WorldError naming the file and the field.
+SceneMesh BuildSceneMesh(const scenes::Scenario& scenario);
+
+// Resolves a path written in a scenario file: relative paths are taken from
+// the scenario file's directory (the working directory for a scenario built
+// in code).
+std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::string& path);
+
+}  // namespace geoloc::renderer

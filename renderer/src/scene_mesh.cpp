@@ -1,0 +1,290 @@
+#include "geoloc/renderer/scene_mesh.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <filesystem>
+
+#include "geoloc/renderer/apriltag_family.h"
+#include "geoloc/renderer/gltf_model.h"
+
+namespace geoloc::renderer {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kGroundTiles = 64;  // the plane is kGroundTiles^2 quads (keeps Embree's floats local)
+
+std::string SourceOf(const scenes::Scenario& s) {
+  return s.source_path.empty() ? std::string("<scenario>") : s.source_path;
+}
+
+// Rotation about down by yaw (clockwise from north seen from above).
+Eigen::Matrix3d YawRotation(double yaw_deg) {
+  const double a = yaw_deg * kPi / 180.0;
+  Eigen::Matrix3d r;
+  r << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  return r;
+}
+
+SurfaceTriangle MakeTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                             const Eigen::Vector3d& p2, const Eigen::Vector2f& t0,
+                             const Eigen::Vector2f& t1, const Eigen::Vector2f& t2) {
+  SurfaceTriangle tri{};
+  const Eigen::Vector2d uv0 = t0.cast<double>();
+  const Eigen::Vector2d duv1 = (t1 - t0).cast<double>();
+  const Eigen::Vector2d duv2 = (t2 - t0).cast<double>();
+  tri.uv0[0] = t0.x();
+  tri.uv0[1] = t0.y();
+  tri.duv1[0] = static_cast<float>(duv1.x());
+  tri.duv1[1] = static_cast<float>(duv1.y());
+  tri.duv2[0] = static_cast<float>(duv2.x());
+  tri.duv2[1] = static_cast<float>(duv2.y());
+  // dP in the plane = a e1 + b e2; (a, b) = G^-1 [e1 e2]^T dP; duv = a duv1 + b duv2.
+  const Eigen::Vector3d e1 = p1 - p0;
+  const Eigen::Vector3d e2 = p2 - p0;
+  Eigen::Matrix2d g;
+  g << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
+  const double det = g.determinant();
+  if (!(std::abs(det) > 1e-18 * (e1.squaredNorm() * e2.squaredNorm() + 1e-300))) return tri;
+  Eigen::Matrix<double, 2, 3> e;
+  e.row(0) = e1.transpose();
+  e.row(1) = e2.transpose();
+  Eigen::Matrix2d duv;
+  duv.col(0) = duv1;
+  duv.col(1) = duv2;
+  const Eigen::Matrix<double, 2, 3> m = duv * g.inverse() * e;
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 3; ++c) tri.duv_dp[r][c] = static_cast<float>(m(r, c));
+  }
+  (void)uv0;
+  return tri;
+}
+
+std::shared_ptr<const MipTexture> TagTexture(const AprilTagFamily& family, int id,
+                                             const scenes::TagSpec& spec) {
+  const std::vector<std::uint8_t> print = family.Render(id, kTagTexelsPerCell);
+  const int side = family.total_width() * kTagTexelsPerCell;
+  std::vector<float> texels(print.size());  // grey print: one channel
+  for (size_t i = 0; i < print.size(); ++i) {
+    texels[i] = static_cast<float>(print[i] ? spec.white_albedo : spec.black_albedo);
+  }
+  return std::make_shared<MipTexture>(side, side, std::move(texels), TextureWrap::kClamp);
+}
+
+void AddMesh(SceneMesh& mesh, const std::vector<Eigen::Vector3d>& positions,
+             const std::vector<Eigen::Vector2f>& uvs, const std::vector<std::uint32_t>& indices,
+             std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index,
+             bool casts_shadow);
+
+}  // namespace
+
+std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || scenario.source_path.empty()) return p.lexically_normal().string();
+  return (std::filesystem::path(scenario.source_path).parent_path() / p)
+      .lexically_normal()
+      .string();
+}
+
+SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
+  SceneMesh mesh;
+  const std::string source = SourceOf(scenario);
+  const auto fail = [&](const std::string& field, const std::string& message) {
+    throw WorldError(source + ": " + field + ": " + message);
+  };
+  mesh.grey = scenario.render.output == scenes::RenderOutput::kGrey;
+
+  const scenes::WorldSpec& w = scenario.world;
+  // Ground.
+  if (w.ground.kind == scenes::GroundKind::kPlane) {
+    std::shared_ptr<const MipTexture> texture;
+    if (!w.ground.texture.empty()) {
+      try {
+        texture = std::make_shared<MipTexture>(
+            LoadTexture(ResolveScenarioPath(scenario, w.ground.texture), TextureWrap::kRepeat));
+      } catch (const std::exception& e) {
+        fail("world.ground.texture", e.what());
+      }
+    }
+    // u along east, v along south: the texture reads upright on a north-up map.
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<Eigen::Vector2f> uvs;
+    std::vector<std::uint32_t> indices;
+    const double step = 2.0 * kGroundPlaneHalfSizeM / kGroundTiles;
+    const double size = w.ground.texture_size_m;
+    for (int i = 0; i <= kGroundTiles; ++i) {
+      for (int j = 0; j <= kGroundTiles; ++j) {
+        const double north = -kGroundPlaneHalfSizeM + i * step;
+        const double east = -kGroundPlaneHalfSizeM + j * step;
+        positions.emplace_back(north, east, w.ground.down_m);
+        uvs.emplace_back(static_cast<float>(east / size), static_cast<float>(-north / size));
+      }
+    }
+    for (int i = 0; i < kGroundTiles; ++i) {
+      for (int j = 0; j < kGroundTiles; ++j) {
+        const std::uint32_t a = i * (kGroundTiles + 1) + j;
+        const std::uint32_t b = a + 1;
+        const std::uint32_t c = a + kGroundTiles + 1;
+        const std::uint32_t d = c + 1;
+        indices.insert(indices.end(), {a, b, d, a, d, c});
+      }
+    }
+    AddMesh(mesh, positions, uvs, indices, texture, Rgb(static_cast<float>(w.ground.albedo)), -1,
+            false);
+  } else {
+    GltfModel terrain;
+    try {
+      terrain = LoadGltf(ResolveScenarioPath(scenario, w.ground.gltf));
+    } catch (const std::exception& e) {
+      fail("world.ground.gltf", e.what());
+    }
+    for (const GltfPrimitive& p : terrain.primitives) {
+      AddMesh(mesh, p.positions, p.uvs, p.indices,
+              p.texture >= 0 ? terrain.textures[p.texture] : nullptr, p.base_color, -1, true);
+    }
+  }
+
+  // Tags.
+  for (size_t i = 0; i < w.tags.size(); ++i) {
+    const scenes::TagSpec& spec = w.tags[i];
+    const std::string at = "world.tags[" + std::to_string(i) + "]";
+    std::unique_ptr<AprilTagFamily> family;
+    try {
+      family = std::make_unique<AprilTagFamily>(spec.family);
+    } catch (const std::exception& e) {
+      fail(at + ".family", e.what());
+    }
+    if (spec.id < 0 || spec.id >= family->code_count()) {
+      fail(at + ".id", "id " + std::to_string(spec.id) + " is outside " + spec.family + ", whose " +
+                           std::to_string(family->code_count()) + " codes are ids 0.." +
+                           std::to_string(family->code_count() - 1));
+    }
+    if (!(spec.size_m > 0.0)) fail(at + ".size_m", "must be > 0");
+    TagInstance tag;
+    tag.spec = spec;
+    tag.index = static_cast<int>(i);
+    tag.total_width_cells = family->total_width();
+    tag.width_at_border_cells = family->width_at_border();
+    const Eigen::Matrix3d yaw = YawRotation(spec.yaw_deg);
+    tag.right_in_nav = yaw * Eigen::Vector3d(0, 1, 0);  // east at yaw 0
+    tag.down_in_nav = yaw * Eigen::Vector3d(-1, 0, 0);  // south at yaw 0
+    tag.centre_in_nav = spec.p_in_nav - Eigen::Vector3d(0, 0, kTagLiftM);
+    const double half_quad = 0.5 * spec.size_m;
+    const int tcx[4] = {-1, 1, 1, -1};  // AprilTag's order: (-1, 1), (1, 1), (1, -1), (-1, -1)
+    const int tcy[4] = {1, 1, -1, -1};
+    for (int k = 0; k < 4; ++k) {
+      tag.corners_in_nav[k] =
+          tag.centre_in_nav + half_quad * (tcx[k] * tag.right_in_nav + tcy[k] * tag.down_in_nav);
+    }
+    const double half_print = half_quad * tag.total_width_cells / tag.width_at_border_cells;
+    std::vector<Eigen::Vector3d> positions;
+    std::vector<Eigen::Vector2f> uvs;
+    for (int k = 0; k < 4; ++k) {
+      const double sx = (k == 1 || k == 2) ? 1.0 : -1.0;  // 0 top-left, 1 top-right, ...
+      const double sy = k < 2 ? -1.0 : 1.0;
+      positions.push_back(tag.centre_in_nav +
+                          half_print * (sx * tag.right_in_nav + sy * tag.down_in_nav));
+      uvs.emplace_back(static_cast<float>(0.5 * (sx + 1)), static_cast<float>(0.5 * (sy + 1)));
+    }
+    // On the plane ground a tag casts no shadow (see SceneMesh::any_shadow_caster).
+    const bool on_ground = w.ground.kind == scenes::GroundKind::kPlane &&
+                           std::abs(spec.p_in_nav.z() - w.ground.down_m) <= 1e-6;
+    AddMesh(mesh, positions, uvs, {0, 1, 2, 0, 2, 3}, TagTexture(*family, spec.id, spec), Rgb(1.0f),
+            static_cast<int>(i), !on_ground);
+    mesh.tags.push_back(tag);
+  }
+
+  // Models.
+  for (size_t i = 0; i < w.models.size(); ++i) {
+    const scenes::ModelSpec& spec = w.models[i];
+    GltfModel model;
+    try {
+      model = LoadGltf(ResolveScenarioPath(scenario, spec.gltf));
+    } catch (const std::exception& e) {
+      fail("world.models[" + std::to_string(i) + "].gltf", e.what());
+    }
+    const Eigen::Matrix3d yaw = YawRotation(spec.yaw_deg);
+    for (GltfPrimitive& p : model.primitives) {
+      for (Eigen::Vector3d& v : p.positions) v = spec.p_in_nav + yaw * (spec.scale * v);
+      AddMesh(mesh, p.positions, p.uvs, p.indices,
+              p.texture >= 0 ? model.textures[p.texture] : nullptr, p.base_color, -1, true);
+    }
+  }
+
+  return mesh;
+}
+
+namespace {
+
+void AddMesh(SceneMesh& mesh, const std::vector<Eigen::Vector3d>& positions,
+             const std::vector<Eigen::Vector2f>& uvs, const std::vector<std::uint32_t>& indices,
+             std::shared_ptr<const MipTexture> texture, Rgb factor, int tag_index,
+             bool casts_shadow) {
+  const size_t faces = indices.size() / 3;
+  Surface surface;
+  if (mesh.grey) {  // fold the factor into one-channel texels (or a grey factor)
+    if (texture &&
+        (texture->channels() != 1 || factor.r != 1.0f || factor.g != 1.0f || factor.b != 1.0f)) {
+      texture = std::make_shared<MipTexture>(texture->GreyScaled(factor));
+      factor = Rgb(1.0f);
+    } else if (!texture) {
+      factor = Rgb(factor.Luminance());
+    }
+  }
+  surface.texture = std::move(texture);
+  surface.factor = factor;
+  surface.tag_index = tag_index;
+  surface.casts_shadow = casts_shadow;
+  surface.triangles.reserve(faces);
+  for (size_t f = 0; f < faces; ++f) {
+    const std::uint32_t a = indices[3 * f], b = indices[3 * f + 1], c = indices[3 * f + 2];
+    surface.triangles.push_back(
+        MakeTriangle(positions[a], positions[b], positions[c], uvs[a], uvs[b], uvs[c]));
+  }
+  // Float vertices: what every backend draws (Embree's vertex buffer).
+  surface.positions.reserve(3 * positions.size());
+  for (const Eigen::Vector3d& p : positions) {
+    for (int c = 0; c < 3; ++c) surface.positions.push_back(static_cast<float>(p[c]));
+  }
+  surface.indices.assign(indices.begin(), indices.begin() + 3 * faces);
+  mesh.surfaces.push_back(std::move(surface));
+  mesh.triangle_count += faces;
+}
+
+}  // namespace
+
+bool SceneMesh::any_shadow_caster() const {
+  for (const Surface& s : surfaces) {
+    if (s.casts_shadow && !s.triangles.empty()) return true;
+  }
+  return false;
+}
+
+bool SceneMesh::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         double t_max) const {
+  for (const Surface& s : surfaces) {
+    for (size_t f = 0; 3 * f + 2 < s.indices.size(); ++f) {
+      Eigen::Vector3d v[3];
+      for (int k = 0; k < 3; ++k) {
+        const float* q = &s.positions[3 * static_cast<size_t>(s.indices[3 * f + k])];
+        v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
+      }
+      // Moller-Trumbore: origin + t d = v0 + a e1 + b e2.
+      const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0];
+      const Eigen::Vector3d p = direction.cross(e2);
+      const double det = e1.dot(p);
+      if (std::abs(det) < 1e-300) continue;  // the segment lies in the triangle's plane
+      const double inv = 1.0 / det;
+      const Eigen::Vector3d s0 = origin - v[0];
+      const double a = s0.dot(p) * inv;
+      if (a < 0.0 || a > 1.0) continue;
+      const Eigen::Vector3d q = s0.cross(e1);
+      const double b = direction.dot(q) * inv;
+      if (b < 0.0 || a + b > 1.0) continue;
+      const double t = e2.dot(q) * inv;
+      if (t > 0.0 && t < t_max) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace geoloc::renderer

@@ -1,0 +1,35 @@
+#include "geoloc/renderer/film.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "geoloc/renderer/image_io.h"
+#include "renderer_test_support.h"
+
+namespace geoloc::renderer {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace test;
+
+TEST(Film, WritesDepthAndMaskFiles) {
+  const EmbreeFrameRenderer r(Bundled(), 2);
+  const RenderedFrame frame = r.Render(50);
+  const std::string dir = TempDir("files");
+  frame.film.WriteDepthExr(dir + "/depth.exr");
+  frame.film.WriteTagMask(dir + "/mask.png");
+  WritePng(dir + "/frame.png", frame.image);
+  const ImageU8 back = ReadImageU8(dir + "/frame.png");
+  EXPECT_EQ(back.pixels, frame.image.pixels);
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/depth.exr") > 0);
+  EXPECT_TRUE(std::filesystem::file_size(dir + "/mask.png") > 0);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr(".tmp.")));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace geoloc::renderer
