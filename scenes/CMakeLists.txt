@@ -1,6 +1,7 @@
 # Scenario description: YAML files, the camera model, truth trajectories.
 add_library(geoloc_scenes
   src/camera_model.cpp
+  src/checked_yaml.cpp
   src/input_file.cpp
   src/scenario.cpp
   src/scenario_loader.cpp

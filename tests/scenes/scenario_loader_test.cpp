@@ -4,69 +4,23 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
+
+#include "geoloc_test/scenario_text.h"
 
 namespace geoloc::scenes {
 namespace {
 
+using test::Edited;
+using test::ErrorOf;
+using test::ErrorOfFile;
+using test::kMinimal;
+using test::PaperFile;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-using ::testing::Not;
 using ::testing::StartsWith;
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string PaperFile(const std::string& name) {
-  return std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/" + name;
-}
-
-// A small valid scenario; the tests below break one line of it at a time.
-const char* const kMinimal =
-    "maneuver: overflight\n"          // 1
-    "camera:\n"                       // 2
-    "  mount: forward\n"              // 3
-    "  width_px: 640\n"               // 4
-    "  height_px: 480\n"              // 5
-    "  fov_deg: 60\n"                 // 6
-    "flight:\n"                       // 7
-    "  path: line\n"                  // 8
-    "  line:\n"                       // 9
-    "    length_m: 100\n"             // 10
-    "goi: {north_m: 0, east_m: 0}\n"  // 11
-    "target:\n"                       // 12
-    "  north_m: 10\n"                 // 13
-    "  shot_time_s: 5\n";             // 14
-
-// kMinimal with `from` replaced by `to` (which may be several lines or none).
-std::string Edited(const std::string& from, const std::string& to) {
-  std::string text = kMinimal;
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
-// The ScenarioError message of loading `text`, or "" when it loads.
-std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  try {
-    LoadScenarioFromString(text, "x.yaml", overrides);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-std::string ErrorOfFile(const std::string& path, const std::vector<std::string>& overrides) {
-  try {
-    LoadScenario(path, overrides);
-  } catch (const ScenarioError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(ScenarioLoader, LoadsThePaperOverflight) {
   const std::string path = PaperFile("overflight.yaml");
@@ -186,80 +140,6 @@ TEST(ScenarioLoader, VerticalFieldOfView) {
   EXPECT_DOUBLE_EQ(s.camera.intrinsics.fy_px, 240.0 / std::tan(30.0 * kPi / 180.0));
 }
 
-TEST(ScenarioLoader, UnknownKeyNamesFileLineAndKey) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "geoloc_scenes_unknown_key_test.yaml").string();
-  {
-    std::ofstream out(path);
-    out << Edited("  height_px: 480\n", "  height_px: 480\n  widht_px: 640\n");
-  }
-  const std::string error = ErrorOfFile(path, {});
-  std::remove(path.c_str());
-  EXPECT_EQ(error, path +
-                       ":6: unknown key 'widht_px' in 'camera' (known: mount, depression_deg, "
-                       "frame_rate_hz, width_px, height_px, fov_deg, fov_axis, fx_px, fy_px, "
-                       "cx_px, cy_px, distortion) (did you mean 'width_px'?)");
-}
-
-TEST(ScenarioLoader, UnknownKeysAnywhere) {
-  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "sensors:\n  sigma_pxx: 1\n"),
-              AllOf(StartsWith("x.yaml:16: unknown key 'sigma_pxx' in 'sensors' (known: "),
-                    HasSubstr("did you mean 'sigma_px'?")));
-  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "sensor:\n  sigma_px: 1\n"),
-              AllOf(StartsWith("x.yaml:15: unknown key 'sensor' at top level"),
-                    HasSubstr("did you mean 'sensors'?")));
-  EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "  fov_deg: 60\n  distortion: {k4: 0}\n")),
-              StartsWith("x.yaml:7: unknown key 'k4' in 'camera.distortion' (known: k1, k2, p1, "
-                         "p2, k3)"));
-  // Nothing like a known key: no suggestion.
-  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "zzzzzzzzzzzz: 1\n"),
-              AllOf(HasSubstr("unknown key 'zzzzzzzzzzzz'"), Not(HasSubstr("did you mean"))));
-}
-
-TEST(ScenarioLoader, DuplicateKey) {
-  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: 640\n  width_px: 320\n")),
-            "x.yaml:5: duplicate key 'width_px' in 'camera' (first at line 4)");
-}
-
-TEST(ScenarioLoader, WrongType) {
-  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: abc\n")),
-            "x.yaml:4: camera.width_px: expected an integer, got 'abc'");
-  EXPECT_EQ(ErrorOf(Edited("  width_px: 640\n", "  width_px: 640.5\n")),
-            "x.yaml:4: camera.width_px: expected an integer, got '640.5'");
-  EXPECT_EQ(ErrorOf(Edited("    length_m: 100\n", "    length_m: [1, 2]\n")),
-            "x.yaml:10: flight.line.length_m: expected a number, got a list");
-  EXPECT_EQ(ErrorOf(Edited("  shot_time_s: 5\n", "  shot_time_s: soon\n")),
-            "x.yaml:14: target.shot_time_s: expected a number, got 'soon'");
-  EXPECT_EQ(ErrorOf(Edited("goi: {north_m: 0, east_m: 0}\n", "goi: 3\n")),
-            "x.yaml:11: goi: expected a map of keys, got '3'");
-  EXPECT_EQ(ErrorOf("- 1\n- 2\n"),
-            "x.yaml:1: expected a map of scenario keys at top level, got a list");
-}
-
-TEST(ScenarioLoader, BadEnumListsTheAllowedValues) {
-  EXPECT_EQ(ErrorOf(Edited("  mount: forward\n", "  mount: front\n")),
-            "x.yaml:3: camera.mount: unknown value 'front' (allowed: forward, side)");
-  EXPECT_EQ(ErrorOf(Edited("maneuver: overflight\n", "maneuver: loitre\n")),
-            "x.yaml:1: maneuver: unknown value 'loitre' (allowed: overflight, loiter) (did you "
-            "mean 'loiter'?)");
-  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "estimator: {linearization: newton}\n"),
-              HasSubstr("estimator.linearization: unknown value 'newton' (allowed: paper_single, "
-                        "iterated)"));
-}
-
-TEST(ScenarioLoader, MissingRequiredKeyNamesTheParentLine) {
-  EXPECT_EQ(ErrorOf(Edited("  mount: forward\n", "")),
-            "x.yaml:2: missing required key 'mount' in 'camera'");
-  EXPECT_EQ(ErrorOf(Edited("  shot_time_s: 5\n", "")),
-            "x.yaml:12: missing required key 'shot_time_s' in 'target'");
-  EXPECT_EQ(ErrorOf(Edited("  line:\n    length_m: 100\n", "")),
-            "x.yaml:7: missing required key 'line' in 'flight' (flight.path is line)");
-  EXPECT_EQ(ErrorOf(Edited("maneuver: overflight\n", "")),
-            "x.yaml:1: missing required key 'maneuver' at top level");
-  EXPECT_THAT(ErrorOf(Edited("goi: {north_m: 0, east_m: 0}\n", "")),
-              HasSubstr("missing required key 'goi' at top level"));
-}
-
 TEST(ScenarioLoader, FocalLengthFormsAreExclusive) {
   EXPECT_THAT(ErrorOf(Edited("  fov_deg: 60\n", "  fov_deg: 60\n  fx_px: 500\n")),
               AllOf(StartsWith("x.yaml:7: camera: give either fov_deg"),
@@ -306,62 +186,13 @@ TEST(ScenarioLoader, CheckFailuresNameTheFile) {
             "x.yaml: camera.width_px must be > 0 (got");
 }
 
-TEST(ScenarioLoader, FileAndSyntaxErrors) {
+TEST(ScenarioLoader, FileAndDocumentErrors) {
   const std::string missing = "/nonexistent/geoloc/none.yaml";
   EXPECT_THAT(ErrorOfFile(missing, {}), StartsWith(missing + ": cannot read the scenario file"));
-  EXPECT_THAT(ErrorOf(Edited("  width_px: 640\n", "  width_px: [640\n")),
-              StartsWith("x.yaml:5: YAML syntax error: "));
   EXPECT_EQ(ErrorOf(""),
             "x.yaml: expected a map of scenario keys at top level, got an empty value");
-}
-
-TEST(ScenarioLoader, OverridesApplyBeforeReading) {
-  const Scenario s =
-      LoadScenario(PaperFile("overflight.yaml"),
-                   {"camera.fov_deg=40", "sensors.sigma_px=0.5", "estimator.linearization=iterated",
-                    "estimator.max_wls_iterations = 7", "camera.distortion.k1=-0.1"});
-  EXPECT_DOUBLE_EQ(s.camera.intrinsics.fx_px, 512.0 / std::tan(20.0 * kPi / 180.0));
-  EXPECT_DOUBLE_EQ(s.sensors.sigma_px, 0.5);
-  EXPECT_EQ(s.estimator.linearization, WlsLinearization::kIterated);
-  EXPECT_EQ(s.estimator.max_wls_iterations, 7);
-  EXPECT_DOUBLE_EQ(s.camera.intrinsics.distortion.k1, -0.1);
-
-  // Blocks the file lacks are made; later overrides win.
-  const Scenario t = LoadScenarioFromString(
-      kMinimal, "x.yaml",
-      {"estimator.rectification=measured_attitude", "sensors.yaw_bias_deg=10",
-       "sensors.yaw_bias_deg=12", "name=from-cli"});
-  EXPECT_EQ(t.estimator.rectification, OverflightRectification::kMeasuredAttitude);
-  EXPECT_DOUBLE_EQ(t.sensors.yaw_bias_deg, 12.0);
-  EXPECT_EQ(t.name, "from-cli");
-
-  const Scenario loiter =
-      LoadScenario(PaperFile("loiter.yaml"), {"flight.arc.direction=counterclockwise"});
-  EXPECT_EQ(loiter.flight.arc.direction, ArcDirection::kCounterClockwise);
-}
-
-TEST(ScenarioLoader, OverrideErrorsNameTheOverride) {
-  EXPECT_THAT(ErrorOfFile(PaperFile("overflight.yaml"), {"sensors.sigma_pxx=0.5"}),
-              AllOf(StartsWith("--set sensors.sigma_pxx=0.5: unknown key 'sigma_pxx' in "
-                               "'sensors' (known: gps_rate_hz, "),
-                    HasSubstr("did you mean 'sigma_px'?")));
-  EXPECT_THAT(ErrorOf(kMinimal, {"foo.bar=1"}),
-              StartsWith("--set foo.bar=1: unknown key 'foo' at top level"));
-  EXPECT_EQ(ErrorOf(kMinimal, {"camera.width_px=abc"}),
-            "--set camera.width_px=abc: camera.width_px: expected an integer, got 'abc'");
-  EXPECT_THAT(ErrorOfFile(PaperFile("overflight.yaml"), {"camera.fx_px=500"}),
-              StartsWith("--set camera.fx_px=500: camera: give either fov_deg"));
-  EXPECT_THAT(ErrorOf(kMinimal, {"camera.mount.side=1"}),
-              StartsWith("--set camera.mount.side=1: 'camera.mount' holds 'forward', not a map"));
-  EXPECT_EQ(ErrorOf(kMinimal, {"sensors.sigma_px"}),
-            "--set sensors.sigma_px: malformed override; expected path.to.key=value");
-  EXPECT_EQ(ErrorOf(kMinimal, {"=3"}),
-            "--set =3: malformed override; the key path before '=' is empty");
-  EXPECT_EQ(ErrorOf(kMinimal, {"sensors..sigma_px=3"}),
-            "--set sensors..sigma_px=3: malformed override; empty key in the path "
-            "'sensors..sigma_px'");
-  EXPECT_THAT(ErrorOf(kMinimal, {"sensors.sigma_px=[1"}),
-              StartsWith("--set sensors.sigma_px=[1: cannot read the value as YAML"));
+  EXPECT_EQ(ErrorOf("- 1\n- 2\n"),
+            "x.yaml:1: expected a map of scenario keys at top level, got a list");
 }
 
 TEST(ScenarioCheck, CodeBuiltScenario) {
