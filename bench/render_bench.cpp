@@ -1,4 +1,4 @@
-// Renderer speed and detector agreement (docs/renderer.md).
+// Renderer speed and detector agreement (the figures: docs/performance.md).
 //   build-render/bench/render_bench                      all of it
 //   build-render/bench/render_bench --benchmark_filter=Render|Bare
 // At 1280x960 (the bundled scenario, scenes/tags/overflight_tags.yaml, made
