@@ -2,6 +2,7 @@
 add_library(geoloc_scenes
   src/camera_model.cpp
   src/camera_pose.cpp
+  src/checked_yaml.cpp
   src/input_file.cpp
   src/scenario.cpp
   src/scenario_loader.cpp
