@@ -7,17 +7,28 @@ namespace geoloc::harness {
 
 using geometry::DegToRad;
 
-estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
+namespace {
+estimator::MeasurementNoise NoiseOf(const scenes::SensorSpec& sensors,
+                                    const scenes::CameraIntrinsics& intrinsics) {
   estimator::MeasurementNoise n;
-  n.sigma_north_m = s.sensors.sigma_horizontal_m;
-  n.sigma_east_m = s.sensors.sigma_horizontal_m;
-  n.sigma_down_m = s.sensors.sigma_baro_m;
-  n.sigma_image_x = s.sensors.sigma_px / s.camera.intrinsics.fx_px;
-  n.sigma_image_y = s.sensors.sigma_px / s.camera.intrinsics.fy_px;
-  n.sigma_pitch_rad = geometry::DegToRad(s.sensors.sigma_pitch_deg);
-  n.sigma_roll_rad = geometry::DegToRad(s.sensors.sigma_roll_deg);
-  n.sigma_yaw_rad = geometry::DegToRad(s.sensors.sigma_yaw_deg);
+  n.sigma_north_m = sensors.sigma_horizontal_m;
+  n.sigma_east_m = sensors.sigma_horizontal_m;
+  n.sigma_down_m = sensors.sigma_baro_m;
+  n.sigma_image_x = sensors.sigma_px / intrinsics.fx_px;
+  n.sigma_image_y = sensors.sigma_px / intrinsics.fy_px;
+  n.sigma_pitch_rad = geometry::DegToRad(sensors.sigma_pitch_deg);
+  n.sigma_roll_rad = geometry::DegToRad(sensors.sigma_roll_deg);
+  n.sigma_yaw_rad = geometry::DegToRad(sensors.sigma_yaw_deg);
   return n;
+}
+}  // namespace
+
+estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
+  return NoiseOf(s.estimator.noise_model.Applied(s.sensors), s.camera.intrinsics);
+}
+
+estimator::MeasurementNoise TrueNoiseModelFor(const scenes::Scenario& s) {
+  return NoiseOf(s.sensors, s.camera.intrinsics);
 }
 
 namespace {

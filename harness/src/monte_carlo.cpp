@@ -65,7 +65,7 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   points[1].p_in_nav = scenario.target.p_in_nav;
   points[1].down_tied_to_goi = true;
   const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);
-  const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
+  const estimator::MeasurementNoise noise = TrueNoiseModelFor(scenario);
   // Calibration (Table IV): the GOI's bearings alone, as every calibrating
   // method uses them.
   const estimator::CramerRaoBound goi = estimator::ComputeGoiCramerRaoBound(

@@ -300,6 +300,79 @@ YAML::Node ParseDocument(const std::string& yaml_text, const std::string& source
   }
 }
 
+namespace {
+
+// One component of an override path: a key, then any list indices
+// ("tags[1]" is the key "tags" and the index 1).
+struct PathPart {
+  std::string key;
+  std::vector<size_t> indices;
+};
+
+// Splits "world.tags[1].size_m" into its parts; throws naming the override
+// when a key is empty or an index is not a non-negative integer in [...].
+std::vector<PathPart> SplitPath(const std::string& path, const std::string& where) {
+  std::vector<PathPart> parts;
+  std::string::size_type start = 0;
+  while (true) {
+    const auto dot = path.find('.', start);
+    const std::string text = Trim(path.substr(start, dot == std::string::npos ? dot : dot - start));
+    PathPart part;
+    const auto bracket = text.find('[');
+    part.key = Trim(text.substr(0, bracket));
+    if (part.key.empty()) {
+      throw ScenarioError(where + ": malformed override; empty key in the path '" + path + "'");
+    }
+    auto pos = bracket;
+    while (pos != std::string::npos && pos < text.size()) {
+      const auto close = text.find(']', pos);
+      const std::string digits =
+          close == std::string::npos ? "" : Trim(text.substr(pos + 1, close - pos - 1));
+      size_t index = 0;
+      const char* end = digits.data() + digits.size();
+      const auto parsed = std::from_chars(digits.data(), end, index, 10);
+      if (text[pos] != '[' || digits.empty() || parsed.ec != std::errc() || parsed.ptr != end) {
+        throw ScenarioError(where + ": malformed override; '" + text +
+                            "' in the path: a list index is written [N] with N a "
+                            "non-negative integer, as in world.tags[1].size_m");
+      }
+      part.indices.push_back(index);
+      pos = close + 1;
+    }
+    parts.push_back(part);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+// The item `index` of the list `list` (at `dotted`); throws naming the
+// override when `list` is not a list or the index is past its end.
+YAML::Node ListItem(const YAML::Node& list, size_t index, const std::string& dotted,
+                    const std::string& where) {
+  if (!list.IsDefined() || list.IsNull()) {
+    throw ScenarioError(where + ": '" + dotted + "' is not in the scenario, so it has no item [" +
+                        std::to_string(index) +
+                        "]; an index addresses an item of an existing list");
+  }
+  if (!list.IsSequence()) {
+    throw ScenarioError(where + ": '" + dotted + "' holds " + Describe(list) +
+                        ", not a list, so it has no item [" + std::to_string(index) + "]");
+  }
+  if (index >= list.size()) {
+    throw ScenarioError(
+        where + ": index " + std::to_string(index) + " is out of range: '" + dotted + "' has " +
+        std::to_string(list.size()) + " item(s)" +
+        (list.size() > 0 ? " (indices 0 to " + std::to_string(list.size() - 1) + ")" : "") +
+        "; an override replaces an item, it does not add one");
+  }
+  // A const lookup: a non-const operator[] would turn the list into a map.
+  const YAML::Node& items = list;
+  return items[index];
+}
+
+}  // namespace
+
 void ApplyOverride(const std::string& text, YAML::Node* root, Context* ctx) {
   const std::string where = "--set " + text;
   const auto eq = text.find('=');
@@ -310,17 +383,7 @@ void ApplyOverride(const std::string& text, YAML::Node* root, Context* ctx) {
   if (path.empty()) {
     throw ScenarioError(where + ": malformed override; the key path before '=' is empty");
   }
-  std::vector<std::string> parts;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto dot = path.find('.', start);
-    parts.push_back(Trim(path.substr(start, dot == std::string::npos ? dot : dot - start)));
-    if (parts.back().empty()) {
-      throw ScenarioError(where + ": malformed override; empty key in the path '" + path + "'");
-    }
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
+  const std::vector<PathPart> parts = SplitPath(path, where);
 
   YAML::Node value;
   try {
@@ -336,14 +399,30 @@ void ApplyOverride(const std::string& text, YAML::Node* root, Context* ctx) {
     root->reset(YAML::Node(YAML::NodeType::Map));
   }
   // reset() rebinds a handle; operator= on a Node would overwrite the node
-  // it refers to (yaml-cpp reference semantics).
+  // it refers to (yaml-cpp reference semantics). `node` is always a map.
   YAML::Node node;
   node.reset(*root);
   std::string dotted;
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    dotted += (i == 0 ? "" : ".") + parts[i];
-    YAML::Node child = node[parts[i]];
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const PathPart& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    dotted += (i == 0 ? "" : ".") + part.key;
+    if (last && part.indices.empty()) break;  // a key of the map `node`: set below
+    YAML::Node child = node[part.key];
+    for (size_t k = 0; k < part.indices.size(); ++k) {
+      YAML::Node item = ListItem(child, part.indices[k], dotted, where);
+      dotted += "[" + std::to_string(part.indices[k]) + "]";
+      child.reset(item);
+    }
+    if (last) {  // a list item: replace it
+      child = value;
+      ctx->RecordOverride(dotted, text);
+      return;
+    }
     if (!child.IsDefined() || child.IsNull()) {
+      if (!part.indices.empty()) {
+        throw ScenarioError(where + ": '" + dotted + "' is empty, not a map of keys");
+      }
       if (!child.IsDefined()) ctx->RecordOverride(dotted, text);
       child = YAML::Node(YAML::NodeType::Map);
     } else if (!child.IsMap()) {
@@ -352,9 +431,9 @@ void ApplyOverride(const std::string& text, YAML::Node* root, Context* ctx) {
     }
     node.reset(child);
   }
-  YAML::Node leaf = node[parts.back()];
+  YAML::Node leaf = node[parts.back().key];
   leaf = value;
-  ctx->RecordOverride(path, text);
+  ctx->RecordOverride(dotted, text);
 }
 
 }  // namespace geoloc::scenes::checked_yaml

@@ -281,7 +281,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     const Block b = top.Child(
         "estimator", {"linearization", "max_wls_iterations", "wls_step_tolerance_deg", "l1", "l2",
                       "rectification", "fixed_point_tolerance_deg", "fixed_point_max_iterations",
-                      "initial_yaw_bias_deg", "terrain_height_error_m", "methods"});
+                      "initial_yaw_bias_deg", "terrain_height_error_m", "methods", "noise_model"});
     EstimatorSpec& e = s.estimator;
     b.Enum<WlsLinearization>("linearization",
                              {{"paper_single", WlsLinearization::kPaperSingle},
@@ -301,6 +301,22 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
     b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
     b.Double("terrain_height_error_m", &e.terrain_height_error_m);
     b.NameList("methods", EstimatorSpec::AllMethods(), &e.methods);
+    if (b.Has("noise_model")) {
+      const Block n = b.Child("noise_model", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg",
+                                              "sigma_pitch_deg", "sigma_roll_deg", "sigma_px"});
+      const auto read = [&n](const std::string& key, std::optional<double>* out) {
+        if (!n.Has(key)) return;
+        double value = 0.0;
+        n.Double(key, &value);
+        *out = value;
+      };
+      read("sigma_horizontal_m", &e.noise_model.sigma_horizontal_m);
+      read("sigma_baro_m", &e.noise_model.sigma_baro_m);
+      read("sigma_yaw_deg", &e.noise_model.sigma_yaw_deg);
+      read("sigma_pitch_deg", &e.noise_model.sigma_pitch_deg);
+      read("sigma_roll_deg", &e.noise_model.sigma_roll_deg);
+      read("sigma_px", &e.noise_model.sigma_px);
+    }
   }
 
   if (top.Has("world")) {
@@ -368,6 +384,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string& source_name,
                                 const std::vector<std::string>& overrides) {
   return Load(yaml_text, source_name, overrides);
+}
+
+std::string ResolvedScenarioText(const std::string& yaml_text, const std::string& source_name,
+                                 const std::vector<std::string>& overrides) {
+  Context ctx(source_name);
+  YAML::Node root = checked_yaml::ParseDocument(yaml_text, source_name);
+  for (const std::string& text : overrides) {
+    checked_yaml::ApplyOverride(text, &root, &ctx);
+  }
+  YAML::Emitter out;
+  out << root;
+  if (!out.good())
+    throw ScenarioError(source_name + ": cannot write the YAML back: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace geoloc::scenes

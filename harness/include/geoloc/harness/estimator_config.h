@@ -11,9 +11,14 @@
 
 namespace geoloc::harness {
 
-// Q_1, Q_2 of eqs (4)-(5) from the scenario's sensor sigmas; the pixel sigma
-// becomes a normalised image sigma through fx and fy.
+// Q_1, Q_2 of eqs (4)-(5) that the estimators assume: the scenario's sensor
+// sigmas, each replaced by estimator.noise_model's where that is set; the
+// pixel sigma becomes a normalised image sigma through fx and fy.
 estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& scenario);
+
+// The same from the sensors' own sigmas, the noise that is simulated: what
+// the Cramer-Rao bound is of.
+estimator::MeasurementNoise TrueNoiseModelFor(const scenes::Scenario& scenario);
 
 estimator::OverflightCalibrationOptions OverflightOptionsFor(const scenes::Scenario& scenario);
 estimator::LoiterCalibrationOptions LoiterOptionsFor(const scenes::Scenario& scenario);

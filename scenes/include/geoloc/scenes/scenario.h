@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,32 @@ struct TargetSpec {
   double shot_time_s = 0.0;  // time of the single-shot frame, seconds from the start
 };
 
+// The noise the estimators assume (`estimator.noise_model`): the sigmas of
+// Q_1, Q_2 in eqs (4)-(5) and of the pixel measurement. Each one left unset
+// is the sensors' own, so by default the estimators know the true noise.
+// Setting one studies a mismatched model; `geoloc budget` pins them all at
+// the scenario's values while it turns the simulated sources on one at a
+// time, so the estimators weigh the data the same way at every point.
+struct NoiseModelSpec {
+  std::optional<double> sigma_horizontal_m;  // GPS north and east, 1 sigma, metres
+  std::optional<double> sigma_baro_m;        // barometric altitude, 1 sigma, metres
+  std::optional<double> sigma_yaw_deg;       // AHRS yaw, 1 sigma, degrees
+  std::optional<double> sigma_pitch_deg;     // AHRS pitch, 1 sigma, degrees
+  std::optional<double> sigma_roll_deg;      // AHRS roll, 1 sigma, degrees
+  std::optional<double> sigma_px;            // detected pixel per axis, 1 sigma, pixels
+  // The sensors with every sigma that is set here replaced.
+  SensorSpec Applied(const SensorSpec& sensors) const {
+    SensorSpec s = sensors;
+    s.sigma_horizontal_m = sigma_horizontal_m.value_or(s.sigma_horizontal_m);
+    s.sigma_baro_m = sigma_baro_m.value_or(s.sigma_baro_m);
+    s.sigma_yaw_deg = sigma_yaw_deg.value_or(s.sigma_yaw_deg);
+    s.sigma_pitch_deg = sigma_pitch_deg.value_or(s.sigma_pitch_deg);
+    s.sigma_roll_deg = sigma_roll_deg.value_or(s.sigma_roll_deg);
+    s.sigma_px = sigma_px.value_or(s.sigma_px);
+    return s;
+  }
+};
+
 struct EstimatorSpec {
   WlsLinearization linearization =
       WlsLinearization::kPaperSingle;    // eq (9) as the paper, or iterated
@@ -100,6 +127,7 @@ struct EstimatorSpec {
   int fixed_point_max_iterations = 30;      // eq (16) iteration cap
   double initial_yaw_bias_deg = 0.0;        // eq (16) delta psi_0, degrees
   double terrain_height_error_m = 0.0;      // terrain baseline: error of the terrain model, metres
+  NoiseModelSpec noise_model;               // the noise the estimators assume (default: the true)
   // Which estimators run and are reported (a subset of AllMethods(), in any
   // order; reports keep AllMethods()' order).
   std::vector<std::string> methods = AllMethods();
