@@ -49,6 +49,12 @@ struct ScenarioOverrides {
 // `geoloc montecarlo`: the synthetic Monte Carlo (Tables II-V).
 CommandRunner AddMonteCarloCommand(CLI::App& app);
 
+// `geoloc sweep`: a Monte Carlo at every point of a grid of scenario values.
+CommandRunner AddSweepCommand(CLI::App& app);
+
+// `geoloc budget`: a Monte Carlo per noise source alone, then all together.
+CommandRunner AddBudgetCommand(CLI::App& app);
+
 // `geoloc run`: one flight end to end, with its output files.
 CommandRunner AddRunCommand(CLI::App& app);
 

@@ -23,10 +23,8 @@ int main(int argc, char** argv) {
                        "Print the version and source revision, and exit");
   // Each runner returns -1 when its subcommand was not the one parsed.
   const std::vector<CommandRunner> commands = {
-      AddMonteCarloCommand(app),
-      AddRunCommand(app),
-      AddRenderCommand(app),
-      AddCheckCommand(app),
+      AddMonteCarloCommand(app), AddRunCommand(app),   AddRenderCommand(app),
+      AddCheckCommand(app),      AddSweepCommand(app), AddBudgetCommand(app),
   };
   for (int i = 0; i < argc; ++i) {
     CommandLine() += (i ? " " : "") + std::string(i == 0 ? "geoloc" : argv[i]);

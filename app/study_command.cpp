@@ -1,0 +1,118 @@
+#include "study_command.h"
+
+#include <iostream>
+#include <set>
+
+#include "exit_codes.h"
+#include "geoloc/harness/atomic_file.h"
+#include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/version.h"
+#include "input_paths.h"
+#include "interrupt.h"
+#include "study_progress.h"
+
+namespace geoloc::app {
+
+void AddStudyOptions(CLI::App* cmd, StudyArgs* args) {
+  cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")->required();
+  cmd->add_option("--out", args->out_dir, "Directory of the outputs (written whole at the end)")
+      ->required();
+  cmd->add_option("--runs", args->options.runs, "Monte Carlo runs of every point")
+      ->check(CLI::Range(1, harness::kMaxMonteCarloRuns))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->options.seed,
+                  "Base seed; run i of every point draws from (seed, i)")
+      ->check(NonNegativeInteger())
+      ->capture_default_str();
+  cmd->add_option("--threads", args->options.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  cmd->add_option("--mode", args->mode,
+                  "synthetic (analytic projection + pixel noise) or rendered (render + AprilTag)")
+      ->check(CLI::IsMember({"synthetic", "rendered"}))
+      ->capture_default_str();
+  cmd->add_option("--journal", args->journal_dir,
+                  "Journal directory of finished points and runs (default: OUT.journal)");
+  cmd->add_flag("--resume", args->resume,
+                "Continue an interrupted study from its journal: finished points are kept");
+  cmd->add_flag("--no-journal", args->no_journal, "Keep no journal (an interrupt loses the study)");
+  args->overrides.AddTo(cmd);
+}
+
+harness::StudyProvenance Provenance() { return {kVersion, kSourceRevision, CommandLine()}; }
+
+int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
+  const std::string who = "geoloc " + c.name;
+  const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
+  harness::StudyOptions options = a.options;
+  options.command = c.name;
+  options.keep_run_errors = c.keep_run_errors;
+  if (const std::string bad = options.Check(); !bad.empty()) {
+    std::cerr << who << ": " << bad << "\n";
+    return kExitBadInput;
+  }
+  const std::vector<harness::StudyPoint> points = c.points(scenario);
+  // Outputs are claimed before any run: a wrong path fails now, and no
+  // output may overwrite an input.
+  const std::vector<std::string> inputs = InputPaths(a.scenario_path, scenario);
+  harness::RefuseDirectoryHoldingInputs(a.out_dir, inputs, "--out");
+  if (!a.no_journal) {
+    options.journal_dir = a.journal_dir.empty() ? a.out_dir + ".journal" : a.journal_dir;
+    harness::RefuseOverwritingInputs(options.journal_dir, inputs, "--journal");
+    harness::RefuseDirectoryHoldingInputs(options.journal_dir, inputs, "--journal");
+    if (harness::PathWithin(options.journal_dir, a.out_dir)) {
+      throw harness::OutputPathError("--journal " + options.journal_dir + " is inside --out " +
+                                     a.out_dir +
+                                     ", which the study replaces as a whole; put it elsewhere");
+    }
+  } else if (a.resume) {
+    std::cerr << who << ": --resume needs the journal; drop --no-journal\n";
+    return kExitBadInput;
+  }
+  harness::StagedDirectory staged(a.out_dir, c.marker, "--out");
+  options.resume = a.resume;
+  options.stop = InstallInterruptHandler();
+  if (!options.journal_dir.empty()) {  // from here on, Ctrl-C loses nothing
+    std::cerr << who << ": journal " << options.journal_dir << (a.resume ? " (resuming)" : "")
+              << "\n";
+  }
+  StudyProgress progress;
+  options.on_progress = [&progress](const harness::StudyProgress& p) { progress.Update(p); };
+  const harness::StudyResult result =
+      harness::RunStudy(a.scenario_path, a.overrides.All(), c.axes, points, options);
+  if (result.journal_dropped > 0) {
+    std::cerr << who << ": " << result.journal_dropped
+              << " damaged journal record(s) dropped and recomputed\n";
+  }
+  std::cerr << who << ": computed " << result.runs_computed << " run(s), reused "
+            << result.runs_resumed << " run(s) from the journal and " << result.points_reused
+            << " finished point(s), in " << result.seconds << " s\n";
+  if (result.interrupted) {
+    std::cerr << who << ": interrupted after " << result.results.size() << " of " << points.size()
+              << " points; ";
+    if (options.journal_dir.empty()) {
+      std::cerr << "no journal was kept, so nothing can be resumed\n";
+    } else {
+      std::cerr << "the finished points and runs are in " << options.journal_dir
+                << "; resume with: " << CommandLine() << (a.resume ? "" : " --resume") << "\n";
+    }
+    return kExitInterrupted;
+  }
+  const std::vector<std::string> files = c.write(result, scenario, staged.staging(), std::cout);
+  staged.Publish();
+  std::string names;
+  for (const std::string& f : files) names += (names.empty() ? "" : ",") + f;
+  std::cout << "wrote " << a.out_dir << "/{" << names << "}\n";
+  harness::RemoveStudyJournal(options.journal_dir);  // the outputs hold all it did
+  bool any = false;
+  for (const harness::PointResult& p : result.results) {
+    for (const auto& [name, m] : p.record["figures"].items()) any = any || m["succeeded"] > 0;
+  }
+  if (!any) {
+    std::cerr << who << ": every method failed at every point (see the failures in the JSON)\n";
+    return kExitEstimation;
+  }
+  return kExitOk;
+}
+
+}  // namespace geoloc::app

@@ -1,0 +1,51 @@
+#pragma once
+// What `geoloc sweep` and `geoloc budget` share: the options, claiming the
+// outputs and the journal before any run, progress, the interrupt, and
+// publishing --out as one unit.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "geoloc/harness/sweep.h"
+#include "geoloc/scenes/scenario.h"
+
+namespace geoloc::app {
+
+struct StudyArgs {
+  std::string scenario_path;
+  std::string out_dir;
+  std::string journal_dir;  // "" = beside --out: OUT.journal
+  std::string mode = "synthetic";
+  ScenarioOverrides overrides;
+  harness::StudyOptions options;
+  bool resume = false;
+  bool no_journal = false;
+};
+
+// Adds the options both commands take to `cmd`.
+void AddStudyOptions(CLI::App* cmd, StudyArgs* args);
+
+struct StudyCommand {
+  std::string name;    // "sweep", "budget": in messages
+  std::string marker;  // the file that marks --out as geoloc's ("sweep.json")
+  std::vector<harness::SweepAxis> axes;
+  bool keep_run_errors = false;  // StudyOptions::keep_run_errors
+  // The points, from the scenario the --set made.
+  std::function<std::vector<harness::StudyPoint>(const scenes::Scenario&)> points;
+  // Writes the outputs into `dir` (the staging directory) and prints the
+  // tables on `out`; returns the names of the files written.
+  std::function<std::vector<std::string>(const harness::StudyResult&, const scenes::Scenario&,
+                                         const std::string& dir, std::ostream& out)>
+      write;
+};
+
+// Runs the study: exit codes of exit_codes.h.
+int RunStudyCommand(const StudyArgs& args, const StudyCommand& command);
+
+// The provenance every study output carries.
+harness::StudyProvenance Provenance();
+
+}  // namespace geoloc::app
