@@ -51,6 +51,14 @@ add_test(NAME geoloc_cli_interrupt
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt ${interrupt_study})
 set_tests_properties(geoloc_cli_interrupt PROPERTIES TIMEOUT 1200)
 
+# geoloc sweep and budget: SIGINT and SIGKILL mid-sweep, then --resume, give
+# a CSV byte-identical to an uninterrupted sweep with no run computed twice;
+# the outputs' provenance; bad input (about 40 s in a release build).
+add_test(NAME geoloc_cli_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
+set_tests_properties(geoloc_cli_sweep PROPERTIES TIMEOUT 600)
+
 # The renderer's acceptance grid end to end (108 tag views, AprilTag against
 # the analytic pixels; about 3 s in a release build): `geoloc check` exits 4
 # when a bound fails.
