@@ -15,8 +15,8 @@ namespace geoloc::app {
 
 void AddStudyOptions(CLI::App* cmd, StudyArgs* args) {
   cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")->required();
-  cmd->add_option("--out", args->out_dir, "Directory of the outputs (written whole at the end)")
-      ->required();
+  cmd->add_option("--out", args->out_dir,
+                  "Directory of the outputs (written whole at the end); required unless --plan");
   cmd->add_option("--runs", args->options.runs, "Monte Carlo runs of every point")
       ->check(CLI::Range(1, harness::kMaxMonteCarloRuns))
       ->capture_default_str();
@@ -36,6 +36,8 @@ void AddStudyOptions(CLI::App* cmd, StudyArgs* args) {
   cmd->add_flag("--resume", args->resume,
                 "Continue an interrupted study from its journal: finished points are kept");
   cmd->add_flag("--no-journal", args->no_journal, "Keep no journal (an interrupt loses the study)");
+  cmd->add_flag("--plan", args->plan,
+                "Check every point's scenario and list the points; run nothing, write nothing");
   args->overrides.AddTo(cmd);
 }
 
@@ -52,6 +54,23 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
     return kExitBadInput;
   }
   const std::vector<harness::StudyPoint> points = c.points(scenario);
+  if (a.plan) {
+    harness::LoadStudyPoints(a.scenario_path, a.overrides.All(), c.axes, points);
+    for (size_t i = 0; i < points.size(); ++i) {
+      std::cout << "  point " << i << (points[i].label.empty() ? "" : " " + points[i].label) << " ("
+                << points[i].mode << "):";
+      for (const std::string& o : points[i].overrides) std::cout << " " << o;
+      std::cout << "\n";
+    }
+    std::cout << who << ": " << points.size() << " point(s) x " << options.runs
+              << " runs = " << points.size() * static_cast<size_t>(options.runs)
+              << " runs; every point's scenario loads (nothing was run or written)\n";
+    return kExitOk;
+  }
+  if (a.out_dir.empty()) {
+    std::cerr << who << ": --out DIR is required (the directory of the outputs)\n";
+    return kExitBadInput;
+  }
   // Outputs are claimed before any run: a wrong path fails now, and no
   // output may overwrite an input.
   const std::vector<std::string> inputs = InputPaths(a.scenario_path, scenario);

@@ -23,6 +23,7 @@ struct StudyArgs {
   harness::StudyOptions options;
   bool resume = false;
   bool no_journal = false;
+  bool plan = false;  // --plan: check and list the points, run nothing
 };
 
 // Adds the options both commands take to `cmd`.

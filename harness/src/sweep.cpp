@@ -360,7 +360,70 @@ std::optional<json> ReadDone(const std::string& path, const json& identity, int 
   }
 }
 
+// Loads and checks every point's scenario from the file's `text`.
+std::vector<scenes::Scenario> LoadPoints(const std::string& text, const std::string& scenario_path,
+                                         const std::vector<std::string>& overrides,
+                                         const std::vector<SweepAxis>& axes,
+                                         const std::vector<StudyPoint>& points) {
+  if (points.empty()) throw scenes::InputError("the study has no points");
+  if (points.size() > static_cast<size_t>(kMaxStudyPoints)) {
+    throw scenes::InputError("the study has " + std::to_string(points.size()) +
+                             " points, over the limit of " + std::to_string(kMaxStudyPoints));
+  }
+  for (const std::string& o : overrides) {
+    for (const SweepAxis& a : axes) {
+      for (const std::string& k : a.keys) {
+        if (KeyOf(o) == k) {
+          throw scenes::InputError("--set " + o + " and --vary " + a.Name() + " both set " + k +
+                                   "; the swept values would replace the --set: remove one");
+        }
+      }
+    }
+  }
+
+  std::vector<scenes::Scenario> scenarios;
+  scenarios.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const StudyPoint& p = points[i];
+    std::vector<std::string> sets = overrides;
+    sets.insert(sets.end(), p.overrides.begin(), p.overrides.end());
+    const std::string name = (axes.empty() ? "" : "--vary ") + PointName(p, i, points.size());
+    try {
+      scenarios.push_back(scenes::LoadScenarioFromString(text, scenario_path, sets));
+    } catch (const scenes::InputError& e) {
+      throw scenes::InputError(name + ": " + e.what());
+    }
+    scenarios.back().source_path = scenario_path;
+    if (p.mode != "synthetic" && p.mode != "rendered") {
+      throw scenes::InputError(name + ": mode must be synthetic or rendered (got '" + p.mode +
+                               "')");
+    }
+    if (p.mode == "rendered" && !scenarios.back().has_world) {
+      throw scenes::InputError(name + ": " + scenario_path +
+                               ": --mode rendered needs a `world:` block with the GOI's and the "
+                               "target's tags (docs/scenario-format.md); use --mode synthetic");
+    }
+  }
+
+  return scenarios;
+}
+
+std::string ReadScenarioText(const std::string& path) {
+  try {
+    return scenes::ReadInputFile(path, scenes::kMaxScenarioBytes, "scenario file");
+  } catch (const scenes::InputError& e) {
+    throw scenes::ScenarioError(e.what());
+  }
+}
+
 }  // namespace
+
+std::vector<scenes::Scenario> LoadStudyPoints(const std::string& scenario_path,
+                                              const std::vector<std::string>& overrides,
+                                              const std::vector<SweepAxis>& axes,
+                                              const std::vector<StudyPoint>& points) {
+  return LoadPoints(ReadScenarioText(scenario_path), scenario_path, overrides, axes, points);
+}
 
 std::string CsvField(const nlohmann::json& value) { return Field(value); }
 
@@ -507,11 +570,6 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
                      const std::vector<SweepAxis>& axes, const std::vector<StudyPoint>& points,
                      const StudyOptions& options) {
   if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
-  if (points.empty()) throw scenes::InputError("the study has no points");
-  if (points.size() > static_cast<size_t>(kMaxStudyPoints)) {
-    throw scenes::InputError("the study has " + std::to_string(points.size()) +
-                             " points, over the limit of " + std::to_string(kMaxStudyPoints));
-  }
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -523,47 +581,9 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
   out.axes = axes;
   out.options = options;
   out.points = points;
-  try {
-    out.scenario_text =
-        scenes::ReadInputFile(scenario_path, scenes::kMaxScenarioBytes, "scenario file");
-  } catch (const scenes::InputError& e) {
-    throw scenes::ScenarioError(e.what());
-  }
-  for (const std::string& o : overrides) {
-    for (const SweepAxis& a : axes) {
-      for (const std::string& k : a.keys) {
-        if (KeyOf(o) == k) {
-          throw scenes::InputError("--set " + o + " and --vary " + a.Name() + " both set " + k +
-                                   "; the swept values would replace the --set: remove one");
-        }
-      }
-    }
-  }
-
-  // Every point loads and checks before the first run.
-  std::vector<scenes::Scenario> scenarios;
-  scenarios.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const StudyPoint& p = points[i];
-    std::vector<std::string> sets = overrides;
-    sets.insert(sets.end(), p.overrides.begin(), p.overrides.end());
-    const std::string name = (axes.empty() ? "" : "--vary ") + PointName(p, i, points.size());
-    try {
-      scenarios.push_back(scenes::LoadScenarioFromString(out.scenario_text, scenario_path, sets));
-    } catch (const scenes::InputError& e) {
-      throw scenes::InputError(name + ": " + e.what());
-    }
-    scenarios.back().source_path = scenario_path;
-    if (p.mode != "synthetic" && p.mode != "rendered") {
-      throw scenes::InputError(name + ": mode must be synthetic or rendered (got '" + p.mode +
-                               "')");
-    }
-    if (p.mode == "rendered" && !scenarios.back().has_world) {
-      throw scenes::InputError(name + ": " + scenario_path +
-                               ": --mode rendered needs a `world:` block with the GOI's and the "
-                               "target's tags (docs/scenario-format.md); use --mode synthetic");
-    }
-  }
+  out.scenario_text = ReadScenarioText(scenario_path);
+  const std::vector<scenes::Scenario> scenarios =
+      LoadPoints(out.scenario_text, scenario_path, overrides, axes, points);
 
   const std::string crc = Crc32(out.scenario_text);
   json point_keys = json::array();

@@ -190,5 +190,17 @@ rc=$?
 [ "$rc" -eq 2 ] && grep -q "belongs to another study" "$work/other.log" && [ ! -e "$work/bad" ]
 check "bad input: --resume into another study's journal" $? "exit $rc: $(tail -1 "$work/other.log")"
 
+# 4. Every bundled study's command (scenes/studies/README.md) loads every
+#    point: --plan checks them all and runs nothing.
+while IFS= read -r cmd; do
+  args=$(sed -e 's/^geoloc //' -e 's/ --out [^ ]*//' <<<"$cmd")
+  (cd "$src" && eval "\"\$geoloc\" $args --plan") >"$work/plan.log" 2>&1
+  rc=$?
+  [ "$rc" -eq 0 ] && grep -q "every point's scenario loads" "$work/plan.log"
+  check "bundled study: $args" $? "exit $rc: $(tail -1 "$work/plan.log")"
+done < <(grep -o '| `geoloc [^`]*` |$' "$src/scenes/studies/README.md" | sed -e 's/^| `//' -e 's/` |$//')
+[ ! -e "$src/out" ] || [ -n "$(ls -A "$src/out" 2>/dev/null)" ]
+check "--plan writes nothing" $? "an empty out/ appeared"
+
 echo "$((checks - failures)) passed, $failures failed"
 [ "$failures" -eq 0 ]

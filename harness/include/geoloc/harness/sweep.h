@@ -110,6 +110,14 @@ struct StudyResult {
   int journal_dropped = 0;           // damaged records dropped (and recomputed)
 };
 
+// Loads and checks every point's scenario, as RunStudy does before its first
+// run: throws scenes::InputError naming the point and its overrides (and for
+// a --set of a key that an axis sweeps).
+std::vector<scenes::Scenario> LoadStudyPoints(const std::string& scenario_path,
+                                              const std::vector<std::string>& overrides,
+                                              const std::vector<SweepAxis>& axes,
+                                              const std::vector<StudyPoint>& points);
+
 // Loads and checks every point's scenario before any run (an error names the
 // point and its overrides: scenes::InputError), claims the journal directory
 // (OutputPathError when it holds another study, or is there without
