@@ -51,12 +51,18 @@ add_test(NAME geoloc_cli_interrupt
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt ${interrupt_study})
 set_tests_properties(geoloc_cli_interrupt PROPERTIES TIMEOUT 1200)
 
-# geoloc sweep and budget: SIGINT and SIGKILL mid-sweep, then --resume, give
+# geoloc sweep and budget: SIGINT and SIGKILL mid-sweep (on the loiter; the
+# cheaper overflight in the sanitizer build), then --resume, give
 # a CSV byte-identical to an uninterrupted sweep with no run computed twice;
 # the outputs' provenance; bad input (about 40 s in a release build).
+if(GEOLOC_SANITIZE)
+  set(sweep_scenario overflight)
+else()
+  set(sweep_scenario loiter)
+endif()
 add_test(NAME geoloc_cli_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep.sh $<TARGET_FILE:geoloc>
-                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep)
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep ${sweep_scenario})
 set_tests_properties(geoloc_cli_sweep PROPERTIES TIMEOUT 600)
 
 # The renderer's acceptance grid end to end (108 tag views, AprilTag against

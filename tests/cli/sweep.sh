@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # geoloc sweep and geoloc budget from the command line.
-#   sweep.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
+#   sweep.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR [SCENARIO]
+# SCENARIO: the paper scenario swept, loiter (default) or overflight (the
+# sanitizer build, where a loiter run is slow).
 # 1. A sweep stopped by SIGINT at random points, then by SIGKILL, and resumed
 #    with --resume until it finishes: its CSV is byte-identical to an
 #    uninterrupted sweep's, no run is computed twice over the SIGINT attempts
@@ -13,7 +15,7 @@
 # 3. Bad input: exit 2, a message naming the option, nothing written.
 # The kill points come from $RANDOM seeded by INTERRUPT_SEED (printed).
 set -u
-geoloc="$1"; src="$2"; work="$3"
+geoloc="$1"; src="$2"; work="$3"; swept="${4:-loiter}"
 rm -rf "$work"; mkdir -p "$work"
 seed="${INTERRUPT_SEED:-$(date +%s)}"; RANDOM=$seed
 echo "sweep.sh: kill points from INTERRUPT_SEED=$seed"
@@ -23,7 +25,7 @@ check() {  # check NAME CONDITION-EXIT-CODE MESSAGE
   if [ "$2" -eq 0 ]; then echo "ok   $1"; else echo "FAIL $1: $3"; failures=$((failures + 1)); fi
 }
 
-loiter="$src/scenes/paper/loiter.yaml"
+loiter="$src/scenes/paper/$swept.yaml"
 points=4; runs=30
 sweep() {
   "$geoloc" sweep "$loiter" --vary sensors.sigma_px=0.5,1,2,4 --runs $runs --threads 2 \
@@ -127,10 +129,18 @@ for m in ["usual", "paper", "joint"]:
 assert p["figures"]["joint"]["quantities"]["h_m"]["crlb_sigma"] > 0
 assert "seconds" in j["execution"] and "runs_per_second" in j["execution"]
 open(sys.argv[3], "w").write(p["resolved_scenario"])
+open(sys.argv[3] + ".mc.json", "w").write(json.dumps(p["monte_carlo"], sort_keys=True))
 PY
 check "sweep.json: provenance, axes, points, the resolved scenario" $? "see above"
-"$geoloc" montecarlo "$work/resolved.yaml" --runs 2 >/dev/null 2>&1
+"$geoloc" montecarlo "$work/resolved.yaml" --runs 30 --json "$work/resolved.json" >/dev/null 2>&1
 check "the recorded scenario loads and runs" $? "geoloc montecarlo resolved.yaml failed"
+python3 - "$work/resolved.json" "$work/resolved.yaml.mc.json" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
+a.pop("source"); b.pop("source")
+assert a == b, [k for k in a if a[k] != b.get(k)]
+PY
+check "geoloc montecarlo on a point's resolved scenario reproduces the point's figures" $? "they differ"
 head -1 "$work/whole/sweep.csv" | grep -qx "point,sensors.sigma_px,mode,method,quantity,unit,succeeded,failed,count,rms,rms_se,mean,std,max,crlb_sigma"
 check "sweep.csv header" $? "$(head -1 "$work/whole/sweep.csv")"
 [ "$(wc -l <"$work/whole/sweep.csv")" -eq $((1 + 4 * (3 + 6 + 6))) ]
