@@ -45,6 +45,7 @@ if(GIT_FOUND)
 endif()
 configure_file(app/version.h.in ${PROJECT_BINARY_DIR}/generated/geoloc/version.h @ONLY)
 
+add_subdirectory(random)
 add_subdirectory(estimator)
 add_subdirectory(scenes)
 add_subdirectory(renderer)

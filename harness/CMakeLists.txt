@@ -20,6 +20,6 @@ add_library(geoloc_harness
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness
-  PUBLIC geoloc_estimator geoloc_scenes geoloc_renderer nlohmann_json::nlohmann_json
+  PUBLIC geoloc_estimator geoloc_scenes geoloc_renderer geoloc_random nlohmann_json::nlohmann_json
   PRIVATE geoloc_geographiclib Threads::Threads ZLIB::ZLIB geoloc_warnings apriltag::apriltag
           apriltag::apriltag-utils)

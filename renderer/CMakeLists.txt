@@ -23,4 +23,4 @@ target_include_directories(geoloc_renderer PUBLIC include)
 target_link_libraries(geoloc_renderer
   PUBLIC geoloc_scenes geoloc_estimator Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE embree TBB::tbb PkgConfig::OSMESA OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF
-          apriltag::apriltag apriltag::apriltag-utils geoloc_warnings)
+          apriltag::apriltag apriltag::apriltag-utils geoloc_random geoloc_warnings)

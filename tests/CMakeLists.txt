@@ -16,9 +16,9 @@ function(geoloc_module_tests module)
   endif()
 endfunction()
 
-geoloc_module_tests(estimator geoloc_estimator)
+geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
-geoloc_module_tests(renderer geoloc_renderer geoloc_harness ZLIB::ZLIB TinyGLTF::TinyGLTF)
+geoloc_module_tests(renderer geoloc_renderer geoloc_harness geoloc_random ZLIB::ZLIB TinyGLTF::TinyGLTF)
 geoloc_module_tests(harness geoloc_harness)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.
 geoloc_module_tests(app geoloc_harness)
@@ -55,5 +55,5 @@ set_tests_properties(geoloc_cli_interrupt PROPERTIES TIMEOUT 1200)
 # when a bound fails.
 add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
 
-# The sensor test checks the renderer's own noise generator (renderer/src/random.h).
+# The sensor test checks the sensor's lane kernels (renderer/src/sensor_lanes.h).
 target_include_directories(geoloc_renderer_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)

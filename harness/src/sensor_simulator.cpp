@@ -10,14 +10,8 @@ namespace geoloc::harness {
 
 using estimator::DegToRad;
 
-std::mt19937_64 MakeRunRng(std::uint64_t seed, std::uint64_t run_index, std::uint32_t stream) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed),
-                    static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(run_index),
-                    static_cast<std::uint32_t>(run_index >> 32),
-                    stream,
-                    0x9e3779b9u};
-  return std::mt19937_64(seq);
+Random RunRandom(std::uint64_t seed, std::uint64_t run_index, NoiseStream stream) {
+  return Random(seed, run_index, static_cast<std::uint64_t>(stream));
 }
 
 NavTimeline::NavTimeline(std::vector<estimator::NavMeasurement> samples)
@@ -50,9 +44,9 @@ estimator::NavMeasurement NavTimeline::At(double t) const {
 NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
                                const scenes::SensorSpec& sensors, std::uint64_t seed,
                                std::uint64_t run_index) {
-  std::mt19937_64 rng = MakeRunRng(seed, run_index, /*stream=*/0);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  auto gauss = [&](double sigma) { return sigma * normal(rng); };
+  Random gps = RunRandom(seed, run_index, NoiseStream::kGps);
+  Random baro = RunRandom(seed, run_index, NoiseStream::kBaro);
+  Random ahrs = RunRandom(seed, run_index, NoiseStream::kAhrs);
   const double period = 1.0 / sensors.gps_rate_hz;
   const int n = static_cast<int>(std::floor(trajectory.duration_s() / period + 1e-9)) + 1;
   std::vector<estimator::NavMeasurement> samples;
@@ -61,13 +55,14 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
     // One sample past the end, so that every frame lies between two samples.
     const double t = j * period;
     const scenes::TruthPose truth = trajectory.At(t);
-    // Draw order is part of the determinism contract: do not reorder.
-    const double dn = gauss(sensors.sigma_horizontal_m);
-    const double de = gauss(sensors.sigma_horizontal_m);
-    const double dd = gauss(sensors.sigma_baro_m);
-    const double dyaw = gauss(DegToRad(sensors.sigma_yaw_deg));
-    const double dpitch = gauss(DegToRad(sensors.sigma_pitch_deg));
-    const double droll = gauss(DegToRad(sensors.sigma_roll_deg));
+    // Draw order within each stream is part of the determinism contract: do
+    // not reorder.
+    const double dn = sensors.sigma_horizontal_m * gps.Gaussian();
+    const double de = sensors.sigma_horizontal_m * gps.Gaussian();
+    const double dd = sensors.sigma_baro_m * baro.Gaussian();
+    const double dyaw = DegToRad(sensors.sigma_yaw_deg) * ahrs.Gaussian();
+    const double dpitch = DegToRad(sensors.sigma_pitch_deg) * ahrs.Gaussian();
+    const double droll = DegToRad(sensors.sigma_roll_deg) * ahrs.Gaussian();
     estimator::NavMeasurement m;
     m.time_s = t;
     // The truth keeps moving past the end of the path only in time; At()
@@ -84,11 +79,11 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
 }
 
 PixelNoise::PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index)
-    : sigma_px_(sigma_px), rng_(MakeRunRng(seed, run_index, /*stream=*/1)) {}
+    : sigma_px_(sigma_px), rng_(RunRandom(seed, run_index, NoiseStream::kPixel)) {}
 
 Eigen::Vector2d PixelNoise::Draw() {
-  const double u = sigma_px_ * normal_(rng_);
-  const double v = sigma_px_ * normal_(rng_);
+  const double u = sigma_px_ * rng_.Gaussian();
+  const double v = sigma_px_ * rng_.Gaussian();
   return {u, v};
 }
 

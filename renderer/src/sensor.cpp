@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "random.h"
+#include "geoloc/random/random.h"
 #include "sensor_lanes.h"
 
 namespace geoloc::renderer {

@@ -11,7 +11,7 @@
 // bits (as texture_lanes.cpp).
 #include <cstdint>
 
-#include "random.h"
+#include "geoloc/random/random.h"
 
 namespace geoloc::renderer::sensor_lanes {
 

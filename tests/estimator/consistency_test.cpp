@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
+#include <vector>
+
+#include "geoloc/random/random.h"
 
 namespace geoloc::estimator {
 namespace {
@@ -47,12 +49,12 @@ TEST(Consistency, BandContainsTheMeanOfTrueChiSquareSamples) {
   EXPECT_NEAR(b.lower, ChiSquareQuantile(0.025, 400) / 100, 1e-12);
   EXPECT_LT(b.lower, 4.0);
   EXPECT_GT(b.upper, 4.0);
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n01;
+  Random rng(7, 0, 0);
   const Eigen::Matrix3d P = Eigen::Vector3d(1.0, 4.0, 0.25).asDiagonal();
   std::vector<double> nees;
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d e(n01(rng), 2.0 * n01(rng), 0.5 * n01(rng));
+    const double a = rng.Gaussian(), b = rng.Gaussian(), c = rng.Gaussian();  // in this order
+    const Eigen::Vector3d e(a, 2.0 * b, 0.5 * c);
     nees.push_back(Nees(e, P));
   }
   const NeesSummary s = SummarizeNees(nees, 3);

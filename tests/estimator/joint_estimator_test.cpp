@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "geoloc/estimator/consistency.h"
 #include "geoloc/estimator/cramer_rao.h"
@@ -120,7 +119,6 @@ McFigures RunMonteCarlo(bool overflight, int runs, std::uint64_t seed) {
   const CramerRaoBound crlb =
       ComputeGoiCramerRaoBound(test::TruePosesSeeing(frames, Rbc, goi), goi, Rbc, noise);
   EXPECT_EQ(crlb.status, Status::kOk) << crlb.message;
-  std::mt19937_64 rng(seed);
   McFigures f;
   f.yaw_crlb = crlb.yaw_bias_sigma_rad;
   f.h_crlb = crlb.h_sigma_m;
@@ -128,6 +126,7 @@ McFigures RunMonteCarlo(bool overflight, int runs, std::uint64_t seed) {
   double sy = 0, sh = 0, sp = 0;
   int n = 0;
   for (int run = 0; run < runs; ++run) {
+    Random rng(seed, static_cast<std::uint64_t>(run), 0);  // run `run`'s own stream
     const auto obs = test::SimulateBearings(frames, Rbc, {goi}, kBias, noise, rng);
     const JointEstimate r = overflight ? CalibrateJointOverflight(obs.bearings[0], Rbc, noise)
                                        : CalibrateJointLoiter(obs.bearings[0], Rbc, noise);

@@ -5,11 +5,13 @@
 // + N(0, sigma_yaw^2), pitch and roll the truth + N(0, sigma^2); each point
 // in view (decided at the truth pose) gets its exact normalised image
 // coordinates + N(0, sigma_image^2). All points seen in a frame share that
-// frame's pose noise.
-#include <random>
+// frame's pose noise. The draws come from geoloc::Random, the generator of
+// the harness and the renderer, so a seed gives the same bearings with any
+// standard library.
 #include <vector>
 
 #include "geoloc/estimator/bearing.h"
+#include "geoloc/random/random.h"
 #include "synthetic_geometry.h"
 
 namespace geoloc::test {
@@ -24,10 +26,8 @@ inline NoisyObservations SimulateBearings(const std::vector<TruthFrame>& frames,
                                           const Eigen::Matrix3d& R_body_from_camera,
                                           const std::vector<Eigen::Vector3d>& points,
                                           double yaw_bias_rad,
-                                          const estimator::MeasurementNoise& noise,
-                                          std::mt19937_64& rng,
+                                          const estimator::MeasurementNoise& noise, Random& rng,
                                           double half_fov_rad = 15.0 * M_PI / 180) {
-  std::normal_distribution<double> n01(0.0, 1.0);
   NoisyObservations out;
   out.bearings.resize(points.size());
   out.frame.resize(points.size());
@@ -35,16 +35,18 @@ inline NoisyObservations SimulateBearings(const std::vector<TruthFrame>& frames,
     const TruthFrame& f = frames[k];
     estimator::NavMeasurement nav;
     nav.time_s = f.time_s;
-    const double dn = noise.sigma_north_m * n01(rng), de = noise.sigma_east_m * n01(rng),
-                 dd = noise.sigma_down_m * n01(rng);
-    const double dyaw = noise.sigma_yaw_rad * n01(rng), dpitch = noise.sigma_pitch_rad * n01(rng),
-                 droll = noise.sigma_roll_rad * n01(rng);
+    const double dn = noise.sigma_north_m * rng.Gaussian(),
+                 de = noise.sigma_east_m * rng.Gaussian(), dd = noise.sigma_down_m * rng.Gaussian();
+    const double dyaw = noise.sigma_yaw_rad * rng.Gaussian(),
+                 dpitch = noise.sigma_pitch_rad * rng.Gaussian(),
+                 droll = noise.sigma_roll_rad * rng.Gaussian();
     nav.p_in_nav = f.p_in_nav + Eigen::Vector3d(dn, de, dd);
     nav.attitude.yaw_rad = estimator::WrapAngle(f.attitude.yaw_rad + yaw_bias_rad + dyaw);
     nav.attitude.pitch_rad = f.attitude.pitch_rad + dpitch;
     nav.attitude.roll_rad = f.attitude.roll_rad + droll;
     for (size_t j = 0; j < points.size(); ++j) {
-      const double gx = noise.sigma_image_x * n01(rng), gy = noise.sigma_image_y * n01(rng);
+      const double gx = noise.sigma_image_x * rng.Gaussian(),
+                   gy = noise.sigma_image_y * rng.Gaussian();
       Eigen::Vector2d xy;
       if (!Observe(f, R_body_from_camera, points[j], half_fov_rad, &xy)) continue;
       estimator::Bearing b;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "geoloc/estimator/joint_estimator.h"
 #include "geoloc_test/eigen_matchers.h"
@@ -72,10 +71,10 @@ Growth RunTrials(int trials, double shift_px, double gross_px) {
   const MeasurementNoise noise = test::PaperNoise();
   const Eigen::Vector3d goi = Eigen::Vector3d::Zero(), target(30.0, 8.0, 0.0);
   const double fx = 1910.0;
-  std::mt19937_64 rng(99);
   Growth g;
   int n = 0;
   for (int trial = 0; trial < trials; ++trial) {
+    Random rng(99, static_cast<std::uint64_t>(trial), 0);  // trial `trial`'s own stream
     const auto obs = test::SimulateBearings(frames, Camera(), {goi, target}, kBias, noise, rng);
     const JointEstimate cal = CalibrateJointOverflight(obs.bearings[0], Camera(), noise);
     if (cal.status != Status::kOk) continue;

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -20,6 +19,7 @@
 #include "geoloc/harness/geodetic.h"
 #include "geoloc/harness/run_outputs.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/random/random.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {
@@ -197,10 +197,12 @@ TEST(ErrorEllipse, AxesAndOrientationClockwiseFromNorth) {
 // covariance.
 double MonteCarloCe90(const Eigen::Matrix3d& cov, int draws) {
   const Eigen::Matrix2d L = cov.topLeftCorner<2, 2>().llt().matrixL();
-  std::mt19937_64 rng(20240611);
-  std::normal_distribution<double> n01;
+  Random rng(20240611, 0, 0);
   std::vector<double> r(draws);
-  for (double& x : r) x = (L * Eigen::Vector2d(n01(rng), n01(rng))).norm();
+  for (double& x : r) {
+    const double a = rng.Gaussian(), b = rng.Gaussian();  // in this order
+    x = (L * Eigen::Vector2d(a, b)).norm();
+  }
   std::nth_element(r.begin(), r.begin() + draws * 9 / 10, r.end());
   return r[draws * 9 / 10];
 }
@@ -228,12 +230,11 @@ TEST(Le90, IsTheTwoSidedNinetyPercentOfSigmaDown) {
   // 1.6449 is Phi^-1(0.95) = 1.64485... to four places.
   EXPECT_NEAR(Le90FromCovariance(Covariance(3.0, 1.0, 0.0, 2.5)), 1.6449 * 2.5, 2.5 * 1e-4);
   // And against draws: 90% of |e_down| lie within it.
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> e(0.0, 2.5);
+  Random rng(7, 0, 0);
   const double le = Le90FromCovariance(Covariance(1.0, 1.0, 0.0, 2.5));
   int inside = 0;
   const int draws = 200000;
-  for (int i = 0; i < draws; ++i) inside += std::abs(e(rng)) <= le;
+  for (int i = 0; i < draws; ++i) inside += std::abs(2.5 * rng.Gaussian()) <= le;
   EXPECT_NEAR(inside / static_cast<double>(draws), 0.9, 0.003);
 }
 

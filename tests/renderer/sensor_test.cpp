@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "geoloc/random/random.h"  // the generator the sensor draws from
 #include "geoloc/renderer/film.h"
-#include "random.h"  // renderer/src: the generator is the sensor's own
 #include "sensor_lanes.h"
 
 namespace geoloc::renderer {

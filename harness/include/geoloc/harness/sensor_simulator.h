@@ -6,19 +6,34 @@
 // Pixel noise is drawn per frame from its own stream. Truth stays in
 // scenes::TruthPose; only this file makes measurements.
 //
-// Determinism: the run's generators are seeded from (seed, run index,
-// stream), never from a thread, and each draws in a fixed order, so run i of
-// seed S sees the same noise whatever the thread count.
+// Determinism: every noise stream is its own geoloc::Random (random.h, the
+// generator the renderer's sensor uses too) keyed by (seed, run index,
+// stream), never by a thread, and draws in a fixed order, so run i of seed S
+// sees the same noise whatever the thread count and standard library, and a
+// run's noise depends on the seed and the run index alone.
 #include <Eigen/Core>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "geoloc/estimator/bearing.h"
+#include "geoloc/random/random.h"
 #include "geoloc/scenes/scenario.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
+
+// The independent noise streams of one run. Each value is >= 2^32, so that
+// no (seed, run, stream) key is ever a renderer sensor row's (render seed,
+// frame, row) key (random.h).
+enum class NoiseStream : std::uint64_t {
+  kGps = 0x4E4F495300000000ull,  // "NOIS" << 32 | 0: GPS north, east
+  kBaro,                         // baro down
+  kAhrs,                         // AHRS yaw, pitch, roll
+  kPixel,                        // detection noise: GOI u, v, then target u, v, every frame
+};
+
+// The generator of stream `stream` of run `run_index` of seed `seed`.
+Random RunRandom(std::uint64_t seed, std::uint64_t run_index, NoiseStream stream);
 
 // Measured navigation samples in time order, interpolated linearly (yaw along
 // the shorter arc); clamped to the first and last sample outside their span.
@@ -45,11 +60,7 @@ class PixelNoise {
 
  private:
   double sigma_px_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  Random rng_;
 };
-
-// The generator of stream `stream` of run `run_index` of seed `seed`.
-std::mt19937_64 MakeRunRng(std::uint64_t seed, std::uint64_t run_index, std::uint32_t stream);
 
 }  // namespace geoloc::harness

@@ -1,11 +1,22 @@
 #pragma once
-// A small, platform-independent generator (xoshiro256**, seeded by
-// SplitMix64 from a tuple of keys) with the draws the sensor needs. Unlike
-// the std distributions its sequence is fixed by this code alone.
+// The one generator for every simulated noise draw in Geoloc: the renderer's
+// sensor (shot and read noise) and the harness's sensor simulator (GPS, baro,
+// AHRS and pixel noise). xoshiro256** (Blackman and Vigna 2018), its state
+// seeded by SplitMix64 from a tuple of three 64-bit keys, with the draws the
+// callers need. Unlike the std distributions, whose sequences each standard
+// library implements its own way, its sequence is fixed by this code alone:
+// the same keys give the same numbers with any compiler and library
+// (docs/conventions.md, "Random numbers").
+//
+// Keys. Each caller names one stream by a key tuple, never by a thread:
+//   renderer sensor: (render seed, frame index, image row);
+//   harness:         (Monte Carlo seed, run index, stream), its stream keys
+//                    >= 2^32 (harness/sensor_simulator.h), which no image row
+//                    reaches, so that no harness stream replays a sensor row.
 #include <cmath>
 #include <cstdint>
 
-namespace geoloc::renderer {
+namespace geoloc {
 
 class Random {
  public:
@@ -133,4 +144,4 @@ class Random {
   std::uint64_t s_[4];
 };
 
-}  // namespace geoloc::renderer
+}  // namespace geoloc
