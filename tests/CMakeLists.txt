@@ -18,6 +18,8 @@ endfunction()
 
 geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
+# renderer/radiometry_test.cpp: both backends against the SunSky model's
+# analytic grey level of a flat ground (through MakeFrameRenderer only).
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness geoloc_random ZLIB::ZLIB TinyGLTF::TinyGLTF)
 geoloc_module_tests(harness geoloc_harness)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.
