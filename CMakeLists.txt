@@ -46,6 +46,7 @@ endif()
 configure_file(app/version.h.in ${PROJECT_BINARY_DIR}/generated/geoloc/version.h @ONLY)
 
 add_subdirectory(random)
+add_subdirectory(geometry)
 add_subdirectory(estimator)
 add_subdirectory(scenes)
 add_subdirectory(renderer)

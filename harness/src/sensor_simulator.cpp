@@ -4,11 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "geoloc/estimator/rotation.h"
+#include "geoloc/geometry/rotation.h"
 
 namespace geoloc::harness {
 
-using estimator::DegToRad;
+using geometry::DegToRad;
 
 Random RunRandom(std::uint64_t seed, std::uint64_t run_index, NoiseStream stream) {
   return Random(seed, run_index, static_cast<std::uint64_t>(stream));
@@ -33,7 +33,7 @@ estimator::NavMeasurement NavTimeline::At(double t) const {
   m.time_s = t;
   m.p_in_nav = (1.0 - w) * a.p_in_nav + w * b.p_in_nav;
   auto lerp_angle = [w](double x, double y) {
-    return estimator::WrapAngle(x + w * estimator::WrapAngle(y - x));
+    return geometry::WrapAngle(x + w * geometry::WrapAngle(y - x));
   };
   m.attitude.yaw_rad = lerp_angle(a.attitude.yaw_rad, b.attitude.yaw_rad);
   m.attitude.pitch_rad = lerp_angle(a.attitude.pitch_rad, b.attitude.pitch_rad);
@@ -70,7 +70,7 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
     m.p_in_nav = truth.p_in_nav + Eigen::Vector3d(dn, de, dd);
     // Eq (5): z_2 = psi + delta psi + w_2.
     m.attitude.yaw_rad =
-        estimator::WrapAngle(truth.yaw_rad + DegToRad(sensors.yaw_bias_deg) + dyaw);
+        geometry::WrapAngle(truth.yaw_rad + geometry::DegToRad(sensors.yaw_bias_deg) + dyaw);
     m.attitude.pitch_rad = truth.pitch_rad + dpitch;
     m.attitude.roll_rad = truth.roll_rad + droll;
     samples.push_back(m);

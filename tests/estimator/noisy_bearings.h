@@ -41,7 +41,7 @@ inline NoisyObservations SimulateBearings(const std::vector<TruthFrame>& frames,
                  dpitch = noise.sigma_pitch_rad * rng.Gaussian(),
                  droll = noise.sigma_roll_rad * rng.Gaussian();
     nav.p_in_nav = f.p_in_nav + Eigen::Vector3d(dn, de, dd);
-    nav.attitude.yaw_rad = estimator::WrapAngle(f.attitude.yaw_rad + yaw_bias_rad + dyaw);
+    nav.attitude.yaw_rad = geometry::WrapAngle(f.attitude.yaw_rad + yaw_bias_rad + dyaw);
     nav.attitude.pitch_rad = f.attitude.pitch_rad + dpitch;
     nav.attitude.roll_rad = f.attitude.roll_rad + droll;
     for (size_t j = 0; j < points.size(); ++j) {

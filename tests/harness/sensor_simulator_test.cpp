@@ -49,7 +49,7 @@ TEST(SimulateNavigation, NoiseFreeSamplesAreTheTruthPlusTheBias) {
     const auto truth = trajectory.At(t);
     const auto m = nav.At(t);
     EXPECT_THAT(m.p_in_nav, IsNear(truth.p_in_nav, 1e-12)) << t;
-    EXPECT_NEAR(estimator::WrapAngle(m.attitude.yaw_rad - truth.yaw_rad), 30.0 * M_PI / 180, 1e-12);
+    EXPECT_NEAR(geometry::WrapAngle(m.attitude.yaw_rad - truth.yaw_rad), 30.0 * M_PI / 180, 1e-12);
   }
 }
 
@@ -86,7 +86,7 @@ TEST(SimulateNavigation, EachChannelIsWhiteGaussianNoiseIndependentOfTheOthers) 
       const scenes::TruthPose t = trajectory.At(m.time_s);
       const Eigen::Vector3d dp = m.p_in_nav - t.p_in_nav;
       const double dyaw =
-          estimator::WrapAngle(m.attitude.yaw_rad - t.yaw_rad - s.sensors.yaw_bias_deg * deg);
+          geometry::WrapAngle(m.attitude.yaw_rad - t.yaw_rad - s.sensors.yaw_bias_deg * deg);
       const std::array<double, 6> e = {dp.x(),
                                        dp.y(),
                                        dp.z(),
