@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ray_model.h"
+#include "solver_summary.h"
 
 namespace geoloc::estimator {
 
@@ -146,7 +147,10 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     ceres::Solve(so, &problem, &summary);
     if (pass == 0) out.initial_cost = summary.initial_cost;
     out.final_cost = summary.final_cost;
-    out.solver_iterations += static_cast<int>(summary.iterations.size());
+    out.solver_iterations += internal::IterationsOf(summary);
+    out.solver_termination = internal::TerminationOf(summary);
+    // IsSolutionUsable() also accepts NO_CONVERGENCE (the iteration cap);
+    // that case is told apart after the covariance, below.
     if (!summary.IsSolutionUsable() || !std::isfinite(yaw_bias) || !std::isfinite(g[0]) ||
         !std::isfinite(g[1]) || !std::isfinite(g[2])) {
       return Fail(out, Status::kNoConvergence,
@@ -264,6 +268,17 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   out.calibration.goi_ne_m = gv.head<2>();
   out.calibration.reference_down_m = sum_down / n;
   out.calibration.h_m = out.calibration.reference_down_m - gv.z();
+  if (out.solver_termination == SolverTermination::kNoConvergence) {
+    // Everything above is filled in at the point where Ceres stopped, which
+    // is not the minimum of sum_k r_k^T S_k^-1 r_k: usable, not kOk.
+    std::ostringstream m;
+    m << "Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
+      << " in the last of " << options.weight_updates
+      << " solve(s) before a tolerance was met (cost " << out.final_cost
+      << "); the estimate is where it stopped, not the optimum";
+    out.status = Status::kIterationLimit;
+    out.message = "joint estimator: " + m.str();
+  }
   return out;
 }
 

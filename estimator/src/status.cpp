@@ -22,6 +22,30 @@ const char* StatusName(Status status) {
       return "no_convergence";
     case Status::kNoIntersection:
       return "no_intersection";
+    case Status::kIterationLimit:
+      return "iteration_limit";
+  }
+  return "unknown";
+}
+
+bool HasEstimate(Status status) {
+  return status == Status::kOk || status == Status::kIterationLimit;
+}
+
+const char* SolverTerminationName(SolverTermination termination) {
+  switch (termination) {
+    case SolverTermination::kNotRun:
+      return "not_run";
+    case SolverTermination::kConvergence:
+      return "convergence";
+    case SolverTermination::kNoConvergence:
+      return "no_convergence";
+    case SolverTermination::kFailure:
+      return "failure";
+    case SolverTermination::kUserSuccess:
+      return "user_success";
+    case SolverTermination::kUserFailure:
+      return "user_failure";
   }
   return "unknown";
 }

@@ -11,6 +11,7 @@
 
 #include "geoloc/estimator/target_geolocation.h"
 #include "ray_model.h"
+#include "solver_summary.h"
 
 namespace geoloc::estimator {
 
@@ -172,7 +173,10 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     out.final_cost = summary.final_cost;
-    out.solver_iterations += static_cast<int>(summary.iterations.size());
+    out.solver_iterations += internal::IterationsOf(summary);
+    out.solver_termination = internal::TerminationOf(summary);
+    // IsSolutionUsable() also accepts NO_CONVERGENCE (the iteration cap);
+    // that case is told apart at the end.
     if (!summary.IsSolutionUsable() || !std::isfinite(t[0]) || !std::isfinite(t[1]) ||
         !std::isfinite(t[2])) {
       return fail(Status::kNoConvergence, "Ceres found no usable solution: " + summary.message);
@@ -225,6 +229,15 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   out.covariance = out.covariance_given_calibration + G * calibration_covariance * G.transpose();
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose());
   out.p_in_nav = tv;
+  if (out.solver_termination == SolverTermination::kNoConvergence) {
+    std::ostringstream m;
+    m << "target fusion: Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
+      << " in the last of " << options.weight_updates
+      << " solve(s) before a tolerance was met (cost " << out.final_cost
+      << "); the fix is where it stopped, not the optimum";
+    out.status = Status::kIterationLimit;
+    out.message = m.str();
+  }
   return out;
 }
 

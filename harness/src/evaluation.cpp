@@ -11,6 +11,7 @@
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
@@ -162,7 +163,7 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
 void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
                   const Eigen::Matrix3d& R_body_from_camera,
                   const estimator::CalibrationResult& paper, const MethodResult& paper_result,
-                  std::vector<MethodResult>& out) {
+                  const JointMethodOptions& options, std::vector<MethodResult>& out) {
   MethodResult single, fused;
   single.name = "joint";
   fused.name = "joint_fused";
@@ -180,12 +181,19 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
     return;
   }
   const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
-  const estimator::JointEstimate joint =
-      estimator::EstimateJoint(obs.goi_bearings, R_body_from_camera, noise, paper.calibration);
-  if (joint.status != estimator::Status::kOk) {
+  const estimator::JointEstimate joint = estimator::EstimateJoint(
+      obs.goi_bearings, R_body_from_camera, noise, paper.calibration, options.joint);
+  // A solve capped at its iterations (kIterationLimit) still gives the
+  // estimate: it is scored, and marked `capped` for Monte Carlo to count.
+  if (!estimator::HasEstimate(joint.status)) {
     fail_both(estimator::StatusName(joint.status), joint.message);
     return;
   }
+  const bool joint_capped = joint.status == estimator::Status::kIterationLimit;
+  auto mark_capped = [](MethodResult& m, const std::string& message) {
+    m.capped = true;
+    m.message += (m.message.empty() ? "" : "; ") + message;
+  };
   // NEES of [GOI north, east, down, delta psi] against the solver's covariance.
   Eigen::Vector4d error;
   error << joint.goi_in_nav - scenario.goi.p_in_nav,
@@ -199,6 +207,7 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
       ScoreCalibrated(scenario, joint.calibration, fix.p_in_nav, single);
       single.nees = calibration_nees;
       single.nees_dof = 4;
+      if (joint_capped) mark_capped(single, joint.message);
     } else {
       Fail(single, estimator::StatusName(fix.status), fix.message);
     }
@@ -210,14 +219,16 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
     Eigen::Matrix2d cal_cov;  // [delta psi, GOI down]
     cal_cov << joint.covariance(3, 3), joint.covariance(3, 2), joint.covariance(2, 3),
         joint.covariance(2, 2);
-    const estimator::FusedTarget t = estimator::FuseTarget(obs.target_bearings, R_body_from_camera,
-                                                           noise, joint.calibration, cal_cov);
-    if (t.status == estimator::Status::kOk) {
+    const estimator::FusedTarget t = estimator::FuseTarget(
+        obs.target_bearings, R_body_from_camera, noise, joint.calibration, cal_cov, options.fusion);
+    if (estimator::HasEstimate(t.status)) {
       ScoreCalibrated(scenario, joint.calibration, t.p_in_nav, fused);
       fused.nees = estimator::Nees(fused.target_error_ned_m, t.covariance);
       fused.nees_dof = 3;
       fused.has_covariance = true;
       fused.target_covariance_ned_m2 = t.covariance;
+      if (joint_capped) mark_capped(fused, joint.message);
+      if (t.status == estimator::Status::kIterationLimit) mark_capped(fused, t.message);
     } else {
       Fail(fused, estimator::StatusName(t.status), t.message);
     }
@@ -228,14 +239,24 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
 
 }  // namespace
 
+std::string JointMethodOptions::Check() const {
+  if (std::string bad = joint.Check(); !bad.empty()) return bad;
+  return fusion.Check();
+}
+
 RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                       std::uint64_t run_index) {
+                       std::uint64_t run_index, const JointMethodOptions& joint_options) {
+  // Checked before the flight is simulated, not after.
+  if (const std::string bad = joint_options.Check(); !bad.empty()) throw scenes::InputError(bad);
   SyntheticObservationSource source(scenario, seed, run_index);
-  return EstimateAndScore(scenario, CollectObservations(scenario, source), run_index);
+  return EstimateAndScore(scenario, CollectObservations(scenario, source), run_index,
+                          joint_options);
 }
 
 RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& obs,
-                           std::uint64_t run_index) {
+                           std::uint64_t run_index, const JointMethodOptions& joint_options) {
+  // A bad setting would fail every run's joint methods alike: say so once.
+  if (const std::string bad = joint_options.Check(); !bad.empty()) throw scenes::InputError(bad);
   RunResult r;
   r.run_index = run_index;
   r.goi_bearings = static_cast<int>(obs.goi_bearings.size());
@@ -255,7 +276,10 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   const bool joint = scenario.estimator.Runs("joint") || scenario.estimator.Runs("joint_fused");
   if (scenario.estimator.Runs("paper") || joint) {
     all.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration));
-    if (joint) JointMethods(scenario, obs, R_body_from_camera, r.calibration, all.back(), all);
+    if (joint) {
+      JointMethods(scenario, obs, R_body_from_camera, r.calibration, all.back(), joint_options,
+                   all);
+    }
   }
   for (MethodResult& m : all) {
     if (scenario.estimator.Runs(m.name)) r.methods.push_back(std::move(m));

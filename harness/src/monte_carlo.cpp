@@ -30,7 +30,7 @@ std::string MonteCarloOptions::Check() const {
   if (mode != "synthetic" && mode != "rendered") {
     return "--mode must be synthetic or rendered (got '" + mode + "')";
   }
-  return "";
+  return joint_methods.Check();
 }
 
 namespace {
@@ -95,6 +95,7 @@ nlohmann::json MethodJson(const MethodStats& m) {
   nlohmann::json j = {{"north_m", StatsJson(m.north_m)},
                       {"east_m", StatsJson(m.east_m)},
                       {"succeeded", m.succeeded},
+                      {"capped", m.capped},
                       {"failed", {{"count", 0}, {"reasons", nlohmann::json::object()}}}};
   if (m.calibrates) {
     j["up_m"] = StatsJson(m.up_m);
@@ -166,9 +167,9 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
         RenderedObservationSource source(scenario, options.seed, r.run_index, render_options);
         const Observations obs = CollectObservations(scenario, source);
         r.detection = SummarizeDetections(obs);
-        r.result = EstimateAndScore(scenario, obs, r.run_index);
+        r.result = EstimateAndScore(scenario, obs, r.run_index, options.joint_methods);
       } else {
-        r.result = RunSynthetic(scenario, options.seed, r.run_index);
+        r.result = RunSynthetic(scenario, options.seed, r.run_index, options.joint_methods);
       }
       return r;
     } catch (const scenes::InputError& e) {
@@ -270,6 +271,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
         continue;
       }
       ++stats.succeeded;
+      stats.capped += m.capped;
       Samples& s = samples[k];
       s.north.push_back(m.target_error_ned_m.x());
       s.east.push_back(m.target_error_ned_m.y());

@@ -57,6 +57,14 @@ void Failures(std::ostream& os, const MethodStats& m, int runs) {
   os << "\n";
 }
 
+// Capped solves are in the tables above (their estimates are scored), so
+// say how many there are: a figure over capped runs is not the optimum's.
+void Capped(std::ostream& os, const MethodStats& m, int runs) {
+  if (m.capped == 0) return;
+  os << "  " << Title(m) << ": " << m.capped << " of " << runs
+     << " runs stopped at the solver's iteration cap (in the table, not converged)\n";
+}
+
 }  // namespace
 
 void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
@@ -114,6 +122,7 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
   }
 
   for (const MethodStats& m : r.methods) Failures(os, m, n);
+  for (const MethodStats& m : r.methods) Capped(os, m, n);
   if (r.options.mode == "rendered") {
     const DetectionStats& d = r.detection;
     char buf[240];

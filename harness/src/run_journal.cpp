@@ -78,6 +78,7 @@ json Method(const MethodResult& m) {
           {"ok", m.ok},
           {"reason", m.reason},
           {"message", m.message},
+          {"capped", m.capped},
           {"target_in_nav", Vec(m.target_in_nav)},
           {"target_error_ned_m", Vec(m.target_error_ned_m)},
           {"h_m", D(m.h_m)},
@@ -94,6 +95,9 @@ MethodResult FromMethod(const json& j) {
   m.ok = j.at("ok").get<bool>();
   m.reason = j.at("reason").get<std::string>();
   m.message = j.at("message").get<std::string>();
+  // Absent from a journal written before the key existed: no solve was
+  // counted as capped then.
+  m.capped = j.value("capped", false);
   m.target_in_nav = FromVec(j.at("target_in_nav"));
   m.target_error_ned_m = FromVec(j.at("target_error_ned_m"));
   m.h_m = FromD(j.at("h_m"));

@@ -107,6 +107,7 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
                            {"height_m", w.height_m},
                            {"height_datum", "WGS84 ellipsoid"}};
       b["target_error_ned_m"] = Vec(m.target_error_ned_m);
+      b["capped"] = m.capped;
       if (m.calibrates) {
         b["yaw_bias_deg"] = m.yaw_bias_deg;
         b["h_m"] = m.h_m;

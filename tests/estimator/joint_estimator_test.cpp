@@ -105,6 +105,77 @@ TEST(JointEstimator, ReportsFailuresWithStatus) {
   EXPECT_NE(none.status, Status::kOk);
 }
 
+// A start far enough from the truth that Levenberg-Marquardt needs several
+// iterations (the HeldGoiDown case's, with the GOI down free).
+GoiCalibration OffStart() {
+  GoiCalibration init;
+  init.yaw_bias_rad = 20 * kDeg;
+  init.reference_down_m = -45.0;
+  init.h_m = -42.0;
+  init.goi_ne_m = {3.0, -4.0};
+  return init;
+}
+
+TEST(JointEstimatorTermination, ConvergedSolveIsOkWithItsTermination) {
+  const auto bearings = test::ExactBearings(test::OverflightFrames(), OverflightCamera(),
+                                            Eigen::Vector3d::Zero(), kBias);
+  const JointEstimate r = EstimateJoint(bearings, OverflightCamera(), test::PaperNoise(),
+                                        OffStart(), NoiseFreeOptions());
+  ASSERT_EQ(r.status, Status::kOk) << r.message;
+  EXPECT_EQ(r.solver_termination, SolverTermination::kConvergence);
+  EXPECT_STREQ(SolverTerminationName(r.solver_termination), "convergence");
+  EXPECT_GT(r.solver_iterations, 1);  // the start needs more than one step
+  EXPECT_LE(r.solver_iterations, NoiseFreeOptions().weight_updates * 50);
+  EXPECT_LT(r.final_cost, 1e-12);
+  EXPECT_GT(r.initial_cost, r.final_cost);
+  EXPECT_TRUE(r.message.empty()) << r.message;
+}
+
+TEST(JointEstimatorTermination, IterationCapIsNotOkButKeepsTheEstimate) {
+  const auto bearings = test::ExactBearings(test::OverflightFrames(), OverflightCamera(),
+                                            Eigen::Vector3d::Zero(), kBias);
+  const GoiCalibration init = OffStart();
+  JointEstimatorOptions o = NoiseFreeOptions();
+  o.max_solver_iterations = 1;
+  o.weight_updates = 1;
+  const JointEstimate r = EstimateJoint(bearings, OverflightCamera(), test::PaperNoise(), init, o);
+  EXPECT_EQ(r.status, Status::kIterationLimit) << r.message;
+  EXPECT_STREQ(StatusName(r.status), "iteration_limit");
+  EXPECT_TRUE(HasEstimate(r.status));
+  EXPECT_EQ(r.solver_termination, SolverTermination::kNoConvergence);
+  EXPECT_STREQ(SolverTerminationName(r.solver_termination), "no_convergence");
+  EXPECT_EQ(r.solver_iterations, 1);
+  EXPECT_NE(r.message.find("max_solver_iterations = 1"), std::string::npos) << r.message;
+  // The estimate is there: one step from the start, downhill, finite, with
+  // its covariance and h, but not yet the truth.
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  EXPECT_TRUE(r.goi_in_nav.allFinite());
+  EXPECT_TRUE(r.covariance.allFinite());
+  EXPECT_GT(r.yaw_bias_sigma_rad(), 0.0);
+  EXPECT_NE(r.calibration.yaw_bias_rad, init.yaw_bias_rad);
+  EXPECT_GT(std::abs(r.calibration.yaw_bias_rad - kBias), 1e-9);
+  EXPECT_TRUE(std::isfinite(r.calibration.h_m));
+  EXPECT_EQ(r.bearings_used, static_cast<int>(bearings.size()));
+
+  // Each of the weight_updates solves takes its one step; the last one's cap
+  // decides the status.
+  o.weight_updates = 2;
+  const JointEstimate two =
+      EstimateJoint(bearings, OverflightCamera(), test::PaperNoise(), init, o);
+  EXPECT_EQ(two.status, Status::kIterationLimit) << two.message;
+  EXPECT_EQ(two.solver_iterations, 2);
+}
+
+TEST(JointEstimatorTermination, NothingSolvedBeforeTheInputIsChecked) {
+  JointEstimatorOptions bad;
+  bad.max_solver_iterations = 0;
+  const JointEstimate r =
+      EstimateJoint({}, OverflightCamera(), test::PaperNoise(), OffStart(), bad);
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+  EXPECT_EQ(r.solver_termination, SolverTermination::kNotRun);
+  EXPECT_EQ(r.solver_iterations, 0);
+}
+
 struct McFigures {
   double yaw_rms = 0, h_rms = 0, yaw_crlb = 0, h_crlb = 0, paper_yaw_rms = 0;
   NeesSummary nees4, nees5;

@@ -61,6 +61,38 @@ TEST(TargetFusion, ReportsFailures) {
             Status::kTooFewBearings);
 }
 
+// A target 3 m above the GOI's plane, fused with a free down: the start
+// (single shots on the GOI plane, eq (17)) is off, so Levenberg-Marquardt
+// needs several iterations to triangulate it.
+TEST(TargetFusionTermination, ConvergedAndCappedSolves) {
+  const Eigen::Vector3d target(30.0, 8.0, -3.0);
+  const auto bearings = test::ExactBearings(test::OverflightFrames(), Camera(), target, kBias);
+  TargetFusionOptions o;
+  o.altitude = TargetAltitudeMode::kFree;
+  const FusedTarget done = FuseTarget(bearings, Camera(), test::PaperNoise(), TrueCalibration(),
+                                      Eigen::Matrix2d::Zero(), o);
+  ASSERT_EQ(done.status, Status::kOk) << done.message;
+  EXPECT_EQ(done.solver_termination, SolverTermination::kConvergence);
+  EXPECT_GT(done.solver_iterations, 1);
+  EXPECT_THAT(done.p_in_nav, IsNear(target, 1e-6 * target.norm()));
+
+  o.max_solver_iterations = 1;
+  o.weight_updates = 1;
+  const FusedTarget capped = FuseTarget(bearings, Camera(), test::PaperNoise(), TrueCalibration(),
+                                        Eigen::Matrix2d::Zero(), o);
+  EXPECT_EQ(capped.status, Status::kIterationLimit) << capped.message;
+  EXPECT_TRUE(HasEstimate(capped.status));
+  EXPECT_EQ(capped.solver_termination, SolverTermination::kNoConvergence);
+  EXPECT_EQ(capped.solver_iterations, 1);
+  EXPECT_NE(capped.message.find("max_solver_iterations = 1"), std::string::npos) << capped.message;
+  // The fix is there, moved from the start, with its covariance.
+  EXPECT_TRUE(capped.p_in_nav.allFinite());
+  EXPECT_GT((capped.p_in_nav - capped.initial_in_nav).norm(), 1e-6);
+  EXPECT_GT((capped.p_in_nav - target).norm(), 1e-9);
+  EXPECT_TRUE(capped.covariance.allFinite());
+  EXPECT_GT(capped.covariance.trace(), 0.0);
+}
+
 struct Growth {
   double clean_rms = 0, shifted_rms = 0, gross_rms = 0, gross_plain_rms = 0;
 };

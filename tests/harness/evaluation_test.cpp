@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/report.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {
@@ -132,6 +135,95 @@ TEST(MonteCarlo, JsonCarriesThePaperTables) {
     EXPECT_TRUE(j.contains(method)) << method;
   }
   EXPECT_EQ(j["runs"], 4);
+}
+
+TEST(MonteCarlo, ConvergedJointSolvesAreNotCapped) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"));
+  MonteCarloOptions o;
+  o.runs = 3;
+  const MonteCarloResult r = RunMonteCarlo(s, o);
+  const nlohmann::json j = ToJson(r, s);
+  for (const char* method : {"usual", "terrain", "paper", "joint", "joint_fused"}) {
+    EXPECT_EQ(r.Find(method)->capped, 0) << method;
+    EXPECT_EQ(j[method]["capped"], 0) << method;
+  }
+  std::ostringstream text;
+  PrintMonteCarloTables(text, r);
+  EXPECT_EQ(text.str().find("iteration cap"), std::string::npos) << text.str();
+}
+
+// The joint solver capped at one iteration, which the paper's start (about
+// a degree off, Table IV) never meets: every joint estimate is capped, still
+// scored (succeeded, in the tables), and counted in the JSON and the text.
+TEST(MonteCarlo, CountsCappedSolvesPerMethod) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"));
+  MonteCarloOptions o;
+  o.runs = 3;
+  o.joint_methods.joint.max_solver_iterations = 1;
+  const MonteCarloResult r = RunMonteCarlo(s, o);
+  for (const char* method : {"joint", "joint_fused"}) {
+    const MethodStats& m = *r.Find(method);
+    EXPECT_EQ(m.succeeded, 3) << method;
+    EXPECT_EQ(m.capped, 3) << method;
+    EXPECT_EQ(m.north_m.count, 3) << method;
+    EXPECT_TRUE(m.failures.empty()) << method;
+  }
+  for (const char* method : {"usual", "terrain", "paper"}) EXPECT_EQ(r.Find(method)->capped, 0);
+  const nlohmann::json j = ToJson(r, s);
+  EXPECT_EQ(j["joint"]["capped"], 3);
+  EXPECT_EQ(j["joint_fused"]["capped"], 3);
+  EXPECT_EQ(j["paper"]["capped"], 0);
+  std::ostringstream text;
+  PrintMonteCarloTables(text, r);
+  EXPECT_NE(text.str().find("joint ML calibration, single shot: 3 of 3 runs stopped at the "
+                            "solver's iteration cap"),
+            std::string::npos)
+      << text.str();
+  // Each run's result says so too, with the solver's message.
+  const MethodResult& joint = *r.runs.at(0).Find("joint");
+  EXPECT_TRUE(joint.ok);
+  EXPECT_TRUE(joint.capped);
+  EXPECT_NE(joint.message.find("max_solver_iterations = 1"), std::string::npos) << joint.message;
+
+  // Only the fusion capped: joint_fused alone counts it.
+  o.joint_methods = {};
+  o.joint_methods.fusion.max_solver_iterations = 1;
+  o.joint_methods.fusion.weight_updates = 1;
+  o.runs = 2;
+  const MonteCarloResult f = RunMonteCarlo(s, o);
+  EXPECT_EQ(f.Find("joint")->capped, 0);
+  EXPECT_EQ(f.Find("joint_fused")->capped, 2);
+  EXPECT_EQ(f.Find("joint_fused")->succeeded, 2);
+}
+
+TEST(JointMethodOptions, CheckedAtEveryEntryPoint) {
+  const scenes::Scenario s = scenes::LoadScenario(PaperFile("overflight"));
+  JointMethodOptions bad;
+  bad.joint.max_solver_iterations = 0;
+  const auto expect_message = [](const auto& call, const std::string& words) {
+    try {
+      call();
+      ADD_FAILURE() << "expected InputError naming " << words;
+    } catch (const scenes::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  const std::string joint_words = "JointEstimatorOptions.max_solver_iterations must be >= 1";
+  expect_message([&] { RunSynthetic(s, 1, 0, bad); }, joint_words);
+  expect_message([&] { EstimateAndScore(s, Observations{}, 0, bad); }, joint_words);
+  JointMethodOptions bad_fusion;
+  bad_fusion.fusion.weight_updates = 0;
+  expect_message([&] { RunSynthetic(s, 1, 0, bad_fusion); },
+                 "TargetFusionOptions.weight_updates must be >= 1");
+
+  // Monte Carlo checks them before any run starts.
+  MonteCarloOptions o;
+  o.runs = 3;
+  o.joint_methods = bad;
+  int runs_started = 0;
+  o.on_run = [&runs_started](int) { ++runs_started; };
+  expect_message([&] { RunMonteCarlo(s, o); }, joint_words);
+  EXPECT_EQ(runs_started, 0);
 }
 
 TEST(MonteCarlo, LoiterFixedPointHasTheShapeOfTableIII) {

@@ -67,6 +67,22 @@ TEST(RunRecord, DoublesReadBackBitForBit) {
     EXPECT_TRUE(SameBits(b.target_error_ned_m[k], m.target_error_ned_m[k]));
   EXPECT_EQ(back.detection.misses.at("goi/not_detected"), 3);
   EXPECT_TRUE(SameBits(back.detection.error_px.rms, r.detection.error_px.rms));
+  EXPECT_FALSE(b.capped);
+}
+
+// A capped solve is part of the record (a resumed study counts it again);
+// a record written before the key existed reads as not capped.
+TEST(RunRecord, CappedReadsBack) {
+  RunRecord r;
+  MethodResult m;
+  m.name = "joint";
+  m.ok = true;
+  m.capped = true;
+  r.result.methods.push_back(m);
+  nlohmann::json j = ToJson(r);
+  EXPECT_TRUE(RunRecordFromJson(nlohmann::json::parse(j.dump())).result.methods.at(0).capped);
+  j["methods"][0].erase("capped");
+  EXPECT_FALSE(RunRecordFromJson(j).result.methods.at(0).capped);
 }
 
 TEST(RunJournal, TornAndDamagedRecordsAreDroppedAndAnotherStudyRefused) {

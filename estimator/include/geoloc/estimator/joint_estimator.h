@@ -87,8 +87,15 @@ struct JointEstimate {
   GoiCalibration initial;             // where the solver started
   CalibrationResult paper;            // the paper's calibration (Calibrate* entry points only)
   double initial_cost = 0.0;          // 0.5 sum r^T S^-1 r at the start (first solve)
-  double final_cost = 0.0;            // at the optimum (last solve)
-  int solver_iterations = 0;          // over all solves
+  double final_cost = 0.0;            // where the last solve stopped (the optimum when converged)
+  // Levenberg-Marquardt iterations over all `weight_updates` solves (Ceres'
+  // starting point not counted: a solve capped at max_solver_iterations = n
+  // adds n).
+  int solver_iterations = 0;
+  // How the last solve ended. It decides the status: kNoConvergence (the
+  // iteration cap) gives kIterationLimit, kFailure gives kNoConvergence. An
+  // earlier solve only sets the next one's weights S_k, so its cap does not.
+  SolverTermination solver_termination = SolverTermination::kNotRun;
   int bearings_used = 0;
   int bearings_rejected = 0;  // GOI behind the camera or too close at the initial estimate
 };
@@ -97,7 +104,9 @@ struct JointEstimate {
 // Failures: kInvalidInput (options, noise, non-finite initial),
 // kTooFewBearings (fewer than 2 usable), kNoConvergence (Ceres reports no
 // usable solution), kSingularNormalMatrix (the covariance is rank deficient:
-// the bearings do not determine g and dpsi).
+// the bearings do not determine g and dpsi). kIterationLimit: the last solve
+// stopped at max_solver_iterations; every estimate field is filled in, at
+// the point where it stopped (status.h).
 JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
                             const Eigen::Matrix3d& R_body_from_camera,
                             const MeasurementNoise& noise, const GoiCalibration& initial,

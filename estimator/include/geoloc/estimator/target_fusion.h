@@ -71,8 +71,14 @@ struct FusedTarget {
   int bearings_used = 0;
   int bearings_rejected = 0;  // target behind the camera / ray above the horizon at the start
   int outliers = 0;           // used bearings with weight < outlier_weight
-  double final_cost = 0.0;
+  double final_cost = 0.0;    // where the last solve stopped (the optimum when converged)
+  // Levenberg-Marquardt iterations over all `weight_updates` solves (Ceres'
+  // starting point not counted: a solve capped at max_solver_iterations = n
+  // adds n).
   int solver_iterations = 0;
+  // How the last solve ended; its cap (kNoConvergence) gives kIterationLimit,
+  // as in joint_estimator.h.
+  SolverTermination solver_termination = SolverTermination::kNotRun;
 };
 
 // `calibration` supplies delta psi hat and the GOI down; `calibration_covariance`
@@ -80,7 +86,9 @@ struct FusedTarget {
 // of JointEstimate::covariance; zero to leave it out). Needs 1 usable bearing
 // in kGoiPlane, 2 in kFree. Failures: kInvalidInput, kTooFewBearings,
 // kNoConvergence, kSingularNormalMatrix (kFree with views that do not
-// triangulate).
+// triangulate). kIterationLimit: the last solve stopped at
+// max_solver_iterations; the fix and its covariance are filled in where it
+// stopped (status.h).
 FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
                        const Eigen::Matrix3d& R_body_from_camera, const MeasurementNoise& noise,
                        const GoiCalibration& calibration,

@@ -11,6 +11,8 @@
 
 #include "geoloc/estimator/bearing.h"
 #include "geoloc/estimator/calibration.h"
+#include "geoloc/estimator/joint_estimator.h"
+#include "geoloc/estimator/target_fusion.h"
 #include "geoloc/harness/observation.h"
 #include "geoloc/scenes/scenario.h"
 
@@ -38,9 +40,14 @@ struct MethodResult {
   std::string name;         // "usual", "paper", ...: the JSON block and table it feeds
   bool calibrates = false;  // estimates delta psi and h (Tables IV-V), or not (Table II)
   bool ok = false;
-  std::string reason;                                       // snake_case failure cause ("" when ok)
-  std::string message;                                      // human-readable failure
-  Eigen::Vector3d target_in_nav = Eigen::Vector3d::Zero();  // the estimate, NED metres
+  std::string reason;   // snake_case failure cause ("" when ok)
+  std::string message;  // human-readable failure, or why a success is `capped`
+  // ok, but from a least-squares solve stopped at its iteration cap
+  // (estimator::Status::kIterationLimit): the estimate is scored and counted
+  // as a success, and Monte Carlo counts these apart. Only the joint methods
+  // solve iteratively; for the others it is always false.
+  bool capped = false;
+  Eigen::Vector3d target_in_nav = Eigen::Vector3d::Zero();       // the estimate, NED metres
   Eigen::Vector3d target_error_ned_m = Eigen::Vector3d::Zero();  // estimate - truth
   double h_m = 0.0;           // h hat, paper sign (calibrating methods)
   double yaw_bias_deg = 0.0;  // delta psi hat (calibrating methods)
@@ -67,11 +74,22 @@ struct RunResult {
   const MethodResult* Find(const std::string& name) const;
 };
 
+// The solver settings of the joint methods. The scenario has no keys for
+// them (its estimator block is the paper's); the defaults are what `geoloc`
+// runs, and a test or a bench may change them here.
+struct JointMethodOptions {
+  estimator::JointEstimatorOptions joint;  // the calibration of "joint" and "joint_fused"
+  estimator::TargetFusionOptions fusion;   // the target of "joint_fused"
+  std::string Check() const;               // empty when valid
+};
+
+// Throws scenes::InputError when `joint_options.Check()` fails; an estimator
+// that fails is a method's outcome (MethodResult::reason), never a throw.
 RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& observations,
-                           std::uint64_t run_index);
+                           std::uint64_t run_index, const JointMethodOptions& joint_options = {});
 
 // CollectObservations over a SyntheticObservationSource, then EstimateAndScore.
 RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
-                       std::uint64_t run_index);
+                       std::uint64_t run_index, const JointMethodOptions& joint_options = {});
 
 }  // namespace geoloc::harness

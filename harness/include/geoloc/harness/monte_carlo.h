@@ -39,6 +39,10 @@ struct MonteCarloOptions {
   // When set and true (a signal handler sets it), no new run starts; runs in
   // flight finish and are journaled, and the result says it was interrupted.
   const std::atomic<bool>* stop = nullptr;
+  // The joint methods' solver settings (evaluation.h); the CLI keeps the
+  // defaults. Not part of `study`: a caller that changes them must not
+  // resume a journal written with others.
+  JointMethodOptions joint_methods;
   std::string Check() const;  // empty when valid
 };
 
@@ -51,6 +55,9 @@ struct MethodStats {
   ErrorStats h_m;                    // h hat - h, metres (calibrating methods)
   ErrorStats yaw_bias_deg;           // delta psi hat - delta psi, degrees (calibrating methods)
   int succeeded = 0;
+  // Of `succeeded`: runs whose estimate came from a solve stopped at its
+  // iteration cap (MethodResult::capped; the joint methods only).
+  int capped = 0;
   std::map<std::string, int> failures;  // reason -> count
   // NEES of the method's own covariance over its successful runs (dof 0:
   // the method reports no covariance).
@@ -104,14 +111,16 @@ struct MonteCarloResult {
   const MethodStats* Find(const std::string& name) const;
 };
 
-// Throws scenes::InputError when options.Check() fails, and OutputError /
+// Throws scenes::InputError when options.Check() fails (before any run or
+// journal is touched), and OutputError /
 // OutputPathError (atomic_file.h) when the journal cannot be used. A run that
 // throws is counted in run_failures, never ends the study.
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options);
 
 // The JSON report: a block per method ("usual", "paper", ...) with north_m,
 // east_m and, for calibrating methods, up_m, h_m, yaw_bias_deg, each with rms,
-// std, max, mean, count; its failures by reason; the eq (16) trace.
+// std, max, mean, count; its successes, capped solves and failures by
+// reason; the eq (16) trace.
 nlohmann::json ToJson(const MonteCarloResult& result, const scenes::Scenario& scenario);
 
 // One line per run: run, bearings, outcome and every error (CSV with a header).

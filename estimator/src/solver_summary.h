@@ -1,0 +1,35 @@
+#pragma once
+// Private to the estimator: what a result keeps of a Ceres solve (status.h),
+// shared by the joint estimator and the target fusion.
+#include <ceres/solver.h>
+
+#include <algorithm>
+
+#include "geoloc/estimator/status.h"
+
+namespace geoloc::estimator::internal {
+
+inline SolverTermination TerminationOf(const ceres::Solver::Summary& summary) {
+  switch (summary.termination_type) {
+    case ceres::CONVERGENCE:
+      return SolverTermination::kConvergence;
+    case ceres::NO_CONVERGENCE:
+      return SolverTermination::kNoConvergence;
+    case ceres::FAILURE:
+      return SolverTermination::kFailure;
+    case ceres::USER_SUCCESS:
+      return SolverTermination::kUserSuccess;
+    case ceres::USER_FAILURE:
+      return SolverTermination::kUserFailure;
+  }
+  return SolverTermination::kFailure;
+}
+
+// Iterations the minimizer took. Ceres' summary.iterations[0] is the
+// starting point, not a step, so a solve capped at max_num_iterations = n
+// holds n + 1 entries and reports n here.
+inline int IterationsOf(const ceres::Solver::Summary& summary) {
+  return std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+}
+
+}  // namespace geoloc::estimator::internal
