@@ -27,7 +27,7 @@ Eigen::Matrix<double, 7, 7> MeasurementNoise::Q1() const {
 
 std::string GeolocationEquationOptions::Check() const {
   if (!(min_ray_depression_rad > 0.0 && min_ray_depression_rad < M_PI / 2)) {
-    return "min_ray_depression_rad must be in (0, pi/2)";
+    return "GeolocationEquationOptions.min_ray_depression_rad must be in (0, pi/2)";
   }
   return "";
 }
@@ -45,6 +45,14 @@ GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
                                               double goi_down_m, double yaw_bias_rad,
                                               const GeolocationEquationOptions& options) {
   GeolocationLinearization out;
+  // Every eq (1) evaluation passes here (the single shot, the usual
+  // approach, the WLS of eq (9)): a NaN or negative threshold would
+  // otherwise reject every ray, or accept rays that never meet the ground.
+  if (std::string bad = options.Check(); !bad.empty()) {
+    out.status = Status::kInvalidInput;
+    out.message = bad;
+    return out;
+  }
   Attitude a = bearing.nav.attitude;
   a.yaw_rad -= yaw_bias_rad;
   const RotationNavFromBodyDerivatives R = RotationNavFromBodyWithDerivatives(a);

@@ -290,7 +290,12 @@ JointEstimate FromPaper(CalibrationResult paper, const char* maneuver,
                         const Eigen::Matrix3d& R_body_from_camera, const MeasurementNoise& noise,
                         const JointEstimatorOptions& options) {
   JointEstimate out;
-  if (paper.status != Status::kOk) {
+  // The joint options first: a bad setting is kInvalidInput whatever the
+  // bearings, not hidden behind a failure of the paper's calibration.
+  if (const std::string bad = options.Check(); !bad.empty()) {
+    out.status = Status::kInvalidInput;
+    out.message = "joint estimator: " + bad;
+  } else if (paper.status != Status::kOk) {
     out.status = paper.status;
     out.message = std::string("joint estimator, ") + maneuver + " initialisation: " + paper.message;
   } else {

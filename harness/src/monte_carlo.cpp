@@ -22,13 +22,17 @@
 namespace geoloc::harness {
 
 std::string MonteCarloOptions::Check() const {
+  // In the library's words: the CLI's own validators name its flags.
   if (runs < 1 || runs > kMaxMonteCarloRuns) {
-    return "--runs must be in [1, " + std::to_string(kMaxMonteCarloRuns) + "] (got " +
-           std::to_string(runs) + ")";
+    return "MonteCarloOptions.runs must be in [1, " + std::to_string(kMaxMonteCarloRuns) +
+           "] (got " + std::to_string(runs) + ")";
   }
-  if (threads < 0 || threads > 1024) return "--threads must be in [0, 1024] (0 = all cores)";
+  if (threads < 0 || threads > 1024) {
+    return "MonteCarloOptions.threads must be in [0, 1024] (0 = all cores; got " +
+           std::to_string(threads) + ")";
+  }
   if (mode != "synthetic" && mode != "rendered") {
-    return "--mode must be synthetic or rendered (got '" + mode + "')";
+    return "MonteCarloOptions.mode must be synthetic or rendered (got '" + mode + "')";
   }
   return joint_methods.Check();
 }

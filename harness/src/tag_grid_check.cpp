@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <stdexcept>
 
 #include "geoloc/renderer/osmesa_renderer.h"
 
@@ -77,6 +78,10 @@ std::string TagCheckOptions::Check() const {
 
 TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagCheckOptions& options,
                             AprilTagDetector& detector) {
+  // Thrown as AprilTagDetector does for its options: the caller built them.
+  if (const std::string bad = options.Check(); !bad.empty()) {
+    throw std::invalid_argument("TagCheckOptions: " + bad);
+  }
   TagCheckResult out;
   out.view = view_case;
   renderer::TagViewCase c = view_case;

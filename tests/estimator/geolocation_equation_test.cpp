@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "geoloc/estimator/target_geolocation.h"
 #include "geoloc_test/eigen_matchers.h"
 #include "geoloc_test/numeric_jacobian.h"
 #include "synthetic_geometry.h"
@@ -100,6 +103,32 @@ TEST(GeolocationEquationSingular, GrazingRayIsAnError) {
   y1 << 0, 0, -45, 0, 1e-5, 0, 0;  // 0.0006 deg below the horizon
   EXPECT_EQ(LinearizeGeolocation(BearingFrom(y1, 0.0), Rbc, 0.0, 0.0).status,
             Status::kRayAboveHorizon);
+}
+
+// Every eq (1) entry point checks its options: a threshold that is NaN or
+// not in (0, pi/2) is kInvalidInput in the options' words, not a ray error.
+TEST(GeolocationEquationOptions, CheckedAtEveryEntryPoint) {
+  const Eigen::Matrix3d Rbc = RotationBodyFromCamera(CameraMount::kForward, M_PI / 4);
+  Vec7 y1;
+  y1 << 0, 0, -45, 0, 0, 0, 0;  // 45 deg below the horizon: a good ray
+  const Bearing b = BearingFrom(y1, 0.0);
+  GoiCalibration cal;
+  cal.reference_down_m = -45.0;
+  cal.h_m = -45.0;
+  ASSERT_EQ(LinearizeGeolocation(b, Rbc, 0.0, 0.0).status, Status::kOk);
+  for (double bad : {0.0, -0.1, M_PI / 2, std::nan("")}) {
+    GeolocationEquationOptions o;
+    o.min_ray_depression_rad = bad;
+    const GeolocationLinearization lin = LinearizeGeolocation(b, Rbc, 0.0, 0.0, o);
+    EXPECT_EQ(lin.status, Status::kInvalidInput) << bad;
+    EXPECT_NE(lin.message.find("GeolocationEquationOptions.min_ray_depression_rad"),
+              std::string::npos)
+        << lin.message;
+    const TargetFix shot = LocateTargetSingleShot(b, Rbc, cal, o);
+    EXPECT_EQ(shot.status, Status::kInvalidInput) << bad;
+    EXPECT_NE(shot.message.find("GeolocationEquationOptions"), std::string::npos) << shot.message;
+    EXPECT_EQ(LocateTargetUsualApproach(b, Rbc, 0.0, o).status, Status::kInvalidInput) << bad;
+  }
 }
 
 }  // namespace

@@ -176,6 +176,23 @@ TEST(JointEstimatorTermination, NothingSolvedBeforeTheInputIsChecked) {
   EXPECT_EQ(r.solver_iterations, 0);
 }
 
+// The Calibrate* entry points check the joint options before the paper's
+// calibration runs: a bad setting is kInvalidInput, in the options' words,
+// whatever the bearings (here none, which the paper's method would report
+// as too few).
+TEST(JointEstimatorOptions, CheckedAtTheCalibrateEntryPoints) {
+  JointEstimatorOptions bad;
+  bad.max_solver_iterations = 0;
+  for (const JointEstimate& r :
+       {CalibrateJointOverflight({}, OverflightCamera(), test::PaperNoise(), {}, bad),
+        CalibrateJointLoiter({}, LoiterCamera(), test::PaperNoise(), {}, bad)}) {
+    EXPECT_EQ(r.status, Status::kInvalidInput);
+    EXPECT_NE(r.message.find("JointEstimatorOptions.max_solver_iterations must be >= 1"),
+              std::string::npos)
+        << r.message;
+  }
+}
+
 struct McFigures {
   double yaw_rms = 0, h_rms = 0, yaw_crlb = 0, h_crlb = 0, paper_yaw_rms = 0;
   NeesSummary nees4, nees5;

@@ -216,7 +216,8 @@ TEST(JointMethodOptions, CheckedAtEveryEntryPoint) {
   expect_message([&] { RunSynthetic(s, 1, 0, bad_fusion); },
                  "TargetFusionOptions.weight_updates must be >= 1");
 
-  // Monte Carlo checks them before any run starts.
+  // Monte Carlo checks them (and its own fields, by name, not by CLI flag)
+  // before any run starts.
   MonteCarloOptions o;
   o.runs = 3;
   o.joint_methods = bad;
@@ -224,6 +225,18 @@ TEST(JointMethodOptions, CheckedAtEveryEntryPoint) {
   o.on_run = [&runs_started](int) { ++runs_started; };
   expect_message([&] { RunMonteCarlo(s, o); }, joint_words);
   EXPECT_EQ(runs_started, 0);
+  o.joint_methods = {};
+  o.runs = 0;
+  expect_message([&] { RunMonteCarlo(s, o); }, "MonteCarloOptions.runs must be in [1, ");
+  o.runs = 1;
+  o.threads = -1;
+  expect_message([&] { RunMonteCarlo(s, o); }, "MonteCarloOptions.threads must be in [0, 1024]");
+  o.threads = 0;
+  o.mode = "drawn";
+  expect_message([&] { RunMonteCarlo(s, o); }, "MonteCarloOptions.mode must be synthetic");
+  for (const std::string& m : {o.Check(), bad.Check()}) {
+    EXPECT_EQ(m.find("--"), std::string::npos) << m;  // no CLI flag names
+  }
 }
 
 TEST(MonteCarlo, LoiterFixedPointHasTheShapeOfTableIII) {

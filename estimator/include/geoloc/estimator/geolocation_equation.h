@@ -18,7 +18,7 @@ struct GeolocationEquationOptions {
   // Rays whose depression below the horizon is smaller than this do not meet
   // the ground plane usefully (eq (1)'s denominator -> 0). Radians.
   double min_ray_depression_rad = 0.5 * 3.14159265358979323846 / 180.0;
-  std::string Check() const;
+  std::string Check() const;  // empty when valid
 };
 
 struct GeolocationLinearization {
@@ -33,6 +33,7 @@ struct GeolocationLinearization {
 
 // Evaluates eq (1) for a GOI at down coordinate `goi_down_m`, with the yaw
 // taken as psi_measured - yaw_bias_rad, and its Jacobians A_k and B_k there.
+// Failures: kInvalidInput (options.Check()), kRayAboveHorizon.
 GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
                                               const Eigen::Matrix3d& R_body_from_camera,
                                               double goi_down_m, double yaw_bias_rad,

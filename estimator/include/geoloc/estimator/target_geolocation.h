@@ -27,6 +27,7 @@ TargetFix LocateTargetSingleShot(const Bearing& target_bearing,
 
 // The usual approach: eq (17) with the measured (biased) yaw and the target's
 // known down coordinate, relative to the measured UAV altitude.
+// Both: kInvalidInput when options.Check() fails, kRayAboveHorizon.
 TargetFix LocateTargetUsualApproach(const Bearing& target_bearing,
                                     const Eigen::Matrix3d& R_body_from_camera, double target_down_m,
                                     const GeolocationEquationOptions& options = {});

@@ -43,7 +43,7 @@ struct MonteCarloOptions {
   // defaults. Not part of `study`: a caller that changes them must not
   // resume a journal written with others.
   JointMethodOptions joint_methods;
-  std::string Check() const;  // empty when valid
+  std::string Check() const;  // empty when valid; names the fields, not CLI flags
 };
 
 inline constexpr int kMaxMonteCarloRuns = 1000000;

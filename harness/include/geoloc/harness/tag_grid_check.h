@@ -36,6 +36,8 @@ struct TagCheckResult {
   double grey_diff = 0.0;             // mean absolute 8-bit difference of the two images
 };
 
+// Throws std::invalid_argument ("TagCheckOptions: ...") when options.Check()
+// fails, before anything renders.
 TagCheckResult CheckTagView(const renderer::TagViewCase& view, const TagCheckOptions& options,
                             AprilTagDetector& detector);
 
