@@ -57,3 +57,43 @@ add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
 
 # The sensor test checks the renderer's own noise generator (renderer/src/random.h).
 target_include_directories(geoloc_renderer_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
+
+# The C++ example of README.md ("Using the estimator from C++"), compiled
+# against geoloc_estimator and run, so that the README cannot drift from the
+# API. The block between the marker comments is extracted at configure time
+# (README.md is a configure dependency: editing it re-runs CMake), and the
+# program exits 0 only when it recovers the yaw bias to 1e-6 rad.
+set(readme ${PROJECT_SOURCE_DIR}/README.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${readme})
+file(READ ${readme} readme_text)
+string(FIND "${readme_text}" "<!-- example:estimator begin -->" example_begin)
+string(FIND "${readme_text}" "<!-- example:estimator end -->" example_end)
+if(example_begin EQUAL -1 OR example_end EQUAL -1 OR example_end LESS example_begin)
+  message(FATAL_ERROR "README.md: the C++ example must lie between "
+                      "'<!-- example:estimator begin -->' and '<!-- example:estimator end -->'")
+endif()
+math(EXPR example_length "${example_end} - ${example_begin}")
+string(SUBSTRING "${readme_text}" ${example_begin} ${example_length} example_block)
+string(FIND "${example_block}" "```cpp\n" fence_open)
+string(FIND "${example_block}" "\n```" fence_close REVERSE)
+if(fence_open EQUAL -1 OR fence_close EQUAL -1 OR fence_close LESS fence_open)
+  message(FATAL_ERROR "README.md: the example markers must enclose one ```cpp fenced block")
+endif()
+math(EXPR code_begin "${fence_open} + 7")  # past "```cpp\n"
+math(EXPR code_length "${fence_close} + 1 - ${code_begin}")
+string(SUBSTRING "${example_block}" ${code_begin} ${code_length} example_code)
+# Copied verbatim (no ${...} or @...@ substitution), and only when it
+# changed, so that a re-configure does not rebuild it.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_example/extracted.cpp
+     "// Extracted from README.md at configure time; edit it there.\n${example_code}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/readme_example/extracted.cpp
+               ${CMAKE_CURRENT_BINARY_DIR}/readme_example/readme_example.cpp COPYONLY)
+add_executable(geoloc_readme_example
+               ${CMAKE_CURRENT_BINARY_DIR}/readme_example/readme_example.cpp)
+target_link_libraries(geoloc_readme_example PRIVATE geoloc_estimator geoloc_warnings)
+# The exit status says whether the yaw bias came back; the output must be
+# the README's too.
+add_test(NAME geoloc_readme_example
+         COMMAND bash -c "out=$(\"$0\") || { echo \"$out\"; exit 1; }; echo \"$out\"; \
+grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$out\""
+                 $<TARGET_FILE:geoloc_readme_example>)
