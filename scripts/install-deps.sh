@@ -4,7 +4,8 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config clang-format
+  build-essential cmake pkg-config
+  clang-format                            # clang-format 14: scripts/check-format.sh, .clang-format
   libembree-dev libtbb-dev libosmesa6-dev
   libopenimageio-dev openimageio-tools   # OIIO's CMake config names the tools
   libapriltag-dev libopencv-dev libeigen3-dev
