@@ -11,6 +11,7 @@
 
 #include "geoloc/estimator/target_geolocation.h"
 #include "ray_model.h"
+#include "solver_summary.h"
 
 namespace geoloc::estimator {
 
@@ -104,7 +105,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     return fail(Status::kInvalidInput, "the calibration and its covariance must be finite");
   }
   const bool free_down = options.altitude == TargetAltitudeMode::kFree;
-  const Eigen::Matrix3d R_cb = R_body_from_camera.transpose();
+  const Eigen::Matrix3d R_camera_from_body = R_body_from_camera.transpose();
   const internal::Pose6 pose_var = internal::PoseVariances(noise);
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
 
@@ -133,11 +134,14 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     const Bearing& b = target_bearings[i];
     const internal::Pose6 pose = internal::PoseOf(b.nav, calibration.yaw_bias_rad);
     if (!shot_ok[i] || !pose.allFinite() ||
-        !internal::LinearizeProjection(out.initial_in_nav, pose, R_cb, options.min_depth_m).ok) {
+        !internal::LinearizeProjection(out.initial_in_nav, pose, R_camera_from_body,
+                                       options.min_depth_m)
+             .ok) {
       ++out.bearings_rejected;
       continue;
     }
-    auto* f = new TargetReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_cb};
+    auto* f =
+        new TargetReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_camera_from_body};
     functors.push_back(f);
     out.used_index.push_back(static_cast<int>(i));
     ids.push_back(problem.AddResidualBlock(
@@ -163,7 +167,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     const Eigen::Vector3d tv(t[0], t[1], t[2]);
     for (TargetReprojection* f : functors) {
       const internal::ProjectionJacobian jac =
-          internal::LinearizeProjection(tv, f->pose, R_cb, 1e-6);
+          internal::LinearizeProjection(tv, f->pose, R_camera_from_body, 1e-6);
       if (jac.ok) {
         f->W = internal::SqrtInformation(
             internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
@@ -172,7 +176,10 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     out.final_cost = summary.final_cost;
-    out.solver_iterations += static_cast<int>(summary.iterations.size());
+    out.solver_iterations += internal::IterationsOf(summary);
+    out.solver_termination = internal::TerminationOf(summary);
+    // IsSolutionUsable() also accepts NO_CONVERGENCE (the iteration cap);
+    // that case is told apart at the end.
     if (!summary.IsSolutionUsable() || !std::isfinite(t[0]) || !std::isfinite(t[1]) ||
         !std::isfinite(t[2])) {
       return fail(Status::kNoConvergence, "Ceres found no usable solution: " + summary.message);
@@ -186,7 +193,8 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
   Eigen::Matrix<double, 3, 2> cross = Eigen::Matrix<double, 3, 2>::Zero();  // sum w H^T S^-1 C
   for (const TargetReprojection* f : functors) {
-    const internal::ProjectionJacobian jac = internal::LinearizeProjection(tv, f->pose, R_cb, 1e-9);
+    const internal::ProjectionJacobian jac =
+        internal::LinearizeProjection(tv, f->pose, R_camera_from_body, 1e-9);
     if (!jac.ok) return fail(Status::kNoConvergence, "the target ended behind a camera");
     const Eigen::Matrix2d S =
         internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
@@ -225,6 +233,15 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   out.covariance = out.covariance_given_calibration + G * calibration_covariance * G.transpose();
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose());
   out.p_in_nav = tv;
+  if (out.solver_termination == SolverTermination::kNoConvergence) {
+    std::ostringstream m;
+    m << "target fusion: Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
+      << " in the last of " << options.weight_updates
+      << " solve(s) before a tolerance was met (cost " << out.final_cost
+      << "); the fix is where it stopped, not the optimum";
+    out.status = Status::kIterationLimit;
+    out.message = m.str();
+  }
   return out;
 }
 
