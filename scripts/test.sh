@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# README command 2: install what is needed, build warnings-as-errors, run the
-# whole test suite. Set GEOLOC_ASAN=1 to run it under ASan+UBSan as well.
+# README command 2: install what is needed, check the formatting (clang-format
+# 14, scripts/check-format.sh), build warnings-as-errors, run the whole test
+# suite. Set GEOLOC_ASAN=1 to run it under ASan+UBSan as well.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/check-format.sh
 cmake --preset release >/dev/null
 cmake --build --preset release
 ctest --preset release -j2
