@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ray_model.h"
+#include "solver_summary.h"
 
 namespace geoloc::estimator {
 
@@ -73,7 +74,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       !initial.goi_ne_m.allFinite()) {
     return Fail(out, Status::kInvalidInput, "the initial calibration must be finite");
   }
-  const Eigen::Matrix3d R_cb = R_body_from_camera.transpose();
+  const Eigen::Matrix3d R_camera_from_body = R_body_from_camera.transpose();
   // A zero sigma would make D_k singular in the h covariance; floor it.
   const internal::Pose6 pose_var =
       internal::PoseVariances(noise).cwiseMax(internal::Pose6::Constant(1e-20));
@@ -94,13 +95,14 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     internal::Pose6 corrected = pose;
     corrected(internal::kYawIndex) -= yaw_bias;
     if (!b.xy_image.allFinite() || !pose.allFinite() ||
-        !internal::LinearizeProjection(Eigen::Vector3d(g[0], g[1], g[2]), corrected, R_cb,
-                                       options.min_depth_m)
+        !internal::LinearizeProjection(Eigen::Vector3d(g[0], g[1], g[2]), corrected,
+                                       R_camera_from_body, options.min_depth_m)
              .ok) {
       ++out.bearings_rejected;
       continue;
     }
-    auto* f = new GoiReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_cb};
+    auto* f =
+        new GoiReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_camera_from_body};
     functors.push_back(f);
     used.push_back(&b);
     ceres::LossFunction* loss = options.robust_loss_scale > 0.0
@@ -136,7 +138,8 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     for (GoiReprojection* f : functors) {
       internal::Pose6 q = f->pose;
       q(internal::kYawIndex) -= yaw_bias;
-      const internal::ProjectionJacobian jac = internal::LinearizeProjection(gv, q, R_cb, 1e-6);
+      const internal::ProjectionJacobian jac =
+          internal::LinearizeProjection(gv, q, R_camera_from_body, 1e-6);
       if (jac.ok) {
         f->W = internal::SqrtInformation(
             internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
@@ -146,7 +149,10 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     ceres::Solve(so, &problem, &summary);
     if (pass == 0) out.initial_cost = summary.initial_cost;
     out.final_cost = summary.final_cost;
-    out.solver_iterations += static_cast<int>(summary.iterations.size());
+    out.solver_iterations += internal::IterationsOf(summary);
+    out.solver_termination = internal::TerminationOf(summary);
+    // IsSolutionUsable() also accepts NO_CONVERGENCE (the iteration cap);
+    // that case is told apart after the covariance, below.
     if (!summary.IsSolutionUsable() || !std::isfinite(yaw_bias) || !std::isfinite(g[0]) ||
         !std::isfinite(g[1]) || !std::isfinite(g[2])) {
       return Fail(out, Status::kNoConvergence,
@@ -192,14 +198,15 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     for (const GoiReprojection* f : functors) {
       internal::Pose6 q = f->pose;
       q(internal::kYawIndex) -= yaw_bias;
-      const internal::ProjectionJacobian jac = internal::LinearizeProjection(g0, q, R_cb, 1e-9);
+      const internal::ProjectionJacobian jac =
+          internal::LinearizeProjection(g0, q, R_camera_from_body, 1e-9);
       if (!jac.ok) continue;
       const Eigen::Matrix2d S =
           internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
       const internal::Pose6 truth =
           q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(f->z - jac.xy));
       const internal::ProjectionJacobian at_truth =
-          internal::LinearizeProjection(g0, truth, R_cb, 1e-9);
+          internal::LinearizeProjection(g0, truth, R_camera_from_body, 1e-9);
       if (!at_truth.ok) continue;
       for (int i = 0; i < 6; ++i) {
         if (!(raw_pose_var(i) > 0.0)) continue;
@@ -207,7 +214,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
           internal::Pose6 measured = truth;
           measured(i) += sign * std::sqrt(raw_pose_var(i));
           const internal::ProjectionJacobian j =
-              internal::LinearizeProjection(g0, measured, R_cb, 1e-9);
+              internal::LinearizeProjection(g0, measured, R_camera_from_body, 1e-9);
           if (!j.ok) continue;
           Eigen::Matrix<double, 2, 4> H;
           H << j.d_point, -j.d_pose.col(internal::kYawIndex);
@@ -233,7 +240,8 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   for (const GoiReprojection* f : functors) {
     internal::Pose6 q = f->pose;
     q(internal::kYawIndex) -= yaw_bias;
-    const internal::ProjectionJacobian jac = internal::LinearizeProjection(gv, q, R_cb, 1e-9);
+    const internal::ProjectionJacobian jac =
+        internal::LinearizeProjection(gv, q, R_camera_from_body, 1e-9);
     if (!jac.ok) {
       return Fail(out, Status::kNoConvergence,
                   "the GOI estimate ended behind a camera; check the initialisation");
@@ -264,6 +272,17 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   out.calibration.goi_ne_m = gv.head<2>();
   out.calibration.reference_down_m = sum_down / n;
   out.calibration.h_m = out.calibration.reference_down_m - gv.z();
+  if (out.solver_termination == SolverTermination::kNoConvergence) {
+    // Everything above is filled in at the point where Ceres stopped, which
+    // is not the minimum of sum_k r_k^T S_k^-1 r_k: usable, not kOk.
+    std::ostringstream m;
+    m << "Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
+      << " in the last of " << options.weight_updates
+      << " solve(s) before a tolerance was met (cost " << out.final_cost
+      << "); the estimate is where it stopped, not the optimum";
+    out.status = Status::kIterationLimit;
+    out.message = "joint estimator: " + m.str();
+  }
   return out;
 }
 
@@ -275,7 +294,12 @@ JointEstimate FromPaper(CalibrationResult paper, const char* maneuver,
                         const Eigen::Matrix3d& R_body_from_camera, const MeasurementNoise& noise,
                         const JointEstimatorOptions& options) {
   JointEstimate out;
-  if (paper.status != Status::kOk) {
+  // The joint options first: a bad setting is kInvalidInput whatever the
+  // bearings, not hidden behind a failure of the paper's calibration.
+  if (const std::string bad = options.Check(); !bad.empty()) {
+    out.status = Status::kInvalidInput;
+    out.message = "joint estimator: " + bad;
+  } else if (paper.status != Status::kOk) {
     out.status = paper.status;
     out.message = std::string("joint estimator, ") + maneuver + " initialisation: " + paper.message;
   } else {
