@@ -10,10 +10,12 @@
 
 namespace geoloc::renderer {
 
-void SetFlushToZero() {
+ScopedFlushToZero::ScopedFlushToZero() : saved_csr_(_mm_getcsr()) {
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
+
+ScopedFlushToZero::~ScopedFlushToZero() { _mm_setcsr(saved_csr_); }
 
 namespace {
 

@@ -13,8 +13,20 @@
 
 namespace geoloc::renderer {
 
-// Embree asks for flush-to-zero and denormals-are-zero in every thread that traces.
-void SetFlushToZero();
+// Embree asks for flush-to-zero and denormals-are-zero in every thread that
+// traces. A task sets them for its own duration and gives the thread its
+// mode back after: TBB may run the task on the caller's thread, whose later
+// arithmetic (a JSON writer printing a denormal double) must not change.
+class ScopedFlushToZero {
+ public:
+  ScopedFlushToZero();
+  ~ScopedFlushToZero();
+  ScopedFlushToZero(const ScopedFlushToZero&) = delete;
+  ScopedFlushToZero& operator=(const ScopedFlushToZero&) = delete;
+
+ private:
+  unsigned int saved_csr_;  // MXCSR before
+};
 
 // nav_from_camera in the float the rays are made in.
 struct NavFromCameraF {

@@ -53,7 +53,7 @@ Film EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses) co
   const TextureKernel kernel = simd ? TextureKernel::kAuto : TextureKernel::kPortable;
 
   const auto render_tile = [&](int tx0, int tx1, int ty0, int ty1) {
-    SetFlushToZero();
+    const ScopedFlushToZero flush_to_zero;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -164,7 +164,7 @@ long long EmbreeTracer::TraceOnly(const geometry::Rigid3d& pose_in, bool packets
     hits = tbb::parallel_reduce(
         tbb::blocked_range<int>(0, height, tile), 0LL,
         [&](const tbb::blocked_range<int>& rows, long long acc) {
-          SetFlushToZero();
+          const ScopedFlushToZero flush_to_zero;
           RTCIntersectContext context;
           rtcInitIntersectContext(&context);
           context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -2,6 +2,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <filesystem>
 #include <string>
@@ -57,6 +59,20 @@ TEST(EmbreeFrameRenderer, DetectsTheBundledScenariosTagsWhereTheSidecarSaysTheyA
     }
   }
   EXPECT_GE(matched, 2);
+}
+
+// Tracing runs flush-to-zero (Embree asks for it), and TBB may trace on the
+// calling thread: the caller's floating-point mode must be as it was after,
+// or a denormal it later prints or computes becomes 0.
+TEST(EmbreeFrameRenderer, LeavesTheCallersFloatingPointModeAlone) {
+  const unsigned int before = _mm_getcsr();
+  ASSERT_EQ(before & (_MM_FLUSH_ZERO_MASK | _MM_DENORMALS_ZERO_MASK), 0u);
+  const EmbreeFrameRenderer r(Bundled(), 1);  // one thread: every task runs here
+  (void)r.Render(10);
+  (void)r.tracer().TraceOnly(r.setup().FramePose(10), true);
+  EXPECT_EQ(_mm_getcsr(), before);
+  volatile double smallest = 4.9406564584124654e-324;  // the smallest denormal
+  EXPECT_GT(smallest * 1.0, 0.0);
 }
 
 }  // namespace
