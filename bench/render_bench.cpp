@@ -99,7 +99,8 @@ BENCHMARK(BM_RenderAndDevelop)
 void BM_Develop(benchmark::State& state) {
   const EmbreeFrameRenderer& r = RendererFor(1, 2);
   const geoloc::renderer::Film film = r.tracer().Render(r.setup().SamplePoses(kFrame));
-  geoloc::renderer::SensorOptions options = geoloc::renderer::SensorOptionsFor(r.scenario().render);
+  geoloc::renderer::DevelopOptions options =
+      geoloc::renderer::DevelopOptionsFor(r.scenario().render);
   options.threads = static_cast<int>(state.range(0));
   std::uint64_t frame = 0;
   for (auto _ : state) benchmark::DoNotOptimize(geoloc::renderer::Develop(film, options, ++frame));

@@ -4,6 +4,8 @@
 add_library(geoloc_renderer
   src/apriltag_family.cpp
   src/camera.cpp
+  src/develop.cpp
+  src/develop_lanes.cpp
   src/embree_device.cpp
   src/embree_frame_renderer.cpp
   src/embree_packet_kernels.cpp
@@ -21,8 +23,6 @@ add_library(geoloc_renderer
   src/osmesa_scene.cpp
   src/osmesa_shadow_map.cpp
   src/scene_mesh.cpp
-  src/sensor.cpp
-  src/sensor_lanes.cpp
   src/sun_sky.cpp
   src/tag_view.cpp
   src/texture.cpp

@@ -58,7 +58,7 @@ set_tests_properties(geoloc_cli_interrupt PROPERTIES TIMEOUT 1200)
 # when a bound fails.
 add_test(NAME geoloc_check_tag_grid COMMAND geoloc check)
 
-# The sensor test checks the sensor's lane kernels (renderer/src/sensor_lanes.h).
+# The sensor test checks the sensor's lane kernels (renderer/src/develop_lanes.h).
 target_include_directories(geoloc_renderer_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
 
 # The C++ example of README.md ("Using the estimator from C++"), compiled

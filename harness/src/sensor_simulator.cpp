@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "geoloc/geometry/frame_timing.h"
 #include "geoloc/geometry/rotation.h"
 
 namespace geoloc::harness {
@@ -47,13 +48,13 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
   Random gps = RunRandom(seed, run_index, NoiseStream::kGps);
   Random baro = RunRandom(seed, run_index, NoiseStream::kBaro);
   Random ahrs = RunRandom(seed, run_index, NoiseStream::kAhrs);
-  const double period = 1.0 / sensors.gps_rate_hz;
-  const int n = static_cast<int>(std::floor(trajectory.duration_s() / period + 1e-9)) + 1;
+  // The GPS/AHRS samples' timing is the camera frames' (geometry/frame_timing.h).
+  const int n = geometry::SampleCount(trajectory.duration_s(), sensors.gps_rate_hz);
   std::vector<estimator::NavMeasurement> samples;
   samples.reserve(n + 1);
   for (int j = 0; j < n + 1; ++j) {
     // One sample past the end, so that every frame lies between two samples.
-    const double t = j * period;
+    const double t = geometry::SampleTime(j, sensors.gps_rate_hz);
     const scenes::TruthPose truth = trajectory.At(t);
     // Draw order within each stream is part of the determinism contract: do
     // not reorder.

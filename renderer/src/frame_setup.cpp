@@ -60,8 +60,8 @@ TagProjection ProjectTag(const scenes::CameraModel& camera,
   return t;
 }
 
-SensorOptions SensorOptionsFor(const scenes::RenderSpec& r) {
-  SensorOptions o;
+DevelopOptions DevelopOptionsFor(const scenes::RenderSpec& r) {
+  DevelopOptions o;
   o.exposure = r.exposure;
   o.gamma = r.gamma;
   o.electrons_at_white = r.noise.electrons_at_white;
@@ -105,9 +105,9 @@ RenderedFrame FrameSetup::Finish(int frame, const geometry::Rigid3d& nav_from_ca
   out.nav_from_camera = nav_from_camera;
   out.film = std::move(film);
   const auto t0 = std::chrono::steady_clock::now();
-  SensorOptions sensor = SensorOptionsFor(scenario_.render);
-  sensor.threads = threads;
-  out.image = Develop(out.film, sensor, static_cast<std::uint64_t>(frame));
+  DevelopOptions develop = DevelopOptionsFor(scenario_.render);
+  develop.threads = threads;
+  out.image = Develop(out.film, develop, static_cast<std::uint64_t>(frame));
   out.render_ms = render_ms;
   out.develop_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -22,7 +22,7 @@
 //    and with nothing above the plane to cast a shadow V = 1:
 //      L = rho * (E_sun * sin el + E_sky),  the same for every pixel.
 // 2. Film (film.h): the pixel's value is the mean of its spp samples, each L.
-// 3. Sensor (renderer/src/sensor.cpp, Develop and Encode), noise off
+// 3. Sensor (renderer/src/develop.cpp, Develop and Encode), noise off
 //    (electrons_at_white = 0):
 //      linear  = max(0, exposure * L), clamped to [0, 1];
 //      encoded = linear^(1 / gamma);

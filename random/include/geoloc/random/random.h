@@ -62,7 +62,7 @@ class Random {
   // The rest of one ziggurat draw whose uniform `u` in (-1, 1) fell outside
   // layer `layer`'s rectangle: the base layer's tail, or a wedge test, or a
   // fresh draw (the method's retry). Also finishes the lane-parallel draws of
-  // sensor_lanes.h, whose rectangle test runs eight at a time.
+  // develop_lanes.h, whose rectangle test runs eight at a time.
   double GaussianBeyondRectangle(int layer, double u) {
     const Ziggurat& z = Ziggurat::Get();
     if (layer == 0) return Tail(z.r, u < 0.0);  // the base layer's tail

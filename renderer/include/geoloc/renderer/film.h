@@ -1,7 +1,7 @@
 #pragma once
 // Film stage: accumulates the samples of each pixel (linear radiance, the
 // central sample's depth and tag) and writes them. It does not shade and
-// does not develop (sensor.h turns a film into 8-bit pixels).
+// does not develop (develop.h turns a film into 8-bit pixels).
 #include <cstdint>
 #include <limits>
 #include <string>

@@ -2,7 +2,7 @@
 // What every image backend needs to render a scenario's frames, built once
 // and shared (docs/renderer.md, "Frames"): the checked scenario, the one
 // camera model and its tabulated rays, the scene mesh, the light and the
-// sensor settings; the truth camera pose of each frame and of each
+// development settings; the truth camera pose of each frame and of each
 // motion-blur sample; a tag's analytic image position; and the frame's
 // sidecar. A backend only turns the mesh into pixels for given poses.
 //
@@ -19,10 +19,10 @@
 
 #include "geoloc/geometry/rigid3.h"
 #include "geoloc/renderer/camera.h"
+#include "geoloc/renderer/develop.h"
 #include "geoloc/renderer/film.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/renderer/scene_mesh.h"
-#include "geoloc/renderer/sensor.h"
 #include "geoloc/renderer/sun_sky.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -53,10 +53,10 @@ struct RenderedFrame {
   Film film;
   ImageU8 image;
   double render_ms = 0.0;   // tracing or rasterising, and shading
-  double develop_ms = 0.0;  // sensor model
+  double develop_ms = 0.0;  // image development (develop.h)
 };
 
-SensorOptions SensorOptionsFor(const scenes::RenderSpec& render);
+DevelopOptions DevelopOptionsFor(const scenes::RenderSpec& render);
 
 class FrameSetup {
  public:
@@ -79,7 +79,7 @@ class FrameSetup {
   // (s * m) mod spp (m coprime to spp, so time and stratum decorrelate).
   std::vector<geometry::Rigid3d> SamplePoses(int frame) const;
 
-  // Film -> frame: the sensor stage (Develop) seeded by the frame index,
+  // Film -> frame: image development (Develop) seeded by the frame index,
   // with the timings. `threads` 0 = all cores.
   RenderedFrame Finish(int frame, const geometry::Rigid3d& nav_from_camera, Film film,
                        double render_ms, int threads) const;

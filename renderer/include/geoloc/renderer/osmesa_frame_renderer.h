@@ -4,7 +4,7 @@
 // tracer (docs/renderer.md, "OSMesa backend"). Its peer over the same
 // FrameSetup: the same scene mesh (triangles, textures and tag images), the
 // same camera model, the same sample positions, the same SunSky light
-// (shadows by a shadow map) and the same sensor stage (Develop); the
+// (shadows by a shadow map) and the same development (Develop); the
 // sidecar is FrameSetup's, with "renderer": "osmesa".
 //
 // Image formation: an undistorted pinhole image is rasterised (fixed-function

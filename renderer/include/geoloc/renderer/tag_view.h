@@ -25,9 +25,9 @@ struct TagViewCase {
   std::string family = "tag36h11";
   int id = 7;
   std::string ground_texture;           // image file for the ground ("" = uniform)
-  double electrons_at_white = 20000.0;  // sensor shot noise (0 = none)
-  double read_noise_e = 5.0;            // sensor read noise, electrons rms
-  double gamma = 1.0;                   // sensor gamma
+  double electrons_at_white = 20000.0;  // development shot noise (0 = none)
+  double read_noise_e = 5.0;            // development read noise, electrons rms
+  double gamma = 1.0;                   // development gamma
   std::uint64_t seed = 1;
   int threads = 1;
 };

@@ -3,7 +3,7 @@
 // probabilities), and the
 // developed pixels of a flat film against the Poisson-Gaussian model's mean
 // and variance, in the normal and the exact-Poisson regime.
-#include "geoloc/renderer/sensor.h"
+#include "geoloc/renderer/develop.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "develop_lanes.h"
 #include "geoloc/random/random.h"  // the generator the sensor draws from
 #include "geoloc/renderer/film.h"
-#include "sensor_lanes.h"
 
 namespace geoloc::renderer {
 namespace {
@@ -61,7 +61,7 @@ TEST(Random, LaneNormalsHaveTheStandardNormalsMomentsAndTails) {
   for (const bool simd : {true, false}) {
     SCOPED_TRACE(simd ? "AVX2 where the CPU has it" : "portable");
     Random rng(4, 5, 6);
-    sensor_lanes::LaneStreams streams(rng);
+    develop_lanes::LaneStreams streams(rng);
     constexpr int kRow = 1024;
     std::vector<float> normal(kRow);
     std::vector<std::int8_t> layer(kRow);
@@ -69,7 +69,7 @@ TEST(Random, LaneNormalsHaveTheStandardNormalsMomentsAndTails) {
     draws.reserve(kDraws);
     int finished_by_scalar = 0;
     while (static_cast<int>(draws.size()) < kDraws) {
-      sensor_lanes::DrawNormals(streams, kRow, normal.data(), layer.data(), simd);
+      develop_lanes::DrawNormals(streams, kRow, normal.data(), layer.data(), simd);
       for (int x = 0; x < kRow; ++x) {
         if (layer[x] >= 0) {
           normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
@@ -101,7 +101,7 @@ TEST(Sensor, SimdAndPortableKernelsGiveTheSameImage) {
     }
   }
   for (const double gamma : {1.0, 2.2}) {
-    SensorOptions o;
+    DevelopOptions o;
     o.electrons_at_white = 5000.0;
     o.read_noise_e = 4.0;
     o.gamma = gamma;
@@ -129,7 +129,7 @@ struct Moments {
   double variance = 0.0;  // 8-bit values squared
 };
 
-Moments DevelopFlat(float radiance, const SensorOptions& options) {
+Moments DevelopFlat(float radiance, const DevelopOptions& options) {
   const int w = 1000, h = 1000;
   Film film(w, h, 1, /*grey=*/true);
   for (int y = 0; y < h; ++y) {
@@ -178,7 +178,7 @@ Moments ModelMoments(double level, double full_well, double read_e) {
 }
 
 TEST(Sensor, FlatFieldFollowsThePoissonGaussianModel) {
-  SensorOptions o;
+  DevelopOptions o;
   o.electrons_at_white = 2000.0;
   o.read_noise_e = 5.0;
   o.threads = 2;
@@ -203,7 +203,7 @@ TEST(Sensor, NoiseDoesNotDependOnTheThreadCount) {
   for (int y = 0; y < 48; ++y) {
     for (int x = 0; x < 64; ++x) film.Add(x, y, Rgb(0.01f * static_cast<float>(x)));
   }
-  SensorOptions o;
+  DevelopOptions o;
   o.electrons_at_white = 1000.0;
   o.read_noise_e = 3.0;
   o.threads = 1;

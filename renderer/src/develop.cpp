@@ -1,4 +1,4 @@
-#include "geoloc/renderer/sensor.h"
+#include "geoloc/renderer/develop.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,12 +10,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "develop_lanes.h"
 #include "geoloc/random/random.h"
-#include "sensor_lanes.h"
 
 namespace geoloc::renderer {
 
-std::string SensorOptions::Check() const {
+std::string DevelopOptions::Check() const {
   if (!(exposure > 0.0) || !std::isfinite(exposure)) return "exposure must be > 0";
   if (!(gamma > 0.0) || !std::isfinite(gamma)) return "gamma must be > 0";
   if (!(electrons_at_white >= 0.0) || !std::isfinite(electrons_at_white)) {
@@ -52,9 +52,9 @@ void EncodeRow(const float* __restrict linear, int n, bool linear_output, float 
 
 }  // namespace
 
-ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_index) {
+ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_index) {
   if (const std::string bad = o.Check(); !bad.empty()) {
-    throw std::invalid_argument("SensorOptions: " + bad);
+    throw std::invalid_argument("DevelopOptions: " + bad);
   }
   ImageU8 image;
   image.width = film.width();
@@ -96,40 +96,40 @@ ImageU8 Develop(const Film& film, const SensorOptions& o, std::uint64_t frame_in
   };
 
   // Noisy grey (what the detector sees), a row at a time: the same model,
-  // the normals drawn eight pixels at a time (sensor_lanes.h), the draws the
+  // the normals drawn eight pixels at a time (develop_lanes.h), the draws the
   // lanes leave and the dark pixels' exact Poisson finished in pixel order by
   // the row's scalar generator.
   const int padded =
-      (image.width + sensor_lanes::kLanes - 1) / sensor_lanes::kLanes * sensor_lanes::kLanes;
+      (image.width + develop_lanes::kLanes - 1) / develop_lanes::kLanes * develop_lanes::kLanes;
   const float full_well_f = static_cast<float>(full_well);
   const auto develop_grey_noisy_rows = [&](int y0, int y1) {
     // The padding lanes are "bright", so that they never flag a dark pixel.
-    std::vector<float> mean(padded, sensor_lanes::kNormalFromElectrons), normal(padded),
+    std::vector<float> mean(padded, develop_lanes::kNormalFromElectrons), normal(padded),
         linear(padded);
     std::vector<std::int8_t> layer(padded);
     const float gain = exposure;
     const float well = full_well_f;
     for (int y = y0; y < y1; ++y) {
       Random rng(o.seed, frame_index, static_cast<std::uint64_t>(y));
-      sensor_lanes::LaneStreams streams(rng);
+      develop_lanes::LaneStreams streams(rng);
       film.MeanGreyRow(y, mean.data());
       float* const m = mean.data();
       for (int x = 0; x < image.width; ++x)
         m[x] = std::min(std::max(0.0f, m[x] * gain), 4.0f) * well;
-      sensor_lanes::DrawNormals(streams, padded, normal.data(), layer.data(), o.simd);
+      develop_lanes::DrawNormals(streams, padded, normal.data(), layer.data(), o.simd);
       // About one draw in 36 is left (2.8 %); skip eight at a time where none is.
-      for (int x0 = 0; x0 < image.width; x0 += sensor_lanes::kLanes) {
+      for (int x0 = 0; x0 < image.width; x0 += develop_lanes::kLanes) {
         std::uint64_t word;
         std::memcpy(&word, &layer[x0], sizeof word);
         if (word == ~std::uint64_t{0}) continue;  // all eight -1
-        for (int x = x0; x < std::min(x0 + sensor_lanes::kLanes, image.width); ++x) {
+        for (int x = x0; x < std::min(x0 + develop_lanes::kLanes, image.width); ++x) {
           if (layer[x] >= 0) {
             normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
           }
         }
       }
       float* const e = linear.data();
-      const bool any_dark = sensor_lanes::ShotAndReadNoise(
+      const bool any_dark = develop_lanes::ShotAndReadNoise(
           m, normal.data(), padded, static_cast<float>(read_variance), e, o.simd);
       for (int x = 0; any_dark && x < image.width; ++x) {
         if (e[x] < 0.0f) {  // dark: exact Poisson shot noise, then the read noise

@@ -1,5 +1,7 @@
 #pragma once
-// Sensor stage: a film's linear radiance -> exposure -> Poisson-Gaussian
+// Image development (the camera's imaging chip, called "develop" here so
+// that "sensor" means only the navigation sensors of scenes' `sensors:`): a
+// film's linear radiance -> exposure -> Poisson-Gaussian
 // noise -> gamma -> 8-bit pixels. Noise is drawn from generators seeded by
 // (seed, frame index, row), so an image does not depend on how many threads
 // made it. Shot noise is Poisson: exact below a mean of 30 electrons, above
@@ -13,7 +15,7 @@
 
 namespace geoloc::renderer {
 
-struct SensorOptions {
+struct DevelopOptions {
   double exposure = 1.0;            // linear gain, radiance -> [0, 1] full scale, unitless
   double gamma = 1.0;               // encoded = linear^(1/gamma), unitless
   double electrons_at_white = 0.0;  // Poisson photo-electrons at full scale; 0 = no shot noise
@@ -27,6 +29,6 @@ struct SensorOptions {
   std::string Check() const;
 };
 
-ImageU8 Develop(const Film& film, const SensorOptions& options, std::uint64_t frame_index);
+ImageU8 Develop(const Film& film, const DevelopOptions& options, std::uint64_t frame_index);
 
 }  // namespace geoloc::renderer

@@ -1,7 +1,7 @@
-// The grey sensor's lane kernels (sensor_lanes.h): a portable one, the
+// The grey development's lane kernels (develop_lanes.h): a portable one, the
 // reference, and an AVX2 one that matches it bit for bit (integer streams,
 // then the same float multiplies, adds, square roots and compares; no FMA).
-#include "sensor_lanes.h"
+#include "develop_lanes.h"
 
 #include <immintrin.h>
 
@@ -10,7 +10,7 @@
 
 #include "cpu_features.h"
 
-namespace geoloc::renderer::sensor_lanes {
+namespace geoloc::renderer::develop_lanes {
 namespace {
 
 using Ziggurat = Random::Ziggurat;
@@ -150,4 +150,4 @@ bool ShotAndReadNoise(const float* mean, const float* normal, int n, float read_
   return ShotAndReadNoisePortable(mean, normal, n, read_variance, electrons);
 }
 
-}  // namespace geoloc::renderer::sensor_lanes
+}  // namespace geoloc::renderer::develop_lanes

@@ -1,5 +1,5 @@
 #pragma once
-// The grey sensor's per-row kernels, eight pixels at a time: eight
+// The grey development's per-row kernels, eight pixels at a time: eight
 // xoshiro128** streams feed the ziggurat's rectangle test, and the shot plus
 // read noise of bright pixels (mean >= kNormalFromElectrons) is one normal
 // draw. What the lanes cannot finish (a draw outside its layer's rectangle,
@@ -13,7 +13,7 @@
 
 #include "geoloc/random/random.h"
 
-namespace geoloc::renderer::sensor_lanes {
+namespace geoloc::renderer::develop_lanes {
 
 constexpr int kLanes = 8;
 // Below this mean (electrons) the shot noise is drawn as an exact Poisson.
@@ -40,4 +40,4 @@ void DrawNormals(LaneStreams& streams, int n, float* normal, std::int8_t* layer,
 bool ShotAndReadNoise(const float* mean, const float* normal, int n, float read_variance,
                       float* electrons, bool simd);
 
-}  // namespace geoloc::renderer::sensor_lanes
+}  // namespace geoloc::renderer::develop_lanes
