@@ -273,7 +273,7 @@ json BudgetJson(const StudyResult& r, const std::vector<std::string>& absent) {
 std::string BudgetCsv(const StudyResult& r) {
   const json budget = BudgetJson(r, {});
   std::ostringstream os;
-  os << "source,mode,method,quantity,unit,succeeded,failed,count,rms,mean,std,mean_square,"
+  os << "source,mode,method,quantity,unit,succeeded,capped,failed,count,rms,mean,std,mean_square,"
         "variance,variance_share,crlb_sigma,paired_variance_ratio\n";
   const auto rows = [&](const std::string& label, const std::string& mode, const json* record) {
     for (const json& name : budget["method_order"]) {
@@ -285,14 +285,15 @@ std::string BudgetCsv(const StudyResult& r) {
         os << CsvField(label) << ',' << mode << ',' << method << ',' << q << ','
            << b["unit"].get<std::string>() << ',';
         if (!record) {  // the sum of the single sources
-          os << ",,," << CsvField(std::sqrt(b["sum_of_sources"]["mean_square"].get<double>()))
+          os << ",,,," << CsvField(std::sqrt(b["sum_of_sources"]["mean_square"].get<double>()))
              << ",,," << CsvField(b["sum_of_sources"]["mean_square"]) << ','
              << CsvField(b["sum_of_sources"]["variance"]) << ",1,,\n";
           continue;
         }
         const json& m = (*record)["figures"][method];
         const Moments x = MomentsOf(*record, method, q);
-        os << CsvField(m["succeeded"]) << ',' << CsvField(m["failed"]) << ','
+        os << CsvField(m["succeeded"]) << ',' << CsvField(m["capped"]) << ','
+           << CsvField(m["failed"]) << ','
            << CsvField(m["quantities"][q == "horizontal_m" ? "north_m" : q]["count"]) << ','
            << CsvField(std::sqrt(x.mean_square)) << ',' << CsvField(x.mean) << ','
            << CsvField(std::sqrt(x.variance)) << ',' << CsvField(x.mean_square) << ','

@@ -215,11 +215,9 @@ json FiguresJson(const MonteCarloResult& r) {
       reasons[reason] = count;
       failed += count;
     }
-    figures[m.name] = {{"calibrates", m.calibrates},
-                       {"succeeded", m.succeeded},
-                       {"failed", failed},
-                       {"failures", reasons},
-                       {"quantities", q}};
+    figures[m.name] = {{"calibrates", m.calibrates}, {"succeeded", m.succeeded},
+                       {"capped", m.capped},         {"failed", failed},
+                       {"failures", reasons},        {"quantities", q}};
   }
   return figures;
 }
@@ -549,14 +547,18 @@ std::vector<StudyPoint> GridPoints(const std::vector<SweepAxis>& axes, const std
 
 std::string StudyOptions::Check() const {
   if (command != "sweep" && command != "budget") {
-    return "study command must be sweep or budget (got '" + command + "')";
+    return "StudyOptions.command must be sweep or budget (got '" + command + "')";
   }
+  // In the library's words: the CLI's own validators name its flags.
   if (runs < 1 || runs > kMaxMonteCarloRuns) {
-    return "--runs must be in [1, " + std::to_string(kMaxMonteCarloRuns) + "] (got " +
+    return "StudyOptions.runs must be in [1, " + std::to_string(kMaxMonteCarloRuns) + "] (got " +
            std::to_string(runs) + ")";
   }
-  if (threads < 0 || threads > 1024) return "--threads must be in [0, 1024] (0 = all cores)";
-  return "";
+  if (threads < 0 || threads > 1024) {
+    return "StudyOptions.threads must be in [0, 1024] (0 = all cores; got " +
+           std::to_string(threads) + ")";
+  }
+  return joint_methods.Check();
 }
 
 const std::vector<std::pair<std::string, std::string>>& StudyQuantities() {
@@ -644,6 +646,7 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
     mc.threads = options.threads;
     mc.mode = p.mode;
     mc.stop = options.stop;
+    mc.joint_methods = options.joint_methods;
     if (!dir.empty()) {
       mc.journal_path = PointFile(dir, i, "journal");
       mc.study = {{"command", options.command + "_point"},
@@ -800,7 +803,8 @@ std::string StudyCsv(const StudyResult& r) {
     for (const std::string& k : a.keys) keys.push_back(k);
   }
   for (const std::string& k : keys) os << ',' << Csv(k);
-  os << ",mode,method,quantity,unit,succeeded,failed,count,rms,rms_se,mean,std,max,crlb_sigma\n";
+  os << ",mode,method,quantity,unit,succeeded,capped,failed,count,rms,rms_se,mean,std,max,"
+        "crlb_sigma\n";
   for (const PointResult& pr : r.results) {
     const json& rec = pr.record;
     std::string prefix = Field(rec["index"]);
@@ -818,9 +822,10 @@ std::string StudyCsv(const StudyResult& r) {
         if (!m["quantities"].contains(q)) continue;
         const json& f = m["quantities"][q];
         os << prefix << ',' << name.get<std::string>() << ',' << q << ',' << unit << ','
-           << Field(m["succeeded"]) << ',' << Field(m["failed"]) << ',' << Field(f["count"]) << ','
-           << Field(f["rms"]) << ',' << Field(f["rms_se"]) << ',' << Field(f["mean"]) << ','
-           << Field(f["std"]) << ',' << Field(f["max"]) << ',' << Field(f["crlb_sigma"]) << '\n';
+           << Field(m["succeeded"]) << ',' << Field(m["capped"]) << ',' << Field(m["failed"]) << ','
+           << Field(f["count"]) << ',' << Field(f["rms"]) << ',' << Field(f["rms_se"]) << ','
+           << Field(f["mean"]) << ',' << Field(f["std"]) << ',' << Field(f["max"]) << ','
+           << Field(f["crlb_sigma"]) << '\n';
       }
     }
     const json& d = rec["detection"];
@@ -831,12 +836,12 @@ std::string StudyCsv(const StudyResult& r) {
            {std::pair<const char*, int>{"detection_rate", goi + target},
             {"goi_detection_rate", goi},
             {"target_detection_rate", target}}) {
-        os << det << rate << ",1,,," << in_view << ",,," << Field(d[rate]) << ",,,\n";
+        os << det << rate << ",1,,,," << in_view << ",,," << Field(d[rate]) << ",,,\n";
       }
       const json& e = d["error_px"];
-      os << det << "error_px,px,,," << Field(e["count"]) << ',' << Field(e["rms"]) << ",,"
+      os << det << "error_px,px,,,," << Field(e["count"]) << ',' << Field(e["rms"]) << ",,"
          << Field(e["mean"]) << ',' << Field(e["std"]) << ',' << Field(e["max"]) << ",\n";
-      os << det << "error_max_px,px,,," << Field(e["count"]) << ",,,,," << Field(d["error_max_px"])
+      os << det << "error_max_px,px,,,," << Field(e["count"]) << ",,,,," << Field(d["error_max_px"])
          << ",\n";
     }
   }

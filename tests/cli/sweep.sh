@@ -141,7 +141,7 @@ a.pop("source"); b.pop("source")
 assert a == b, [k for k in a if a[k] != b.get(k)]
 PY
 check "geoloc montecarlo on a point's resolved scenario reproduces the point's figures" $? "they differ"
-head -1 "$work/whole/sweep.csv" | grep -qx "point,sensors.sigma_px,mode,method,quantity,unit,succeeded,failed,count,rms,rms_se,mean,std,max,crlb_sigma"
+head -1 "$work/whole/sweep.csv" | grep -qx "point,sensors.sigma_px,mode,method,quantity,unit,succeeded,capped,failed,count,rms,rms_se,mean,std,max,crlb_sigma"
 check "sweep.csv header" $? "$(head -1 "$work/whole/sweep.csv")"
 [ "$(wc -l <"$work/whole/sweep.csv")" -eq $((1 + 4 * (3 + 6 + 6))) ]
 check "sweep.csv: one row per point x method x quantity" $? "$(wc -l <"$work/whole/sweep.csv") lines"

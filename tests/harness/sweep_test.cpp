@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -296,40 +297,77 @@ TEST(Budget, PointsTurnOneSourceOnWithTheNoiseModelPinned) {
   EXPECT_EQ(rendered.front().mode, "synthetic");
 }
 
-// Acceptance: at flight-test noise (the linear regime) the variance of all
-// sources together is the sum of the single sources' variances, within 20%.
-// Checked on the paired ratio (budget.h): the plain ratio of the variances
-// carries the sampling covariances of independent sources, about
-// 1/sqrt(runs) (+-0.14 here), which the paired one, run by run, does not;
-// both estimate the same ratio. Printed side by side. The paired ratio is
-// 1 but for real nonlinearity: the paper's delta psi (linearised once, 30
-// deg from the truth, eq (7)) and joint_fused's target (a Cauchy loss) are
-// the two that show some.
-TEST(Budget, VariancesAddUpOnTheLoiterAtFlightTestNoise) {
+// The budget's variance ratios on the loiter at flight-test noise (or with
+// `extra` added), `runs` a point: method -> quantity -> {plain, paired}.
+std::map<std::string, std::map<std::string, std::pair<double, double>>> LoiterBudget(
+    const std::vector<std::string>& extra, int runs, const JointMethodOptions& joint = {}) {
   std::vector<std::string> sets = FlightTestNoise();
-  sets.push_back("estimator.methods=[usual,paper,joint,joint_fused]");
+  sets.insert(sets.end(), extra.begin(), extra.end());
   const scenes::Scenario s = scenes::LoadScenario(Paper("loiter"), sets);
   StudyOptions o;
   o.command = "budget";
   o.keep_run_errors = true;
-  o.runs = 50;
+  o.runs = runs;
+  o.joint_methods = joint;
   const StudyResult r = RunStudy(Paper("loiter"), sets, {}, BudgetPoints(s, "synthetic"), o);
-  ASSERT_EQ(r.results.size(), 8u);
+  EXPECT_EQ(r.results.size(), 8u);
+  EXPECT_THAT(BudgetCsv(r), HasSubstr("\nsum_of_sources,,"));
+  EXPECT_THAT(BudgetTable(r, {}), HasSubstr("all together"));
   const nlohmann::json b = BudgetJson(r, AbsentSources(s, "synthetic"));
+  std::map<std::string, std::map<std::string, std::pair<double, double>>> out;
   for (const auto& [method, qs] : b["methods"].items()) {
     for (const auto& [q, f] : qs.items()) {
-      const double ratio = f["paired_variance_ratio"].get<double>();
+      out[method][q] = {f["variance_ratio"].get<double>(),
+                        f["paired_variance_ratio"].get<double>()};
       std::printf(
-          "[ budget ] %s %s: variance of all / sum of the single sources' = %.3f (paired, %d "
-          "runs), %.3f (plain)\n",
-          method.c_str(), q.c_str(), ratio, f["paired_runs"].get<int>(),
-          f["variance_ratio"].get<double>());
-      EXPECT_GT(ratio, 0.8) << method << " " << q;
-      EXPECT_LT(ratio, 1.2) << method << " " << q;
+          "[ budget ] %s %s: variance of all / sum of the single sources' = %.3f (plain), "
+          "%.3f (paired, %d runs)\n",
+          method.c_str(), q.c_str(), out[method][q].first, out[method][q].second,
+          f["paired_runs"].get<int>());
     }
   }
-  EXPECT_THAT(BudgetCsv(r), HasSubstr("\nsum_of_sources,,paper,h_m,m,"));
-  EXPECT_THAT(BudgetTable(r, {}), HasSubstr("all together"));
+  return out;
+}
+
+// Acceptance: at flight-test noise the variance of all sources together is
+// the sum of the single sources' variances within 20%, wherever the error
+// is linear in the noise. Checked on the paired ratio (budget.h): the plain
+// ratio of the variances carries the sampling covariances of independent
+// sources, about 1/sqrt(runs) (+-0.14 at 50 runs), which the paired one, run
+// by run, does not; both estimate the same ratio, and both are printed.
+// Two quantities are not linear in the noise, by construction, and the
+// paired ratio shows it: the paper's delta psi, from eq (7) linearised once
+// at the measured yaw, 30 deg from the truth (with the bias off, in the
+// single-source points, it is linearised at the truth: another noise gain),
+// and joint_fused's target, fused with a Cauchy loss that weighs each
+// residual by its size. Each is pinned to its side of 1 here, and shown
+// additive once its cause is removed (the iterated linearisation; least
+// squares for the fusion).
+TEST(Budget, VariancesAddUpOnTheLoiterAtFlightTestNoise) {
+  const auto r = LoiterBudget({"estimator.methods=[usual,paper,joint,joint_fused]"}, 50);
+  for (const auto& [method, qs] : r) {
+    for (const auto& [q, ratio] : qs) {
+      const bool nonlinear = (method == "paper" && q == "yaw_bias_deg") ||
+                             (method == "joint_fused" && q == "horizontal_m");
+      if (nonlinear) continue;
+      EXPECT_GT(ratio.second, 0.8) << method << " " << q;
+      EXPECT_LT(ratio.second, 1.2) << method << " " << q;
+    }
+  }
+  EXPECT_LT(r.at("paper").at("yaw_bias_deg").second, 1.0);
+  EXPECT_GT(r.at("joint_fused").at("horizontal_m").second, 1.0);
+
+  JointMethodOptions least_squares;
+  least_squares.fusion.loss = estimator::RobustLoss::kNone;
+  const auto linear =
+      LoiterBudget({"estimator.methods=[paper,joint_fused]", "estimator.linearization=iterated"},
+                   20, least_squares);
+  for (const auto& [method, qs] : linear) {
+    for (const auto& [q, ratio] : qs) {
+      EXPECT_GT(ratio.second, 0.8) << method << " " << q << " (iterated, least squares)";
+      EXPECT_LT(ratio.second, 1.2) << method << " " << q << " (iterated, least squares)";
+    }
+  }
 }
 
 }  // namespace

@@ -74,6 +74,10 @@ struct StudyOptions {
   // null where the method failed), for statistics that pair points run by
   // run (the budget's). Not written to StudyJson's points.
   bool keep_run_errors = false;
+  // The joint methods' solver settings of every point's Monte Carlo
+  // (MonteCarloOptions::joint_methods); the CLI keeps the defaults. Like
+  // there, not part of the journal's key: do not resume a study with others.
+  JointMethodOptions joint_methods;
   // When set and true (a signal handler sets it), no new run starts; the
   // runs in flight finish and are journaled, and the result is interrupted.
   const std::atomic<bool>* stop = nullptr;
