@@ -60,7 +60,8 @@ TEST(NoiseModel, PinnedWeightsKeepTheJointEstimatorWorkingWithOneSourceOn) {
       "sigma_pitch_deg: 5, sigma_roll_deg: 5, sigma_px: 1}");
   const scenes::Scenario s = scenes::LoadScenario(Loiter(), pitch_only);
   for (std::uint64_t run = 0; run < 3; ++run) {
-    const MethodResult& joint = *RunSynthetic(s, 1, run).Find("joint");
+    const RunResult result = RunSynthetic(s, 1, run);  // Find points into it
+    const MethodResult& joint = *result.Find("joint");
     ASSERT_TRUE(joint.ok) << "run " << run << ": " << joint.message;
     // The calibration averages the pitch noise of ~300 frames: its errors
     // are a fraction of the 5 deg and of the metres a single frame gives.
