@@ -275,13 +275,10 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   if (out.solver_termination == SolverTermination::kNoConvergence) {
     // Everything above is filled in at the point where Ceres stopped, which
     // is not the minimum of sum_k r_k^T S_k^-1 r_k: usable, not kOk.
-    std::ostringstream m;
-    m << "Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
-      << " in the last of " << options.weight_updates
-      << " solve(s) before a tolerance was met (cost " << out.final_cost
-      << "); the estimate is where it stopped, not the optimum";
     out.status = Status::kIterationLimit;
-    out.message = "joint estimator: " + m.str();
+    out.message =
+        internal::IterationLimitMessage("joint estimator", options.max_solver_iterations,
+                                        options.weight_updates, out.final_cost, "estimate");
   }
   return out;
 }

@@ -4,6 +4,8 @@
 #include <ceres/solver.h>
 
 #include <algorithm>
+#include <sstream>
+#include <string>
 
 #include "geoloc/estimator/status.h"
 
@@ -30,6 +32,18 @@ inline SolverTermination TerminationOf(const ceres::Solver::Summary& summary) {
 // holds n + 1 entries and reports n here.
 inline int IterationsOf(const ceres::Solver::Summary& summary) {
   return std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+}
+
+// The message of a solve stopped by max_solver_iterations (Status::
+// kIterationLimit): `who` names the estimator, `result` what it returns.
+inline std::string IterationLimitMessage(const std::string& who, int max_solver_iterations,
+                                         int weight_updates, double final_cost,
+                                         const std::string& result) {
+  std::ostringstream m;
+  m << who << ": Ceres stopped at max_solver_iterations = " << max_solver_iterations
+    << " in the last of " << weight_updates << " solve(s) before a tolerance was met (cost "
+    << final_cost << "); the " << result << " is where it stopped, not the optimum";
+  return m.str();
 }
 
 }  // namespace geoloc::estimator::internal

@@ -234,13 +234,9 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   out.covariance = 0.5 * (out.covariance + out.covariance.transpose());
   out.p_in_nav = tv;
   if (out.solver_termination == SolverTermination::kNoConvergence) {
-    std::ostringstream m;
-    m << "target fusion: Ceres stopped at max_solver_iterations = " << options.max_solver_iterations
-      << " in the last of " << options.weight_updates
-      << " solve(s) before a tolerance was met (cost " << out.final_cost
-      << "); the fix is where it stopped, not the optimum";
     out.status = Status::kIterationLimit;
-    out.message = m.str();
+    out.message = internal::IterationLimitMessage("target fusion", options.max_solver_iterations,
+                                                  options.weight_updates, out.final_cost, "fix");
   }
   return out;
 }
