@@ -62,9 +62,11 @@ interrupted_study() {
     fi
     wait "$pid" 2>/dev/null; local rc=$?
     local done_here
-    if [ "$sig" = KILL ]; then
+    if [ "$sig" = KILL ] && [ "$rc" -ne 0 ]; then
       # The killed process printed nothing: its finished runs are the whole
-      # records it added to the journal.
+      # records it added to the journal. (A study that finished before the
+      # signal came exits 0, removes its journal and reports its counts as
+      # any other finished attempt does, below.)
       local after=0
       [ -f "$out.json.journal" ] && after=$(($(wc -l <"$out.json.journal") - 1))
       done_here=$((after - before))
@@ -73,6 +75,9 @@ interrupted_study() {
       done_here=$(sed -n 's/.*computed \([0-9]*\) run(s), reused \([0-9]*\).*/\1/p' "$out.$attempt.log")
       local reused; reused=$(sed -n 's/.*reused \([0-9]*\) from.*/\1/p' "$out.$attempt.log")
       echo "  $name attempt $attempt: ${sig}, exit $rc, computed ${done_here:-?}, reused ${reused:-?}"
+      if [ "$sig" = KILL ] && [ "$rc" -eq 0 ]; then
+        echo "  (finished before the SIGKILL came)"
+      fi
       if [ "$sig" = INT ] && [ "$rc" -ne 130 ] && [ "$rc" -ne 0 ]; then
         check "$name SIGINT exit code" 1 "exit $rc, expected 130 (or 0 if it had finished)"
       fi
