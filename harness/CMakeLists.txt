@@ -2,6 +2,9 @@
 add_library(geoloc_harness
   src/apriltag_detector.cpp
   src/atomic_file.cpp
+  src/csv_table.cpp
+  src/dataset_reader.cpp
+  src/dataset_writer.cpp
   src/estimator_config.cpp
   src/geodetic.cpp
   src/geo_exports.cpp
@@ -13,6 +16,7 @@ add_library(geoloc_harness
   src/evaluation.cpp
   src/synthetic_source.cpp
   src/run_outputs.cpp
+  src/recorded_source.cpp
   src/rendered_source.cpp
   src/detection_stats.cpp
   src/source_config.cpp

@@ -1,8 +1,10 @@
 # Scenario description: YAML files, the camera model, truth trajectories.
 add_library(geoloc_scenes
+  src/camera_calibration_io.cpp
   src/camera_model.cpp
   src/camera_pose.cpp
   src/checked_yaml.cpp
+  src/dataset_manifest.cpp
   src/input_file.cpp
   src/scenario.cpp
   src/scenario_loader.cpp

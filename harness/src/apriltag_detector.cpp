@@ -78,4 +78,16 @@ std::vector<AprilTagDetection> AprilTagDetector::Detect(const std::uint8_t* grey
   return out;
 }
 
+std::vector<std::uint8_t> DetectorGrey(const renderer::ImageU8& image) {
+  if (image.channels == 1) return image.pixels;
+  std::vector<std::uint8_t> grey(static_cast<size_t>(image.width) * image.height);
+  for (size_t i = 0; i < grey.size(); ++i) {
+    const std::uint8_t* p = &image.pixels[i * image.channels];
+    grey[i] = image.channels < 3
+                  ? p[0]
+                  : static_cast<std::uint8_t>((299 * p[0] + 587 * p[1] + 114 * p[2] + 500) / 1000);
+  }
+  return grey;
+}
+
 }  // namespace geoloc::harness

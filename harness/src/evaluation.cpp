@@ -18,11 +18,17 @@
 namespace geoloc::harness {
 Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source,
                                  const std::function<void(const FrameObservation&)>& on_frame) {
-  Observations obs;
-  const scenes::CameraModel camera(scenario.camera.intrinsics);
-  obs.frames.reserve(source.frame_count());
   const int shot_frame =
       static_cast<int>(std::lround(scenario.target.shot_time_s * scenario.camera.frame_rate_hz));
+  return CollectObservations(scenario.camera.intrinsics, shot_frame, source, on_frame);
+}
+
+Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int shot_frame,
+                                 ObservationSource& source,
+                                 const std::function<void(const FrameObservation&)>& on_frame) {
+  Observations obs;
+  const scenes::CameraModel camera(intrinsics);
+  obs.frames.reserve(source.frame_count());
   for (int k = 0; k < source.frame_count(); ++k) {
     const FrameObservation f = source.Observe(k);
     auto bearing = [&](const PointSighting& s) {
@@ -260,6 +266,7 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   if (const std::string bad = joint_options.Check(); !bad.empty()) throw scenes::InputError(bad);
   RunResult r;
   r.run_index = run_index;
+  r.truth_known = obs.truth_known;
   r.goi_bearings = static_cast<int>(obs.goi_bearings.size());
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
   const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);

@@ -139,18 +139,9 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   }
   const auto t1 = Clock::now();
   const renderer::ImageU8& image = last_frame_->image;
-  std::vector<std::uint8_t> grey;
-  const std::uint8_t* pixels = image.pixels.data();
-  if (image.channels != 1) {  // Rec. 601 luma for the detector
-    grey.resize(static_cast<size_t>(image.width) * image.height);
-    for (size_t i = 0; i < grey.size(); ++i) {
-      const std::uint8_t* p = &image.pixels[i * image.channels];
-      grey[i] = static_cast<std::uint8_t>((299 * p[0] + 587 * p[1] + 114 * p[2] + 500) / 1000);
-    }
-    pixels = grey.data();
-  }
+  const std::vector<std::uint8_t> grey = DetectorGrey(image);
   const std::vector<AprilTagDetection> detections =
-      detector_->Detect(pixels, image.width, image.height);
+      detector_->Detect(grey.data(), image.width, image.height);
   const auto t2 = Clock::now();
 
   f.goi = Sight(goi_tag_, detections);

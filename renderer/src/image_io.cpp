@@ -106,6 +106,21 @@ void WritePng(const std::string& path, const ImageU8& image) {
                        image.pixels.data());
 }
 
+ImageFileInfo ReadImageInfo(const std::string& path) {
+  scenes::CheckInputFile(path, scenes::kMaxImageFileBytes, "image file");
+  CheckImageFormat(path, "image file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw scenes::InputError(path + ": cannot read the image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  CheckImageHeader(path, spec.width, spec.height, spec.depth, spec.nchannels);
+  ImageFileInfo info;
+  info.width = spec.width;
+  info.height = spec.height;
+  info.channels = spec.nchannels;
+  info.bits = static_cast<int>(spec.format.size()) * 8;
+  return info;
+}
+
 ImageU8 ReadImageU8(const std::string& path) {
   // Refuses a FIFO or device (which would hang OpenImageIO) and huge files.
   scenes::CheckInputFile(path, scenes::kMaxImageFileBytes, "image file");

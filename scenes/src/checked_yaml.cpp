@@ -118,7 +118,8 @@ std::string Context::Where(const std::string& dotted_path, const YAML::Mark& mar
     prefix.resize(dot);
   }
   if (mark.line < 0) return source_;
-  return source_ + ":" + std::to_string(mark.line + 1);
+  return source_ + ":" + std::to_string(mark.line + 1) +
+         (columns_ ? ":" + std::to_string(mark.column + 1) : "");
 }
 
 void Context::Fail(const std::string& dotted_path, const YAML::Mark& mark,
@@ -163,6 +164,11 @@ void Block::Require(const std::string& key, const std::string& why) const {
 void Block::Fail(const std::string& key, const std::string& message) const {
   const auto it = entries_.find(key);
   ctx_.Fail(PathOf(key), it == entries_.end() ? mark_ : it->second.mark, message);
+}
+
+std::string Block::WhereIs(const std::string& key) const {
+  const auto it = entries_.find(key);
+  return ctx_.Where(PathOf(key), it == entries_.end() ? mark_ : it->second.mark);
 }
 
 void Block::String(const std::string& key, std::string* out) const {

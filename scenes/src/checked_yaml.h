@@ -28,7 +28,10 @@ std::string Suggestion(const std::string& word, const std::vector<std::string>& 
 // offending key or value into the tree.
 class Context {
  public:
-  explicit Context(std::string source) : source_(std::move(source)) {}
+  // `columns`: places carry the column too, "FILE:LINE:COLUMN" (the dataset
+  // manifest's errors); the scenario's name the line only.
+  explicit Context(std::string source, bool columns = false)
+      : source_(std::move(source)), columns_(columns) {}
 
   const std::string& source() const { return source_; }
 
@@ -43,6 +46,7 @@ class Context {
 
  private:
   std::string source_;
+  bool columns_ = false;
   std::map<std::string, std::string> created_;  // dotted path -> override text
 };
 
@@ -66,6 +70,10 @@ class Block {
   void Require(const std::string& key, const std::string& why = "") const;
 
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+  // Where `key` is, as errors name it ("FILE:LINE[:COLUMN]" or "--set ..."),
+  // for a check made after reading; the block's own place when it is absent.
+  std::string WhereIs(const std::string& key) const;
 
   void String(const std::string& key, std::string* out) const;  // UTF-8 text
   void Double(const std::string& key, double* out) const;

@@ -183,6 +183,36 @@ std::string CheckRender(const RenderSpec& r) {
 
 }  // namespace
 
+std::string EstimatorSpec::Check() const {
+  return FirstProblem({
+      AtLeast("estimator.max_wls_iterations", max_wls_iterations, 1),
+      Positive("estimator.wls_step_tolerance_deg", wls_step_tolerance_deg),
+      AtLeast("estimator.l1", l1, 0),
+      AtLeast("estimator.l2", l2, 0),
+      Positive("estimator.fixed_point_tolerance_deg", fixed_point_tolerance_deg),
+      AtLeast("estimator.fixed_point_max_iterations", fixed_point_max_iterations, 1),
+      Finite("estimator.initial_yaw_bias_deg", initial_yaw_bias_deg),
+      Finite("estimator.terrain_height_error_m", terrain_height_error_m),
+  });
+}
+
+std::string DetectorSpec::Check() const {
+  return FirstProblem({
+      InRange("detector.quad_decimate", quad_decimate, 1.0, 16.0),
+      InRange("detector.quad_sigma", quad_sigma, 0.0, 10.0),
+      NonNegative("detector.decode_sharpening", decode_sharpening),
+      InRange("detector.max_hamming", max_hamming, 0, 3),
+      // AprilTag 3.3's worker pool crashed intermittently with 2 threads in
+      // our tests (TagDetection, ~50% of runs); rendering of the next frame
+      // already runs beside the detector.
+      threads == 1
+          ? std::string()
+          : "detector.threads must be 1 (got " + std::to_string(threads) +
+                "): AprilTag 3.3's multi-threaded detection crashed intermittently here; the "
+                "next frame renders beside the detector instead",
+  });
+}
+
 std::string Scenario::Check() const {
   std::string p = FirstProblem({
       InRange("geodetic_origin.latitude_deg", geodetic_origin.latitude_deg, -90.0, 90.0),
@@ -251,28 +281,9 @@ std::string Scenario::Check() const {
            Num(target.shot_time_s) + "); the flight lasts " + lasts;
   }
 
-  p = FirstProblem({
-      AtLeast("estimator.max_wls_iterations", estimator.max_wls_iterations, 1),
-      Positive("estimator.wls_step_tolerance_deg", estimator.wls_step_tolerance_deg),
-      AtLeast("estimator.l1", estimator.l1, 0),
-      AtLeast("estimator.l2", estimator.l2, 0),
-      Positive("estimator.fixed_point_tolerance_deg", estimator.fixed_point_tolerance_deg),
-      AtLeast("estimator.fixed_point_max_iterations", estimator.fixed_point_max_iterations, 1),
-      Finite("estimator.initial_yaw_bias_deg", estimator.initial_yaw_bias_deg),
-      Finite("estimator.terrain_height_error_m", estimator.terrain_height_error_m),
-      InRange("detector.quad_decimate", detector.quad_decimate, 1.0, 16.0),
-      InRange("detector.quad_sigma", detector.quad_sigma, 0.0, 10.0),
-      NonNegative("detector.decode_sharpening", detector.decode_sharpening),
-      InRange("detector.max_hamming", detector.max_hamming, 0, 3),
-      // AprilTag 3.3's worker pool crashed intermittently with 2 threads in
-      // our tests (TagDetection, ~50% of runs); rendering of the next frame
-      // already runs beside the detector.
-      detector.threads == 1
-          ? std::string()
-          : "detector.threads must be 1 (got " + std::to_string(detector.threads) +
-                "): AprilTag 3.3's multi-threaded detection crashed intermittently here; the "
-                "next frame renders beside the detector instead",
-  });
+  p = estimator.Check();
+  if (!p.empty()) return p;
+  p = detector.Check();
   if (!p.empty()) return p;
   p = CheckWorld(*this);
   if (!p.empty()) return p;

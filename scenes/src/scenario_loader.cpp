@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "checked_yaml.h"
+#include "scenario_blocks.h"
 
 namespace geoloc::scenes {
 namespace {
@@ -139,11 +140,7 @@ void ReadFlight(const Block& fl, FlightSpec* flight) {
   }
 }
 
-void ReadPoint(const Block& b, Eigen::Vector3d* p) {
-  b.Double("north_m", &p->x());
-  b.Double("east_m", &p->y());
-  b.Double("down_m", &p->z());
-}
+void ReadPoint(const Block& b, Eigen::Vector3d* p) { ReadNedPoint(b, p); }
 
 void ReadWorld(const Block& w, WorldSpec* world) {
   if (w.Has("ground")) {
@@ -277,31 +274,8 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   target.Require("shot_time_s");
   target.Double("shot_time_s", &s.target.shot_time_s);
 
-  if (top.Has("estimator")) {
-    const Block b = top.Child(
-        "estimator", {"linearization", "max_wls_iterations", "wls_step_tolerance_deg", "l1", "l2",
-                      "rectification", "fixed_point_tolerance_deg", "fixed_point_max_iterations",
-                      "initial_yaw_bias_deg", "terrain_height_error_m", "methods"});
-    EstimatorSpec& e = s.estimator;
-    b.Enum<WlsLinearization>("linearization",
-                             {{"paper_single", WlsLinearization::kPaperSingle},
-                              {"iterated", WlsLinearization::kIterated}},
-                             &e.linearization);
-    b.Int("max_wls_iterations", &e.max_wls_iterations);
-    b.Double("wls_step_tolerance_deg", &e.wls_step_tolerance_deg);
-    b.Int("l1", &e.l1);
-    b.Int("l2", &e.l2);
-    b.Enum<OverflightRectification>(
-        "rectification",
-        {{"mount_only", OverflightRectification::kMountOnly},
-         {"measured_attitude", OverflightRectification::kMeasuredAttitude}},
-        &e.rectification);
-    b.Double("fixed_point_tolerance_deg", &e.fixed_point_tolerance_deg);
-    b.Int("fixed_point_max_iterations", &e.fixed_point_max_iterations);
-    b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
-    b.Double("terrain_height_error_m", &e.terrain_height_error_m);
-    b.NameList("methods", EstimatorSpec::AllMethods(), &e.methods);
-  }
+  if (top.Has("estimator"))
+    ReadEstimatorBlock(top.Child("estimator", EstimatorKeys()), &s.estimator);
 
   if (top.Has("world")) {
     s.has_world = true;
@@ -310,16 +284,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   top.Enum<RendererBackend>(
       "renderer", {{"embree", RendererBackend::kEmbree}, {"osmesa", RendererBackend::kOsmesa}},
       &s.renderer);
-  if (top.Has("detector")) {
-    const Block d = top.Child("detector", {"quad_decimate", "quad_sigma", "refine_edges",
-                                           "decode_sharpening", "max_hamming", "threads"});
-    d.Double("quad_decimate", &s.detector.quad_decimate);
-    d.Double("quad_sigma", &s.detector.quad_sigma);
-    d.Bool("refine_edges", &s.detector.refine_edges);
-    d.Double("decode_sharpening", &s.detector.decode_sharpening);
-    d.Int("max_hamming", &s.detector.max_hamming);
-    d.Int("threads", &s.detector.threads);
-  }
+  if (top.Has("detector")) ReadDetectorBlock(top.Child("detector", DetectorKeys()), &s.detector);
   if (top.Has("render")) {
     s.has_render = true;
     ReadRender(top.Child("render",
@@ -352,6 +317,64 @@ Scenario Load(const std::string& yaml_text, const std::string& source_name,
 }
 
 }  // namespace
+
+const std::vector<std::string>& EstimatorKeys() {
+  static const std::vector<std::string> keys = {"linearization",
+                                                "max_wls_iterations",
+                                                "wls_step_tolerance_deg",
+                                                "l1",
+                                                "l2",
+                                                "rectification",
+                                                "fixed_point_tolerance_deg",
+                                                "fixed_point_max_iterations",
+                                                "initial_yaw_bias_deg",
+                                                "terrain_height_error_m",
+                                                "methods"};
+  return keys;
+}
+
+const std::vector<std::string>& DetectorKeys() {
+  static const std::vector<std::string> keys = {"quad_decimate",     "quad_sigma",  "refine_edges",
+                                                "decode_sharpening", "max_hamming", "threads"};
+  return keys;
+}
+
+void ReadNedPoint(const Block& b, Eigen::Vector3d* p) {
+  b.Double("north_m", &p->x());
+  b.Double("east_m", &p->y());
+  b.Double("down_m", &p->z());
+}
+
+void ReadEstimatorBlock(const Block& b, EstimatorSpec* out) {
+  EstimatorSpec& e = *out;
+  b.Enum<WlsLinearization>(
+      "linearization",
+      {{"paper_single", WlsLinearization::kPaperSingle}, {"iterated", WlsLinearization::kIterated}},
+      &e.linearization);
+  b.Int("max_wls_iterations", &e.max_wls_iterations);
+  b.Double("wls_step_tolerance_deg", &e.wls_step_tolerance_deg);
+  b.Int("l1", &e.l1);
+  b.Int("l2", &e.l2);
+  b.Enum<OverflightRectification>(
+      "rectification",
+      {{"mount_only", OverflightRectification::kMountOnly},
+       {"measured_attitude", OverflightRectification::kMeasuredAttitude}},
+      &e.rectification);
+  b.Double("fixed_point_tolerance_deg", &e.fixed_point_tolerance_deg);
+  b.Int("fixed_point_max_iterations", &e.fixed_point_max_iterations);
+  b.Double("initial_yaw_bias_deg", &e.initial_yaw_bias_deg);
+  b.Double("terrain_height_error_m", &e.terrain_height_error_m);
+  b.NameList("methods", EstimatorSpec::AllMethods(), &e.methods);
+}
+
+void ReadDetectorBlock(const Block& d, DetectorSpec* out) {
+  d.Double("quad_decimate", &out->quad_decimate);
+  d.Double("quad_sigma", &out->quad_sigma);
+  d.Bool("refine_edges", &out->refine_edges);
+  d.Double("decode_sharpening", &out->decode_sharpening);
+  d.Int("max_hamming", &out->max_hamming);
+  d.Int("threads", &out->threads);
+}
 
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::string text;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/renderer/image_io.h"
+
 struct apriltag_detector;
 
 namespace geoloc::renderer {
@@ -60,5 +62,11 @@ class AprilTagDetector {
   std::vector<std::unique_ptr<renderer::AprilTagFamily>> families_;
   apriltag_detector* detector_ = nullptr;
 };
+
+// The detector's input from an 8-bit image: the image itself when grey;
+// Rec. 601 luma, (299 R + 587 G + 114 B + 500) / 1000, of the first three
+// channels when colour; the first channel of grey + alpha. One formula for
+// rendered and recorded frames.
+std::vector<std::uint8_t> DetectorGrey(const renderer::ImageU8& image);
 
 }  // namespace geoloc::harness

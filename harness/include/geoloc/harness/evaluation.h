@@ -18,6 +18,17 @@
 
 namespace geoloc::harness {
 
+// What a run knows of the truth. A simulated flight knows all of it; a
+// recorded dataset (`geoloc estimate`) knows no camera pose, and the GOI and
+// target, the yaw bias and h only as far as its truth: gives them. Unknown
+// truth is not scored: the outputs leave its errors out.
+struct TruthKnown {
+  bool camera_pose = true;  // the analytic pixels (detections.csv in_view, truth_*_px)
+  bool points = true;       // the GOI's and the target's positions (target errors)
+  bool yaw_bias = true;     // delta psi (yaw_bias_error_deg)
+  bool h = true;            // h (h_error_m)
+};
+
 // The bearings and truth of one run, before any estimation.
 struct Observations {
   std::vector<FrameObservation> frames;             // every frame, in order
@@ -27,12 +38,18 @@ struct Observations {
   bool target_in_view = false;                      // at the shot frame
   estimator::Bearing target_bearing;                // at the shot frame
   double target_shot_time_s = 0.0;                  // frame time nearest to target.shot_time_s
+  TruthKnown truth_known;                           // what the scoring may use
 };
 
 // Observes every frame of `source` and undistorts the sightings into bearings.
 // `on_frame`, if set, is called after each frame (progress, saving frames).
 Observations CollectObservations(
     const scenes::Scenario& scenario, ObservationSource& source,
+    const std::function<void(const FrameObservation&)>& on_frame = nullptr);
+// The same for any frame timing: `shot_frame` is the single-shot frame's
+// index (the scenario's is the frame nearest target.shot_time_s).
+Observations CollectObservations(
+    const scenes::CameraIntrinsics& camera, int shot_frame, ObservationSource& source,
     const std::function<void(const FrameObservation&)>& on_frame = nullptr);
 
 // What one estimator made of one run, scored against the truth.
@@ -71,6 +88,7 @@ struct RunResult {
   int target_bearings = 0;
   std::vector<MethodResult> methods;         // in a fixed order: usual, paper, ...
   estimator::CalibrationResult calibration;  // the paper's, with the eq (16) trace
+  TruthKnown truth_known;                    // Observations::truth_known: what was scored
   const MethodResult* Find(const std::string& name) const;
 };
 

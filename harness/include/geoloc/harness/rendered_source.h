@@ -58,6 +58,8 @@ class RenderedObservationSource : public ObservationSource {
   const RenderedFrameStats& last_stats() const { return last_stats_; }
   const renderer::FrameRenderer& renderer() const { return *renderer_; }
   const RenderedSourceOptions& options() const { return options_; }  // families filled in
+  // The simulated navigation log the frames are matched to (--export-dataset).
+  const NavTimeline& navigation() const { return nav_; }
 
  private:
   PointSighting Sight(int tag_index, const std::vector<AprilTagDetection>& detections) const;

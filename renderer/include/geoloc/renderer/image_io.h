@@ -48,9 +48,23 @@ void CheckImageFormat(const std::string& path, const std::string& what);
 // The same test on bytes in memory: "png", "jpeg", or "" for anything else.
 std::string ImageFormatOf(const unsigned char* bytes, std::size_t size);
 
+// What an image file's header says, read without decoding a pixel.
+struct ImageFileInfo {
+  int width = 0;     // pixels
+  int height = 0;    // pixels
+  int channels = 0;  // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
+  int bits = 0;      // bits per channel value (8, 16, ...)
+};
+
+// The header of `path`, with the checks of ReadImageU8 (a regular file
+// under the cap, PNG or JPEG, a size within the caps), before any decoding.
+// Throws geoloc::scenes::InputError naming the path.
+ImageFileInfo ReadImageInfo(const std::string& path);
+
 // Reads an 8-bit image (tests, tools). Throws geoloc::scenes::InputError
 // naming the path when the file is not a regular file, is too large, claims
-// a size over the caps above or cannot be decoded.
+// a size over the caps above or cannot be decoded. A 16-bit file is scaled
+// to 8 bits by OpenImageIO (v * 255 / 65535, rounded).
 ImageU8 ReadImageU8(const std::string& path);
 
 }  // namespace geoloc::renderer

@@ -113,6 +113,8 @@ struct EstimatorSpec {
   bool Runs(const std::string& method) const {
     return std::find(methods.begin(), methods.end(), method) != methods.end();
   }
+  // Empty when valid; otherwise which estimator.KEY is wrong and how to fix it.
+  std::string Check() const;
 };
 
 // ---- The rendered world (`world:`) and image formation (`render:`). -------
@@ -134,6 +136,8 @@ struct DetectorSpec {
   double decode_sharpening = 0.25;  // sharpening of the decoded bits, >= 0
   int max_hamming = 0;              // detections needing more corrected bits are rejected, [0, 3]
   int threads = 1;                  // detector threads; only 1 (see scenario.cpp)
+  // Empty when valid; otherwise which detector.KEY is wrong and how to fix it.
+  std::string Check() const;
 };
 
 struct GroundSpec {

@@ -1,0 +1,93 @@
+#include "geoloc/harness/recorded_source.h"
+
+#include <algorithm>
+
+#include "geoloc/harness/source_config.h"
+#include "geoloc/scenes/input_file.h"
+
+namespace geoloc::harness {
+
+std::string RecordedSourceOptions::Check() const {
+  if (max_hamming < 0) return "detector max_hamming must be >= 0";
+  return detector.Check();
+}
+
+RecordedSourceOptions RecordedSourceOptionsFor(const Dataset& dataset) {
+  // The rendered mode's mapping of the detector block, on the dataset's view.
+  const RenderedSourceOptions rendered = RenderedSourceOptionsFor(ScenarioView(dataset), 0);
+  RecordedSourceOptions o;
+  o.detector = rendered.detector;
+  o.max_hamming = rendered.max_hamming;
+  return o;
+}
+
+RecordedObservationSource::RecordedObservationSource(const Dataset& dataset,
+                                                     const RecordedSourceOptions& options)
+    : dataset_(dataset), options_(options), nav_(dataset.navigation.records) {
+  if (const std::string bad = options_.Check(); !bad.empty()) {
+    throw scenes::InputError(dataset.manifest.path + ": " + bad);
+  }
+  // The families of the dataset's tags, in their order (as the rendered
+  // mode takes the world's).
+  options_.detector.families.clear();
+  for (const scenes::DatasetTag& t : dataset.manifest.tags) {
+    std::vector<std::string>& f = options_.detector.families;
+    if (std::find(f.begin(), f.end(), t.family) == f.end()) f.push_back(t.family);
+  }
+  try {
+    detector_ = std::make_unique<AprilTagDetector>(options_.detector);
+  } catch (const std::invalid_argument& e) {
+    throw scenes::InputError(dataset.manifest.path + ": tags: " + e.what());
+  }
+}
+
+RecordedObservationSource::~RecordedObservationSource() = default;
+
+PointSighting RecordedObservationSource::Sight(
+    int tag_index, const std::vector<AprilTagDetection>& detections) const {
+  const scenes::DatasetTag& tag = dataset_.manifest.tags[tag_index];
+  PointSighting s;
+  const AprilTagDetection* found = nullptr;
+  for (const AprilTagDetection& d : detections) {
+    if (d.family == tag.family && d.id == tag.id) found = &d;
+  }
+  if (!found) {
+    s.failure = "not_detected";
+  } else if (found->hamming > options_.max_hamming) {
+    s.failure = "high_hamming";
+  } else {
+    s.detected = true;
+    s.measured_px = found->centre_px;
+  }
+  return s;
+}
+
+FrameObservation RecordedObservationSource::Observe(int k) {
+  const DatasetFrame& frame = dataset_.frames[k];
+  FrameObservation f;
+  f.frame_index = k;
+  f.time_s = frame.time_s;
+  f.nav = nav_.At(frame.time_s + dataset_.time_offset_s);
+  renderer::ImageU8 image;
+  try {
+    image = renderer::ReadImageU8(frame.path);
+  } catch (const scenes::InputError& e) {
+    throw scenes::InputError(frame.where + ": frame " + frame.file + ": " + e.what());
+  }
+  const scenes::CameraIntrinsics& cam = dataset_.camera.intrinsics;
+  if (image.width != cam.width_px || image.height != cam.height_px) {  // changed since read
+    throw scenes::InputError(frame.where + ": frame " + frame.file + " is " +
+                             std::to_string(image.width) + " x " + std::to_string(image.height) +
+                             " pixels, but the calibration " + dataset_.camera.size_where +
+                             " is for " + std::to_string(cam.width_px) + " x " +
+                             std::to_string(cam.height_px));
+  }
+  const std::vector<std::uint8_t> grey = DetectorGrey(image);
+  const std::vector<AprilTagDetection> detections =
+      detector_->Detect(grey.data(), image.width, image.height);
+  f.goi = Sight(dataset_.manifest.goi_tag, detections);
+  f.target = Sight(dataset_.manifest.target_tag, detections);
+  return f;
+}
+
+}  // namespace geoloc::harness

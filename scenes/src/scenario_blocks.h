@@ -1,0 +1,26 @@
+#pragma once
+// Block readers of the scenario format that another format of geoloc_scenes
+// shares (private to geoloc_scenes): the dataset manifest
+// (docs/dataset-format.md) takes the scenario's `estimator:` and `detector:`
+// blocks with the same keys, defaults and messages.
+#include <string>
+#include <vector>
+
+#include "checked_yaml.h"
+#include "geoloc/scenes/scenario.h"
+
+namespace geoloc::scenes {
+
+// The keys of `estimator:` and `detector:` (docs/scenario-format.md).
+const std::vector<std::string>& EstimatorKeys();
+const std::vector<std::string>& DetectorKeys();
+
+// Read the keys present into `*out` (absent keys keep its values); value
+// ranges are EstimatorSpec::Check's and DetectorSpec::Check's.
+void ReadEstimatorBlock(const checked_yaml::Block& block, EstimatorSpec* out);
+void ReadDetectorBlock(const checked_yaml::Block& block, DetectorSpec* out);
+
+// north_m, east_m, down_m of a point block.
+void ReadNedPoint(const checked_yaml::Block& block, Eigen::Vector3d* p_in_nav);
+
+}  // namespace geoloc::scenes
