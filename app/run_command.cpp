@@ -17,6 +17,7 @@
 #include "exit_codes.h"
 #include "expectations.h"
 #include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/dataset.h"
 #include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/geo_exports.h"
@@ -35,7 +36,8 @@ namespace {
 
 struct RunArgs {
   std::string scenario_path, out_dir, mode = "auto", junit_path;
-  std::vector<std::string> expectations;  // --expect, as typed
+  std::string export_dir, export_log = "ned";  // --export-dataset, --export-log
+  std::vector<std::string> expectations;       // --expect, as typed
   ScenarioOverrides overrides;
   std::uint64_t seed = 1;
   bool save_frames = false;
@@ -122,6 +124,30 @@ int Run(const RunArgs& a) {
     return kExitBadInput;
   }
   if (a.save_frames) fs::create_directories(frames_dir);
+  // --export-dataset: claimed like --out, before the flight.
+  std::unique_ptr<harness::StagedDirectory> export_staged;
+  std::unique_ptr<harness::DatasetWriter> exporter;
+  if (!a.export_dir.empty()) {
+    if (!rendered) {
+      std::cerr
+          << "geoloc run: --export-dataset needs the rendered mode (a dataset holds frames)\n";
+      return kExitBadInput;
+    }
+    harness::RefuseDirectoryHoldingInputs(a.export_dir, inputs, "--export-dataset");
+    if (harness::PathWithin(a.export_dir, a.out_dir) ||
+        harness::PathWithin(a.out_dir, a.export_dir)) {
+      throw harness::OutputPathError("--export-dataset " + a.export_dir + " and --out " +
+                                     a.out_dir + " overlap; give two separate directories");
+    }
+    export_staged = std::make_unique<harness::StagedDirectory>(a.export_dir, "dataset.yaml",
+                                                               "--export-dataset");
+    harness::DatasetWriterOptions o;
+    if (a.export_log == "wgs84") {
+      o.position = harness::NavPositionColumns::kWgs84;
+      o.attitude_in_degrees = true;
+    }
+    exporter = std::make_unique<harness::DatasetWriter>(export_staged->staging(), o);
+  }
   Progress progress(source->frame_count(), "frames");
   double render_ms = 0, wait_ms = 0, detect_ms = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -136,6 +162,7 @@ int Run(const RunArgs& a) {
             std::snprintf(name, sizeof name, "frame_%06d.png", f.frame_index);
             renderer::WritePng((frames_dir / name).string(), rendered->last_frame().image);
           }
+          if (exporter) exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image);
         }
         progress.Update(f.frame_index + 1);
       });
@@ -195,6 +222,14 @@ int Run(const RunArgs& a) {
                              harness::FormatGeoExports(scenario, obs, result, provenance));
   }
   staged.Publish();
+  if (exporter) {
+    exporter->Finish(scenario, rendered->navigation(),
+                     std::string("exported by geoloc ") + kVersion + " (" + kSourceRevision +
+                         "), seed " + std::to_string(a.seed) + ":\n  " + CommandLine());
+    export_staged->Publish();
+    std::cout << "exported the flight as a dataset to " << a.export_dir << " (geoloc estimate "
+              << a.export_dir << " --out DIR)\n";
+  }
   if (junit) junit->Commit(JUnitReport(outcomes, JunitProperties(scenario, mode, a.seed)));
   const std::string frames = a.save_frames ? ",frames/" : "";
   if (!any_ok) {
@@ -234,6 +269,15 @@ CommandRunner AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd->add_flag("--save-frames", args->save_frames, "Also write the rendered frames as PNG");
+  cmd->add_option("--export-dataset", args->export_dir,
+                  "Also write the flight as a dataset (rendered frames, the navigation log the "
+                  "estimator saw, camera, mount, truth) for geoloc estimate; "
+                  "docs/dataset-format.md");
+  cmd->add_option("--export-log", args->export_log,
+                  "The exported log's columns: ned (north/east/down metres, radians: exact) or "
+                  "wgs84 (latitude/longitude/ellipsoidal height, degrees)")
+      ->check(CLI::IsMember({"ned", "wgs84"}))
+      ->capture_default_str();
   cmd->add_option("--expect", args->expectations,
                   "A bound on the result, 'METHOD.FIELD OP NUMBER' (OP: < <= > >= ==), e.g. "
                   "'joint_fused.horizontal_error_m < 6'; repeatable; exit 6 when one fails. "

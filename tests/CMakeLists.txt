@@ -37,6 +37,14 @@ add_test(NAME geoloc_cli_exports
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exports.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_exports)
 
+# Flight datasets: run --export-dataset, geoloc estimate on the export
+# against geoloc run, the dataset errors, the time offset
+# (docs/dataset-format.md).
+add_test(NAME geoloc_cli_dataset
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/dataset.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_dataset)
+set_tests_properties(geoloc_cli_dataset PROPERTIES TIMEOUT 900)
+
 # Interrupted work (SIGINT, SIGKILL at random points) resumes to the same
 # bytes and never leaves a half-written --out. Rendered Monte Carlo in the
 # release build; the sanitizer build, where rendering is slow, interrupts a

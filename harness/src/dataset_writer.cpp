@@ -115,10 +115,8 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
   os << "navigation:\n"
      << "  file: navigation.csv\n"
      << "  max_gap_s: " << Exact(std::max(1.0, 1.5 / s.sensors.gps_rate_hz)) << "\n"
-     << "  rate_hz: " << Exact(s.sensors.gps_rate_hz)
-     << "           # the GPS rate of eqs (10), (12)\n"
-     << "  speed_mps: " << Exact(s.flight.speed_mps)
-     << "       # the flight's nominal ground speed\n";
+     << "  rate_hz: " << Exact(s.sensors.gps_rate_hz) << "  # the GPS rate of eqs (10), (12)\n"
+     << "  speed_mps: " << Exact(s.flight.speed_mps) << "  # the flight's nominal ground speed\n";
   os << "camera:\n"
      << "  calibration: camera_info.yaml\n"
      << "  mount: " << (s.camera.mount == scenes::CameraMountKind::kForward ? "forward" : "side")
