@@ -52,6 +52,9 @@ CommandRunner AddMonteCarloCommand(CLI::App& app);
 // `geoloc run`: one flight end to end, with its output files.
 CommandRunner AddRunCommand(CLI::App& app);
 
+// `geoloc estimate`: a recorded flight dataset end to end, with run's outputs.
+CommandRunner AddEstimateCommand(CLI::App& app);
+
 // `geoloc render`: a scenario's camera frames as PNGs with JSON sidecars.
 CommandRunner AddRenderCommand(CLI::App& app);
 

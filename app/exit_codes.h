@@ -10,13 +10,13 @@ inline constexpr int kExitBadInput = 2;     // a file, field or option is wrong 
 inline constexpr int kExitEstimation = 3;   // ran, but estimation failed (outputs say why)
 inline constexpr int kExitCheckFailed = 4;  // `geoloc check`: a bound failed
 inline constexpr int kExitOutput = 5;       // an output could not be written (disk, permissions)
-inline constexpr int kExitExpectation = 6;  // `run --expect`: an expectation failed
+inline constexpr int kExitExpectation = 6;  // `run`/`estimate --expect`: an expectation failed
 inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM; resumable with --resume
 
 inline constexpr const char* kExitCodesHelp =
     "Exit codes: 0 success; 1 internal error (a bug: please report it); 2 bad input (a file, "
     "field or option; the message names it); 3 estimation failed; 4 a `check` bound failed; "
-    "5 an output could not be written; 6 a `run --expect` expectation failed; 130 interrupted "
+    "5 an output could not be written; 6 an --expect expectation failed; 130 interrupted "
     "(resume with --resume).";
 
 }  // namespace geoloc::app

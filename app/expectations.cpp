@@ -190,6 +190,26 @@ void CheckExpectationMethods(const std::vector<Expectation>& expectations,
   }
 }
 
+// The truth a field is scored against is known ("" when it is), else what is missing.
+std::string MissingTruth(const std::string& field, const harness::TruthKnown& known) {
+  if (field == "ok") return "";
+  if (field == "yaw_bias_error_deg" || field == "abs_yaw_bias_error_deg") {
+    return known.yaw_bias ? "" : "truth.yaw_bias_deg";
+  }
+  if (field == "h_error_m" || field == "abs_h_error_m") return known.h ? "" : "truth.h_m";
+  return known.points ? "" : "truth.goi and truth.target";
+}
+
+void CheckExpectationTruth(const std::vector<Expectation>& expectations,
+                           const harness::TruthKnown& known) {
+  for (const Expectation& x : expectations) {
+    if (const std::string missing = MissingTruth(x.field, known); !missing.empty()) {
+      Bad(x.Name(), x.field + " is scored against the truth, and the dataset has no " + missing +
+                        "; only 'ok' and the fields of the truth it gives can be checked");
+    }
+  }
+}
+
 ExpectationOutcome EvaluateExpectation(const Expectation& x, const harness::RunResult& result) {
   ExpectationOutcome o;
   o.expectation = x;
@@ -200,6 +220,9 @@ ExpectationOutcome EvaluateExpectation(const Expectation& x, const harness::RunR
     o.detail = x.method + " failed (" + m->reason + ")";
   } else if (IsCalibrationField(x.field) && !m->calibrates) {
     o.detail = x.method + " does not estimate the yaw bias and h";
+  } else if (const std::string missing = MissingTruth(x.field, result.truth_known);
+             !missing.empty()) {
+    o.detail = "not scored: no " + missing;
   } else {
     o.measured = true;
     o.value = FieldValue(x.field, *m);
@@ -214,7 +237,8 @@ std::string FormatOutcome(const ExpectationOutcome& o) {
 }
 
 std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
-                        const std::vector<std::pair<std::string, std::string>>& properties) {
+                        const std::vector<std::pair<std::string, std::string>>& properties,
+                        const std::string& suite) {
   using harness::XmlEscape;
   const auto failures = std::count_if(outcomes.begin(), outcomes.end(),
                                       [](const ExpectationOutcome& o) { return !o.passed; });
@@ -223,7 +247,7 @@ std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
                              std::to_string(failures) + "\" errors=\"0\"";
   os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
      << "<testsuites name=\"geoloc\" " << counts << ">\n"
-     << "  <testsuite name=\"geoloc run\" " << counts << " skipped=\"0\">\n"
+     << "  <testsuite name=\"" << XmlEscape(suite) << "\" " << counts << " skipped=\"0\">\n"
      << "    <properties>\n";
   for (const auto& [name, value] : properties) {
     os << "      <property name=\"" << XmlEscape(name) << "\" value=\"" << XmlEscape(value)
@@ -232,8 +256,8 @@ std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
   os << "    </properties>\n";
   for (const ExpectationOutcome& o : outcomes) {
     const std::string name = XmlEscape(o.expectation.Name());
-    os << "    <testcase classname=\"geoloc run." << XmlEscape(o.expectation.method) << "\" name=\""
-       << name << "\">\n";
+    os << "    <testcase classname=\"" << XmlEscape(suite + "." + o.expectation.method)
+       << "\" name=\"" << name << "\">\n";
     if (o.passed) {
       os << "      <system-out>" << XmlEscape(o.detail) << "</system-out>\n";
     } else {

@@ -42,6 +42,11 @@ std::string SignedBoundNote(const Expectation& expectation);
 void CheckExpectationMethods(const std::vector<Expectation>& expectations,
                              const std::vector<std::string>& selected);
 
+// Throws scenes::InputError when an expectation needs truth that is not
+// known (a dataset without truth: or part of it); `ok` needs none.
+void CheckExpectationTruth(const std::vector<Expectation>& expectations,
+                           const harness::TruthKnown& known);
+
 struct ExpectationOutcome {
   Expectation expectation;
   bool passed = false;
@@ -51,18 +56,21 @@ struct ExpectationOutcome {
 };
 
 // A failed method fails its expectations (only `ok` is measured: 0); a
-// calibration field of a method that does not calibrate fails too.
+// calibration field of a method that does not calibrate fails too, as does
+// a field whose truth the run does not know (result.truth_known).
 ExpectationOutcome EvaluateExpectation(const Expectation& expectation,
                                        const harness::RunResult& result);
 
 // "PASS joint_fused.horizontal_error_m < 6: measured 1.234".
 std::string FormatOutcome(const ExpectationOutcome& outcome);
 
-// A JUnit XML report: testsuite "geoloc run", one testcase per expectation,
+// A JUnit XML report: testsuite `suite` ("geoloc run", "geoloc estimate"),
+// one testcase per expectation,
 // a <failure> with the measured value for each that failed. `properties`
 // (scenario, seed, ...) go in the suite's <properties>. No times, so the
 // report of a scenario and seed is the same bytes every run.
 std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
-                        const std::vector<std::pair<std::string, std::string>>& properties);
+                        const std::vector<std::pair<std::string, std::string>>& properties,
+                        const std::string& suite = "geoloc run");
 
 }  // namespace geoloc::app

@@ -22,12 +22,11 @@ int main(int argc, char** argv) {
                        std::string("geoloc ") + kVersion + " (" + kSourceRevision + ")",
                        "Print the version and source revision, and exit");
   // Each runner returns -1 when its subcommand was not the one parsed.
-  const std::vector<CommandRunner> commands = {
-      AddMonteCarloCommand(app),
-      AddRunCommand(app),
-      AddRenderCommand(app),
-      AddCheckCommand(app),
-  };
+  std::vector<CommandRunner> commands;
+  for (CommandRunner (*add)(CLI::App&) : {AddMonteCarloCommand, AddRunCommand, AddEstimateCommand,
+                                          AddRenderCommand, AddCheckCommand}) {
+    commands.push_back(add(app));
+  }
   for (int i = 0; i < argc; ++i) {
     CommandLine() += (i ? " " : "") + std::string(i == 0 ? "geoloc" : argv[i]);
   }

@@ -324,10 +324,12 @@ scenes::Maneuver ManeuverFromTrack(const std::vector<estimator::NavMeasurement>&
   const double across = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
   const bool straight = across < 0.1 * along;
   if (why) {
-    *why = "from the track: its positions spread " + Num(along) +
-           " m (rms) along their main axis "
-           "and " +
-           Num(across) + " m across, " + (straight ? "a straight line" : "a turn");
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "from the track: its positions spread %.4g m (rms) along their main axis and "
+                  "%.3g m across, %s",
+                  along, across, straight ? "a straight line" : "a turn");
+    *why = buf;
   }
   return straight ? scenes::Maneuver::kOverflight : scenes::Maneuver::kLoiter;
 }

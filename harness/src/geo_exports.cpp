@@ -100,14 +100,17 @@ Json TrackFeature(const scenes::Scenario& s, const Observations& obs, const RunP
   return Feature({{"type", "LineString"}, {"coordinates", line}}, props);
 }
 
-Json EstimateProperties(const MethodResult& m) {
+// `scored`: the target's truth is known (else no error is written).
+Json EstimateProperties(const MethodResult& m, bool scored) {
   Json props;
   props["role"] = "target_estimate";
   props["truth"] = false;
   props["method"] = m.name;
   const Eigen::Vector3d& e = m.target_error_ned_m;
-  props["error_ned_m"] = Json::array({e.x(), e.y(), e.z()});
-  props["horizontal_error_m"] = std::hypot(e.x(), e.y());
+  if (scored) {
+    props["error_ned_m"] = Json::array({e.x(), e.y(), e.z()});
+    props["horizontal_error_m"] = std::hypot(e.x(), e.y());
+  }
   if (UsableCovariance(m)) {
     const HorizontalEllipse el = EllipseFromCovariance(m.target_covariance_ned_m2);
     props["error_ellipse"] = {{"sigma", 1},
@@ -129,13 +132,14 @@ std::string GeoJson(const scenes::Scenario& s, const Observations& obs, const Ru
   const std::pair<const char*, const Eigen::Vector3d*> truths[] = {{"goi", &s.goi.p_in_nav},
                                                                    {"target", &s.target.p_in_nav}};
   for (const auto& [role, p_in_nav] : truths) {
+    if (!obs.truth_known.points) break;  // a dataset without truth
     features.push_back(Feature(PointGeometry(Wgs84FromNed(s.geodetic_origin, *p_in_nav)),
                                {{"role", role}, {"truth", true}}));
   }
   for (const MethodResult& m : result.methods) {
     if (!m.ok) continue;
     features.push_back(Feature(PointGeometry(Wgs84FromNed(s.geodetic_origin, m.target_in_nav)),
-                               EstimateProperties(m)));
+                               EstimateProperties(m, obs.truth_known.points)));
   }
   Json fc;
   fc["type"] = "FeatureCollection";
@@ -174,15 +178,15 @@ std::string KmlPoint(const Wgs84& w) {
          KmlCoordinates(w) + "</coordinates>\n      </Point>\n";
 }
 
-KmlData KmlEstimateData(const MethodResult& m) {
+KmlData KmlEstimateData(const MethodResult& m, bool scored) {
   const Eigen::Vector3d& e = m.target_error_ned_m;
-  KmlData d = {{"role", "target_estimate"},
-               {"truth", "false"},
-               {"method", m.name},
-               {"error_north_m", Fixed(e.x(), 4)},
-               {"error_east_m", Fixed(e.y(), 4)},
-               {"error_down_m", Fixed(e.z(), 4)},
-               {"horizontal_error_m", Fixed(std::hypot(e.x(), e.y()), 4)}};
+  KmlData d = {{"role", "target_estimate"}, {"truth", "false"}, {"method", m.name}};
+  if (scored) {
+    d.emplace_back("error_north_m", Fixed(e.x(), 4));
+    d.emplace_back("error_east_m", Fixed(e.y(), 4));
+    d.emplace_back("error_down_m", Fixed(e.z(), 4));
+    d.emplace_back("horizontal_error_m", Fixed(std::hypot(e.x(), e.y()), 4));
+  }
   if (UsableCovariance(m)) {
     const HorizontalEllipse el = EllipseFromCovariance(m.target_covariance_ned_m2);
     d.emplace_back("ellipse_semi_major_m", Fixed(el.semi_major_m, 4));
@@ -225,13 +229,16 @@ std::string Kml(const scenes::Scenario& s, const Observations& obs, const RunRes
                   "), seed " + std::to_string(p.seed) + ".")
      << "</description>\n";
   if (obs.frames.size() >= 2) KmlTrack(os, s, obs);
-  KmlPlacemark(os, "truth_goi", "GOI (truth)", {{"role", "goi"}, {"truth", "true"}},
-               KmlPoint(Wgs84FromNed(s.geodetic_origin, s.goi.p_in_nav)));
-  KmlPlacemark(os, "truth_target", "target (truth)", {{"role", "target"}, {"truth", "true"}},
-               KmlPoint(Wgs84FromNed(s.geodetic_origin, s.target.p_in_nav)));
+  if (obs.truth_known.points) {  // a dataset may have no truth
+    KmlPlacemark(os, "truth_goi", "GOI (truth)", {{"role", "goi"}, {"truth", "true"}},
+                 KmlPoint(Wgs84FromNed(s.geodetic_origin, s.goi.p_in_nav)));
+    KmlPlacemark(os, "truth_target", "target (truth)", {{"role", "target"}, {"truth", "true"}},
+                 KmlPoint(Wgs84FromNed(s.geodetic_origin, s.target.p_in_nav)));
+  }
   for (const MethodResult& m : result.methods) {
     if (!m.ok) continue;
-    KmlPlacemark(os, "estimate_" + m.name, m.name + " estimate", KmlEstimateData(m),
+    KmlPlacemark(os, "estimate_" + m.name, m.name + " estimate",
+                 KmlEstimateData(m, obs.truth_known.points),
                  KmlPoint(Wgs84FromNed(s.geodetic_origin, m.target_in_nav)));
   }
   os << "  </Document>\n</kml>\n";

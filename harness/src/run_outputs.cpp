@@ -18,11 +18,14 @@ namespace {
 
 using geometry::RadToDeg;
 
+// `truth_pixels`: false for recorded frames, whose true camera pose is not
+// known: in_view, the truth pixel and the error are left empty.
 void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
-              const PointSighting& s) {
-  os << f.frame_index << ',' << f.time_s << ',' << object << ',' << s.in_view << ',' << s.detected
-     << ',' << s.failure << ',';
-  if (s.in_view) {
+              const PointSighting& s, bool truth_pixels) {
+  os << f.frame_index << ',' << f.time_s << ',' << object << ',';
+  if (truth_pixels) os << s.in_view;
+  os << ',' << s.detected << ',' << s.failure << ',';
+  if (s.in_view && truth_pixels) {
     os << s.truth_px.x() << ',' << s.truth_px.y();
   } else {
     os << ',';
@@ -30,7 +33,7 @@ void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
   os << ',';
   if (s.detected) {
     os << s.measured_px.x() << ',' << s.measured_px.y() << ',';
-    if (s.in_view) os << (s.measured_px - s.truth_px).norm();
+    if (s.in_view && truth_pixels) os << (s.measured_px - s.truth_px).norm();
   } else {
     os << ",,";
   }
@@ -51,8 +54,8 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     os << "frame,time_s,object,in_view,detected,failure,truth_u_px,truth_v_px,detected_u_px,"
           "detected_v_px,error_px\n";
     for (const FrameObservation& f : obs.frames) {
-      Sighting(os, f, "goi", f.goi);
-      Sighting(os, f, "target", f.target);
+      Sighting(os, f, "goi", f.goi, obs.truth_known.camera_pose);
+      Sighting(os, f, "target", f.target, obs.truth_known.camera_pose);
     }
     out.detections_csv = os.str();
   }
@@ -90,9 +93,15 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   j["version"] = provenance.version;
   j["source_revision"] = provenance.source_revision;
   j["seed"] = provenance.seed;
-  j["truth"] = {{"target_in_nav_m", Vec(scenario.target.p_in_nav)},
-                {"yaw_bias_deg", scenario.sensors.yaw_bias_deg},
-                {"h_m", -scenario.flight.altitude_m - scenario.goi.p_in_nav.z()}};
+  // Only what is known of the truth is written, and scored (a recorded
+  // dataset may give none of it).
+  const TruthKnown& known = obs.truth_known;
+  const double true_h_m = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
+  nlohmann::json truth = nlohmann::json::object();
+  if (known.points) truth["target_in_nav_m"] = Vec(scenario.target.p_in_nav);
+  if (known.yaw_bias) truth["yaw_bias_deg"] = scenario.sensors.yaw_bias_deg;
+  if (known.h) truth["h_m"] = true_h_m;
+  if (!truth.empty()) j["truth"] = truth;
   j["frame"] = "NED metres from geodetic_origin; h = z_p - z_v (paper sign, < 0 below the UAV)";
   for (const MethodResult& m : result.methods) {
     nlohmann::json b;
@@ -107,13 +116,13 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
                            {"longitude_deg", w.longitude_deg},
                            {"height_m", w.height_m},
                            {"height_datum", "WGS84 ellipsoid"}};
-      b["target_error_ned_m"] = Vec(m.target_error_ned_m);
+      if (known.points) b["target_error_ned_m"] = Vec(m.target_error_ned_m);
       b["capped"] = m.capped;
       if (m.calibrates) {
         b["yaw_bias_deg"] = m.yaw_bias_deg;
         b["h_m"] = m.h_m;
-        b["yaw_bias_error_deg"] = m.yaw_bias_error_deg;
-        b["h_error_m"] = m.h_error_m;
+        if (known.yaw_bias) b["yaw_bias_error_deg"] = m.yaw_bias_error_deg;
+        if (known.h) b["h_error_m"] = m.h_error_m;
       }
     }
     j["methods"][m.name] = b;
@@ -149,7 +158,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   md << "Scenario `" << scenario.source_path << "`, " << mode << " frames: " << obs.frames_flown
      << " flown, GOI seen in " << result.goi_bearings << ", target in " << result.target_bearings
      << "; single shot at t = " << obs.target_shot_time_s << " s.\n\n"
-     << "| method | δψ̂, deg | ĥ, m | target north err, m | east err, m | up err, m |\n"
+     << (known.points
+             ? "| method | δψ̂, deg | ĥ, m | target north err, m | east err, m | up err, m |\n"
+             : "| method | δψ̂, deg | ĥ, m | target north, m | east, m | down, m |\n")
      << "|---|---|---|---|---|---|\n";
   for (const MethodResult& m : result.methods) {
     md << "| " << m.name << " | ";
@@ -162,11 +173,20 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     } else {
       md << "— | — | ";
     }
-    md << m.target_error_ned_m.x() << " | " << m.target_error_ned_m.y() << " | "
-       << 0.0 - m.target_error_ned_m.z() << " |\n";
+    // With no truth, the estimate itself (NED from geodetic_origin).
+    const Eigen::Vector3d& e = known.points ? m.target_error_ned_m : m.target_in_nav;
+    md << e.x() << " | " << e.y() << " | " << (known.points ? 0.0 - e.z() : e.z()) << " |\n";
   }
-  md << "\nTruth: δψ = " << scenario.sensors.yaw_bias_deg
-     << " deg, h = " << -scenario.flight.altitude_m - scenario.goi.p_in_nav.z() << " m.\n";
+  std::ostringstream t;
+  t << std::fixed << std::setprecision(2);
+  if (known.yaw_bias) t << "δψ = " << scenario.sensors.yaw_bias_deg << " deg";
+  if (known.h) t << (known.yaw_bias ? ", " : "") << "h = " << true_h_m << " m";
+  md << "\n";
+  if (!t.str().empty()) md << "Truth: " << t.str() << ".\n";
+  if (!known.points) {
+    md << "No target truth: the table gives the estimates (NED metres from the origin), "
+          "unscored.\n";
+  }
   out.report_md = md.str();
   return out;
 }

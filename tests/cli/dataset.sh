@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Flight datasets end to end (docs/dataset-format.md): `geoloc run
-# --export-dataset` writes a rendered flight as a dataset.
+# --export-dataset` writes a rendered flight as a dataset; `geoloc estimate`
+# on it gives run's delta psi, h and every target estimate (to 1e-9; in fact
+# the same bits), also with the camera given as OpenCV FileStorage YAML; a
+# dataset without truth; the bundled example estimates.
 #   dataset.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
 set -u
 geoloc="$1"; src="$2"; work="$3"
@@ -24,6 +27,31 @@ run() {
   ok "$name (exit $rc)"
 }
 
+# same_estimates NAME A.json B.json: every method's delta psi, h and target
+# in A and B agree to 1e-9 (and some method located the target).
+same_estimates() {
+  if "$py" - "$2" "$3" <<'EOF'; then ok "$1: delta psi, h, targets agree to 1e-9"; else fail "$1"; fi
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a['methods'].keys() == b['methods'].keys(), (a['methods'].keys(), b['methods'].keys())
+assert any(m['ok'] for m in a['methods'].values()), 'no method succeeded'
+worst = 0.0
+for name, m in a['methods'].items():
+    n = b['methods'][name]
+    assert m['ok'] == n['ok'], name
+    if not m['ok']:
+        continue
+    pairs = list(zip(m['target_in_nav_m'], n['target_in_nav_m']))
+    for key in ('yaw_bias_deg', 'h_m'):
+        if key in m:
+            pairs.append((m[key], n[key]))
+    for x, y in pairs:
+        worst = max(worst, abs(x - y))
+        assert abs(x - y) <= 1e-9, (name, x, y)
+print('    largest difference %g' % worst)
+EOF
+}
+
 tags="$src/scenes/tags/overflight_tags.yaml"
 # Small frames and one sample per pixel keep the rendering quick (a few s).
 small=(--set camera.width_px=320 --set camera.height_px=240 --set render.spp=1)
@@ -44,13 +72,86 @@ assert len(frames) - 1 == est['frames'], (len(frames), est['frames'])
 assert nav[0] == ['time_s', 'north_m', 'east_m', 'down_m', 'yaw_rad', 'pitch_rad', 'roll_rad'], nav[0]
 assert float(nav[-1][0]) >= float(frames[-1][1]), 'the log ends before the last frame'
 EOF
-# The export is refused where it would overwrite an input or overlap --out,
-# and in the synthetic mode (no frames), before anything is written.
+# The export is refused where it would overlap --out, and in the synthetic
+# mode (no frames), before anything is written.
 run export_inside_out $BAD_INPUT -- run "$tags" "${small[@]}" --out "$work/o2" \
   --export-dataset "$work/o2/ds"
 run export_synthetic $BAD_INPUT -- run "$tags" --mode synthetic --out "$work/o3" \
   --export-dataset "$work/ds3"
 for p in "$work/o2" "$work/o3" "$work/ds3"; do [ -e "$p" ] && fail "$p was written"; done
+
+# --- estimate on the export: run's results -------------------------------------------
+run estimate 0 -- estimate "$work/ds" --out "$work/est"
+same_estimates estimate "$work/run/estimate.json" "$work/est/estimate.json"
+# The same measurements, line for line: the frames matched to the log by
+# time give run's navigation states, the detector run's pixels.
+if cmp -s "$work/run/measurements.csv" "$work/est/measurements.csv"; then
+  ok "estimate: measurements.csv is run's"
+else
+  fail "estimate: measurements.csv differs from run's"
+  diff "$work/run/measurements.csv" "$work/est/measurements.csv" | head -5
+fi
+# The camera as OpenCV FileStorage YAML, written here from the exported
+# camera_info's numbers: the same camera, the same results.
+"$py" - "$work/ds/camera_info.yaml" "$work/opencv.yaml" <<'EOF'
+import re, sys
+text = open(sys.argv[1]).read()
+data = lambda key: re.search(key + r':\n  rows: \d+\n  cols: \d+\n  data: \[([^]]*)\]', text).group(1)
+size = lambda key: re.search(key + r': (\d+)', text).group(1)
+open(sys.argv[2], 'w').write(
+    '%YAML:1.0\n---\n'
+    'image_width: ' + size('image_width') + '\nimage_height: ' + size('image_height') + '\n'
+    'camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n'
+    '   data: [ ' + data('camera_matrix') + ' ]\n'
+    'distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n'
+    '   data: [ ' + data('distortion_coefficients') + ' ]\n')
+EOF
+run estimate_opencv_camera 0 -- estimate "$work/ds" --camera "$work/opencv.yaml" --out "$work/est_cv"
+same_estimates estimate_opencv_camera "$work/run/estimate.json" "$work/est_cv/estimate.json"
+# --expect and --junit as run has them.
+run estimate_expect 0 -- estimate "$work/ds" --out "$work/est_x" --junit "$work/est.xml" \
+  --expect 'paper.ok == 1' --expect 'joint_fused.horizontal_error_m < 100'
+if "$py" -c "import sys, xml.etree.ElementTree as E; s = E.parse(sys.argv[1]).getroot()[0]
+assert s.get('name') == 'geoloc estimate' and s.get('tests') == '2' and s.get('failures') == '0'" \
+  "$work/est.xml"; then ok "estimate: JUnit report"; else fail "estimate: JUnit report"; fi
+
+# --- a dataset without truth: estimates, nothing scored ---------------------------------
+rm -rf "$work/ds_notruth"; cp -r "$work/ds" "$work/ds_notruth"
+"$py" - "$work/ds_notruth/dataset.yaml" <<'EOF'
+import sys
+p = sys.argv[1]
+lines = open(p).read().split('\n')
+cut = next(i for i, l in enumerate(lines) if l.startswith('truth:'))
+text = '\n'.join(lines[:cut]) + '\n'
+open(p, 'w').write(text.replace('methods: [usual, terrain, paper, joint, joint_fused]',
+                                'methods: [paper, joint, joint_fused]'))
+EOF
+run estimate_no_truth 0 -- estimate "$work/ds_notruth" --out "$work/est_nt"
+if "$py" - "$work/est_nt/estimate.json" "$work/est/estimate.json" <<'EOF'; then ok "no truth: the same estimates, no errors"; else fail "no truth"; fi
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert 'truth' not in a
+for name, m in a['methods'].items():
+    assert m['ok'] and 'target_error_ned_m' not in m and 'h_error_m' not in m, name
+    assert m['target_in_nav_m'] == b['methods'][name]['target_in_nav_m'], name
+EOF
+run expect_without_truth $BAD_INPUT -- estimate "$work/ds_notruth" --out "$work/est_nt2" \
+  --expect 'paper.horizontal_error_m < 5'
+grep -q "the dataset has no truth.goi and truth.target" "$work/expect_without_truth.log" ||
+  fail "expect_without_truth: message"
+[ -e "$work/est_nt2" ] && fail "expect_without_truth: $work/est_nt2 was written"
+
+# --- the bundled example: a WGS84 log in degrees, ROS camera_info, and the
+# maneuver, the log's rate and the speed left to the track ---------------------------------
+run example 0 -- estimate "$src/scenes/datasets/overflight-small" --out "$work/est_example" \
+  --expect 'paper.ok == 1' --expect 'paper.abs_h_error_m < 2'
+if "$py" - "$work/est_example/estimate.json" <<'EOF'; then ok "example: taken from the track"; else fail "example"; fi
+import json, sys
+d = json.load(open(sys.argv[1]))['dataset']
+assert d['maneuver'] == 'overflight' and d['maneuver_source'].startswith('from the track'), d
+assert d['navigation_rate_hz'] == 4 and d['calibration_format'] == 'ros_camera_info', d
+assert abs(d['speed_mps'] - 3.44) < 0.05, d['speed_mps']
+EOF
 
 if [ "$failures" -gt 0 ]; then echo "$failures dataset check(s) failed"; exit 1; fi
 echo "all dataset checks passed"

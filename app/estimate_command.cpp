@@ -1,0 +1,211 @@
+// `geoloc estimate`: a recorded (or exported) flight dataset end to end
+// (docs/dataset-format.md). The frames are decoded and their AprilTags
+// detected, each frame is matched to the navigation log by time, and the
+// calibration and geolocation stages of `geoloc run` (the same harness code)
+// locate the target; the outputs are `run`'s, scored against the dataset's
+// truth when it has one.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "commands.h"
+#include "exit_codes.h"
+#include "expectations.h"
+#include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/dataset.h"
+#include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/geo_exports.h"
+#include "geoloc/harness/recorded_source.h"
+#include "geoloc/harness/run_outputs.h"
+#include "geoloc/version.h"
+#include "progress.h"
+
+namespace geoloc::app {
+namespace {
+
+struct EstimateArgs {
+  std::string dataset, out_dir, junit_path;
+  std::string frames_file, navigation_file, camera_file;  // override the manifest's files
+  std::vector<std::string> sets;                          // --set on the manifest
+  std::vector<std::string> expectations;                  // --expect, as typed
+};
+
+// What estimate.json says of the dataset beside run's keys: the files, and
+// where each derived value came from.
+nlohmann::json DatasetBlock(const harness::Dataset& d) {
+  nlohmann::json j;
+  j["manifest"] = d.manifest.path;
+  j["frames_file"] = d.frames_path;
+  j["navigation_file"] = d.navigation.path;
+  j["calibration_file"] = d.calibration_path;
+  j["calibration_format"] = scenes::CalibrationFormatName(d.camera.format);
+  j["maneuver"] = d.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
+  j["maneuver_source"] = d.maneuver_source;
+  j["navigation_rate_hz"] = d.nav_rate_hz;
+  j["navigation_rate_source"] = d.nav_rate_source;
+  j["speed_mps"] = d.speed_mps;
+  j["speed_source"] = d.speed_source;
+  j["origin_source"] = d.origin_source;
+  j["first_record_time_s"] = d.navigation.first_record_time_s;
+  return j;
+}
+
+int Estimate(const EstimateArgs& a) {
+  std::vector<Expectation> expectations;
+  for (const std::string& text : a.expectations) {
+    expectations.push_back(ParseExpectation(text, scenes::EstimatorSpec::AllMethods()));
+    if (const std::string note = SignedBoundNote(expectations.back()); !note.empty()) {
+      std::cerr << "geoloc estimate: note: " << note << "\n";
+    }
+  }
+  harness::DatasetReadOptions read;
+  read.frames_file = a.frames_file;
+  read.navigation_file = a.navigation_file;
+  read.calibration_file = a.camera_file;
+  read.overrides = a.sets;
+  const harness::Dataset dataset = harness::ReadDataset(a.dataset, read);
+  const scenes::Scenario view = harness::ScenarioView(dataset);
+  const harness::TruthKnown known = harness::TruthKnownOf(dataset);
+  CheckExpectationMethods(expectations, view.estimator.methods);
+  CheckExpectationTruth(expectations, known);
+
+  // Outputs claimed before any frame is decoded; none may overwrite an input.
+  const std::vector<std::string> inputs = dataset.InputPaths();
+  harness::RefuseDirectoryHoldingInputs(a.out_dir, inputs, "--out");
+  std::optional<harness::StagedFile> junit;
+  if (!a.junit_path.empty()) {
+    harness::RefuseOverwritingInputs(a.junit_path, inputs, "--junit");
+    if (harness::PathWithin(a.junit_path, a.out_dir)) {
+      throw harness::OutputPathError("--junit " + a.junit_path + " is inside --out " + a.out_dir +
+                                     ", which is replaced as a whole; write it elsewhere");
+    }
+    junit.emplace(a.junit_path, "--junit");
+  }
+  harness::StagedDirectory staged(a.out_dir, "report.md", "--out");
+
+  harness::RecordedObservationSource source(dataset, harness::RecordedSourceOptionsFor(dataset));
+  Progress progress(source.frame_count(), "frames");
+  const auto start = std::chrono::steady_clock::now();
+  harness::Observations obs = harness::CollectObservations(
+      view.camera.intrinsics, dataset.shot_frame, source,
+      [&](const harness::FrameObservation& f) { progress.Update(f.frame_index + 1); });
+  obs.truth_known = known;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const harness::RunResult result = harness::EstimateAndScore(view, obs, 0);
+
+  std::cout << "geoloc estimate: " << view.name << " (" << dataset.maneuver_source << ": "
+            << (dataset.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter")
+            << "), " << obs.frames_flown << " frames in " << seconds << " s, GOI seen in "
+            << result.goi_bearings << ", target in " << result.target_bearings << "\n"
+            << "  navigation: " << dataset.nav_rate_hz << " Hz (" << dataset.nav_rate_source
+            << "), " << dataset.speed_mps << " m/s (" << dataset.speed_source << ")\n";
+  bool any_ok = false;
+  for (const harness::MethodResult& m : result.methods) {
+    if (!m.ok) {
+      std::cout << "  " << m.name << ": FAILED (" << m.reason << "): " << m.message << "\n";
+      continue;
+    }
+    any_ok = any_ok || m.calibrates;
+    std::printf("  %-12s", m.name.c_str());
+    if (m.calibrates) std::printf(" yaw bias %7.2f deg, h %7.2f m,", m.yaw_bias_deg, m.h_m);
+    const Eigen::Vector3d& p = m.target_in_nav;
+    std::printf(" target N %8.2f E %8.2f D %7.2f m", p.x(), p.y(), p.z());
+    if (known.points) {
+      std::printf(" (err N %6.2f E %6.2f U %5.2f)", m.target_error_ned_m.x(),
+                  m.target_error_ned_m.y(), 0.0 - m.target_error_ned_m.z());
+    }
+    std::printf("\n");
+  }
+  std::string failure;
+  if (!any_ok) {
+    failure = "no method calibrated and located the target";
+    for (const harness::MethodResult& m : result.methods) {
+      if (!m.ok) {
+        failure += "; " + m.name + ": " + m.message;
+        break;
+      }
+    }
+  }
+  std::vector<ExpectationOutcome> outcomes;
+  bool expectations_met = true;
+  for (const Expectation& x : expectations) {
+    outcomes.push_back(EvaluateExpectation(x, result));
+    std::cout << "  expect " << FormatOutcome(outcomes.back()) << "\n";
+    expectations_met = expectations_met && outcomes.back().passed;
+  }
+  const harness::RunProvenance provenance{kVersion, kSourceRevision, 0};
+  harness::RunOutputs outputs =
+      harness::FormatRunOutputs(view, obs, result, "recorded", failure, provenance);
+  if (!outputs.estimate_json.empty()) {
+    nlohmann::json j = nlohmann::json::parse(outputs.estimate_json);
+    j["dataset"] = DatasetBlock(dataset);
+    outputs.estimate_json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  }
+  harness::WriteRunOutputs(staged.staging(), outputs);
+  if (any_ok) {
+    harness::WriteGeoExports(staged.staging(),
+                             harness::FormatGeoExports(view, obs, result, provenance));
+  }
+  staged.Publish();
+  if (junit) {
+    junit->Commit(JUnitReport(outcomes,
+                              {{"dataset", dataset.manifest.path},
+                               {"mode", "recorded"},
+                               {"version", kVersion},
+                               {"source_revision", kSourceRevision}},
+                              "geoloc estimate"));
+  }
+  if (!any_ok) {
+    std::cerr << "geoloc estimate: " << failure << "\nwrote " << a.out_dir
+              << "/{detections.csv,measurements.csv,report.md} marked FAILED (no estimate.json)\n";
+    return kExitEstimation;
+  }
+  std::cout << "wrote " << a.out_dir
+            << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
+               "target.cot.xml,report.md}"
+            << (junit ? " and " + a.junit_path : "") << "\n";
+  if (!expectations_met) {
+    std::cerr << "geoloc estimate: an expectation failed (see above)\n";
+    return kExitExpectation;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner AddEstimateCommand(CLI::App& app) {
+  auto args = std::make_shared<EstimateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "estimate",
+      "A recorded flight dataset: detect, calibrate, locate the target, score against its truth; "
+      "write run's outputs (docs/dataset-format.md)");
+  cmd->add_option("dataset", args->dataset,
+                  "Dataset directory (holding dataset.yaml) or the manifest file")
+      ->required();
+  cmd->add_option("--out", args->out_dir, "Output directory")->required();
+  cmd->add_option("--frames", args->frames_file, "Frame list to use instead of the manifest's");
+  cmd->add_option("--navigation", args->navigation_file,
+                  "Navigation log to use instead of the manifest's");
+  cmd->add_option("--camera", args->camera_file,
+                  "Camera calibration (ROS camera_info or OpenCV YAML) instead of the manifest's");
+  cmd->add_option("--set", args->sets, "Override a manifest field: path.to.key=value")->take_all();
+  cmd->add_option("--expect", args->expectations,
+                  "A bound on the result, 'METHOD.FIELD OP NUMBER', as for geoloc run; error "
+                  "fields need the dataset's truth")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
+  cmd->add_option("--junit", args->junit_path,
+                  "Write the --expect results as a JUnit XML report to this file");
+  return [cmd, args]() { return cmd->parsed() ? Estimate(*args) : -1; };
+}
+
+}  // namespace geoloc::app
