@@ -57,6 +57,15 @@ nlohmann::json DatasetBlock(const harness::Dataset& d) {
   return j;
 }
 
+// Why no frame showed the GOI, in the dataset's words.
+std::string NoGoiMessage(const harness::Dataset& d) {
+  const scenes::DatasetTag& goi = d.manifest.tags[d.manifest.goi_tag];
+  return d.manifest.path + ": no frame shows the GOI: its tag (" + goi.family + " id " +
+         std::to_string(goi.id) + ", " + goi.where + ") was detected in none of the " +
+         std::to_string(d.frames.size()) + " frames of " + d.frames_path +
+         "; check the tag's family and id, the detector: settings, and that the frames show it";
+}
+
 int Estimate(const EstimateArgs& a) {
   std::vector<Expectation> expectations;
   for (const std::string& text : a.expectations) {
@@ -126,9 +135,10 @@ int Estimate(const EstimateArgs& a) {
   }
   std::string failure;
   if (!any_ok) {
-    failure = "no method calibrated and located the target";
+    failure = result.goi_bearings == 0 ? NoGoiMessage(dataset)
+                                       : "no method calibrated and located the target";
     for (const harness::MethodResult& m : result.methods) {
-      if (!m.ok) {
+      if (!m.ok && result.goi_bearings > 0) {
         failure += "; " + m.name + ": " + m.message;
         break;
       }

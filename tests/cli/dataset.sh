@@ -3,7 +3,8 @@
 # --export-dataset` writes a rendered flight as a dataset; `geoloc estimate`
 # on it gives run's delta psi, h and every target estimate (to 1e-9; in fact
 # the same bits), also with the camera given as OpenCV FileStorage YAML; a
-# dataset without truth; the bundled example estimates.
+# dataset without truth; bad datasets fail with the file, line and column
+# and no output; the bundled example estimates.
 #   dataset.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
 set -u
 geoloc="$1"; src="$2"; work="$3"
@@ -11,7 +12,7 @@ rm -rf "$work"; mkdir -p "$work"
 py=/usr/bin/python3
 failures=0
 # Exit codes (app/exit_codes.h, README).
-BAD_INPUT=2
+BAD_INPUT=2; ESTIMATION=3
 
 fail() { echo "FAIL $*"; failures=$((failures + 1)); }
 ok() { echo "ok   $*"; }
@@ -140,6 +141,61 @@ run expect_without_truth $BAD_INPUT -- estimate "$work/ds_notruth" --out "$work/
 grep -q "the dataset has no truth.goi and truth.target" "$work/expect_without_truth.log" ||
   fail "expect_without_truth: message"
 [ -e "$work/est_nt2" ] && fail "expect_without_truth: $work/est_nt2 was written"
+
+# --- bad datasets: file, line and column, exit 2 and no output --------------------------
+# (a GOI no frame shows: exit 3 and a report marked FAILED, as run writes)
+# bad NAME WANT_RC FRAGMENT DATASET_DIR
+bad() {
+  local name="$1" want="$2" fragment="$3" dir="$4"
+  run "$name" "$want" -- estimate "$dir" --out "$work/out_$name" || return
+  if ! grep -qF -- "$fragment" "$work/$name.log"; then
+    fail "$name: message lacks '$fragment':"; sed 's/^/    /' "$work/$name.log" | tail -3
+  fi
+  if [ "$want" -eq "$BAD_INPUT" ] && [ -e "$work/out_$name" ]; then fail "$name: --out was written"; fi
+  if [ "$want" -eq "$ESTIMATION" ] && { [ -e "$work/out_$name/estimate.json" ] ||
+      ! grep -q FAILED "$work/out_$name/report.md"; }; then
+    fail "$name: not a report marked FAILED without estimate.json"
+  fi
+  if find "$work" -name '*.tmp.*' -o -name '.*.staging-*' | grep -q .; then
+    fail "$name: temporaries left"
+  fi
+}
+variant() { rm -rf "$work/$1"; cp -r "$work/ds" "$work/$1"; }
+
+variant short_log   # the log ends 5 s before the last frame
+"$py" -c "import sys; p = sys.argv[1]; l = open(p).readlines(); open(p, 'w').writelines(l[:-20])" \
+  "$work/short_log/navigation.csv"
+bad no_navigation_near $BAD_INPUT "frames.csv:118:1: frame frames/frame_000115.png at time_s 28.75 has no navigation record near it: $work/short_log/navigation.csv spans time_s 0 to 28.5 (lines 3 to 117)" "$work/short_log"
+
+variant no_pitch    # the log lacks its pitch column
+"$py" -c "
+import sys
+p, out = sys.argv[1], []
+for l in open(p):
+    f = l.rstrip('\n').split(',')
+    out.append(l if l.startswith('#') else ','.join(f[:5] + f[6:]) + '\n')
+open(p, 'w').writelines(out)" "$work/no_pitch/navigation.csv"
+bad missing_column $BAD_INPUT "navigation.csv:2:1: missing column 'pitch_deg' (or pitch_rad)" "$work/no_pitch"
+
+variant backwards   # two records swapped
+"$py" -c "
+import sys
+p = sys.argv[1]; l = open(p).readlines(); l[10], l[11] = l[11], l[10]
+open(p, 'w').writelines(l)" "$work/backwards/navigation.csv"
+bad time_backwards $BAD_INPUT "navigation.csv:12:1: time_s 2 is before the previous record's 2.25 (line 11): time runs backwards" "$work/backwards"
+
+variant wrong_size  # the calibration of the full-size camera
+sed -i 's/^image_width: 320/image_width: 640/; s/^image_height: 240/image_height: 480/' \
+  "$work/wrong_size/camera_info.yaml"
+bad calibration_size $BAD_INPUT "frames.csv:3:1: frame frames/frame_000000.png is 320 x 240 pixels, but the calibration $work/wrong_size/camera_info.yaml:1:1 is for 640 x 480" "$work/wrong_size"
+
+variant truncated   # a frame cut short: its header reads, its pixels do not
+head -c 2000 "$work/ds/frames/frame_000040.png" >"$work/truncated/frames/frame_000040.png"
+bad undecodable_frame $BAD_INPUT "frames.csv:43:1: frame frames/frame_000040.png: $work/truncated/frames/frame_000040.png: cannot decode the image" "$work/truncated"
+
+variant no_goi      # the GOI's tag id is one no frame shows
+sed -i 's/id: 0, size_m: 1.5, role: goi/id: 17, size_m: 1.5, role: goi/' "$work/no_goi/dataset.yaml"
+bad goi_never_seen $ESTIMATION "no frame shows the GOI: its tag (tag36h11 id 17, $work/no_goi/dataset.yaml:" "$work/no_goi"
 
 # --- the bundled example: a WGS84 log in degrees, ROS camera_info, and the
 # maneuver, the log's rate and the speed left to the track ---------------------------------
