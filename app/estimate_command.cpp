@@ -24,6 +24,7 @@
 #include "geoloc/harness/geo_exports.h"
 #include "geoloc/harness/recorded_source.h"
 #include "geoloc/harness/run_outputs.h"
+#include "geoloc/harness/time_offset.h"
 #include "geoloc/version.h"
 #include "progress.h"
 
@@ -35,11 +36,14 @@ struct EstimateArgs {
   std::string frames_file, navigation_file, camera_file;  // override the manifest's files
   std::vector<std::string> sets;                          // --set on the manifest
   std::vector<std::string> expectations;                  // --expect, as typed
+  double time_offset_s = 0.0;
+  bool check_time_offset = true;
 };
 
-// What estimate.json says of the dataset beside run's keys: the files, and
-// where each derived value came from.
-nlohmann::json DatasetBlock(const harness::Dataset& d) {
+// What estimate.json says of the dataset beside run's keys: where each
+// derived value came from, the time offset and its check.
+nlohmann::json DatasetBlock(const harness::Dataset& d, const harness::TimeOffsetFit& fit,
+                            bool checked) {
   nlohmann::json j;
   j["manifest"] = d.manifest.path;
   j["frames_file"] = d.frames_path;
@@ -54,6 +58,22 @@ nlohmann::json DatasetBlock(const harness::Dataset& d) {
   j["speed_source"] = d.speed_source;
   j["origin_source"] = d.origin_source;
   j["first_record_time_s"] = d.navigation.first_record_time_s;
+  j["time_offset_s"] = d.time_offset_s;
+  if (checked) {
+    nlohmann::json c;
+    c["searched"] = fit.searched;
+    c["message"] = fit.message;
+    if (fit.searched) {
+      c["best_offset_s"] = fit.best_offset_s;
+      c["searched_s"] = {fit.searched_from_s, fit.searched_to_s};
+      c["residual_at_given"] = fit.residual_at_given;
+      c["residual_at_best"] = fit.residual_at_best;
+      c["bearings"] = fit.bearings;
+      c["residual"] = fit.against_truth ? "truth_goi_mean_reprojection" : "fitted_goi_reprojection";
+      c["suggests_offset"] = fit.suggests_offset;
+    }
+    j["time_offset_check"] = c;
+  }
   return j;
 }
 
@@ -79,6 +99,7 @@ int Estimate(const EstimateArgs& a) {
   read.navigation_file = a.navigation_file;
   read.calibration_file = a.camera_file;
   read.overrides = a.sets;
+  read.time_offset_s = a.time_offset_s;
   const harness::Dataset dataset = harness::ReadDataset(a.dataset, read);
   const scenes::Scenario view = harness::ScenarioView(dataset);
   const harness::TruthKnown known = harness::TruthKnownOf(dataset);
@@ -115,7 +136,19 @@ int Estimate(const EstimateArgs& a) {
             << "), " << obs.frames_flown << " frames in " << seconds << " s, GOI seen in "
             << result.goi_bearings << ", target in " << result.target_bearings << "\n"
             << "  navigation: " << dataset.nav_rate_hz << " Hz (" << dataset.nav_rate_source
-            << "), " << dataset.speed_mps << " m/s (" << dataset.speed_source << ")\n";
+            << "), " << dataset.speed_mps << " m/s (" << dataset.speed_source << ")"
+            << (a.time_offset_s != 0.0 ? ", --time-offset " + std::to_string(a.time_offset_s) + " s"
+                                       : std::string())
+            << "\n";
+  harness::TimeOffsetFit fit;
+  if (a.check_time_offset && result.goi_bearings >= 3) {
+    fit = harness::FitTimeOffset(view, obs, source.navigation(), a.time_offset_s);
+    if (fit.suggests_offset) {
+      std::cerr << "geoloc estimate: warning: " << fit.message << "\n";
+    } else {
+      std::cout << "  time offset check: " << fit.message << "\n";
+    }
+  }
   bool any_ok = false;
   for (const harness::MethodResult& m : result.methods) {
     if (!m.ok) {
@@ -156,7 +189,7 @@ int Estimate(const EstimateArgs& a) {
       harness::FormatRunOutputs(view, obs, result, "recorded", failure, provenance);
   if (!outputs.estimate_json.empty()) {
     nlohmann::json j = nlohmann::json::parse(outputs.estimate_json);
-    j["dataset"] = DatasetBlock(dataset);
+    j["dataset"] = DatasetBlock(dataset, fit, a.check_time_offset && result.goi_bearings >= 3);
     outputs.estimate_json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   }
   harness::WriteRunOutputs(staged.staging(), outputs);
@@ -169,6 +202,7 @@ int Estimate(const EstimateArgs& a) {
     junit->Commit(JUnitReport(outcomes,
                               {{"dataset", dataset.manifest.path},
                                {"mode", "recorded"},
+                               {"time_offset_s", std::to_string(a.time_offset_s)},
                                {"version", kVersion},
                                {"source_revision", kSourceRevision}},
                               "geoloc estimate"));
@@ -206,6 +240,13 @@ CommandRunner AddEstimateCommand(CLI::App& app) {
                   "Navigation log to use instead of the manifest's");
   cmd->add_option("--camera", args->camera_file,
                   "Camera calibration (ROS camera_info or OpenCV YAML) instead of the manifest's");
+  cmd->add_option("--time-offset", args->time_offset_s,
+                  "Seconds added to each frame's time to find its navigation record (a camera "
+                  "clock 0.25 s late against the log's: -0.25)")
+      ->check(CLI::Range(-3600.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_flag("!--no-time-offset-check", args->check_time_offset,
+                "Skip the search for a camera-to-navigation time offset");
   cmd->add_option("--set", args->sets, "Override a manifest field: path.to.key=value")->take_all();
   cmd->add_option("--expect", args->expectations,
                   "A bound on the result, 'METHOD.FIELD OP NUMBER', as for geoloc run; error "

@@ -21,6 +21,7 @@ add_library(geoloc_harness
   src/detection_stats.cpp
   src/source_config.cpp
   src/tag_grid_check.cpp
+  src/time_offset.cpp
 )
 target_include_directories(geoloc_harness PUBLIC include)
 target_link_libraries(geoloc_harness

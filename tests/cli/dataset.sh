@@ -2,9 +2,10 @@
 # Flight datasets end to end (docs/dataset-format.md): `geoloc run
 # --export-dataset` writes a rendered flight as a dataset; `geoloc estimate`
 # on it gives run's delta psi, h and every target estimate (to 1e-9; in fact
-# the same bits), also with the camera given as OpenCV FileStorage YAML; a
-# dataset without truth; bad datasets fail with the file, line and column
-# and no output; the bundled example estimates.
+# the same bits), also with the camera given as OpenCV FileStorage YAML;
+# bad datasets fail with the file, line and column and no output; a time
+# offset put into a dataset is found, and --time-offset removes its effect;
+# the bundled example estimates.
 #   dataset.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
 set -u
 geoloc="$1"; src="$2"; work="$3"
@@ -92,6 +93,7 @@ else
   fail "estimate: measurements.csv differs from run's"
   diff "$work/run/measurements.csv" "$work/est/measurements.csv" | head -5
 fi
+grep -q "warning" "$work/estimate.log" && fail "estimate: a time offset warning on a dataset without one"
 # The camera as OpenCV FileStorage YAML, written here from the exported
 # camera_info's numbers: the same camera, the same results.
 "$py" - "$work/ds/camera_info.yaml" "$work/opencv.yaml" <<'EOF'
@@ -196,6 +198,45 @@ bad undecodable_frame $BAD_INPUT "frames.csv:43:1: frame frames/frame_000040.png
 variant no_goi      # the GOI's tag id is one no frame shows
 sed -i 's/id: 0, size_m: 1.5, role: goi/id: 17, size_m: 1.5, role: goi/' "$work/no_goi/dataset.yaml"
 bad goi_never_seen $ESTIMATION "no frame shows the GOI: its tag (tag36h11 id 17, $work/no_goi/dataset.yaml:" "$work/no_goi"
+
+# --- a time offset: found by the warning, removed by --time-offset ----------------------
+# Navigation noise small enough for 0.25 s (0.86 m along the track) to show
+# in 17 GOI bearings: the check compares them with the GOI's truth.
+quiet=(--set sensors.sigma_horizontal_m=0.05 --set sensors.sigma_baro_m=0.05
+       --set sensors.sigma_yaw_deg=0.1 --set sensors.sigma_pitch_deg=0.1
+       --set sensors.sigma_roll_deg=0.1)
+run export_quiet 0 -- run "$tags" "${small[@]}" "${quiet[@]}" --out "$work/run_q" \
+  --export-dataset "$work/ds_q"
+run estimate_quiet 0 -- estimate "$work/ds_q" --out "$work/est_q"
+grep -q "warning" "$work/estimate_quiet.log" && fail "estimate_quiet: a time offset warning on a dataset without one"
+rm -rf "$work/ds_late"; cp -r "$work/ds_q" "$work/ds_late"
+# The camera's clock 0.25 s late: every frames.csv time + 0.25 s, and the
+# shot time, which is on that clock.
+"$py" - "$work/ds_late" <<'EOF'
+import re, sys
+p, out = sys.argv[1] + '/frames.csv', []
+for line in open(p):
+    if line.startswith('#') or line.startswith('file,'):
+        out.append(line)
+    else:
+        name, t = line.strip().split(',')
+        out.append('%s,%r\n' % (name, float(t) + 0.25))
+open(p, 'w').writelines(out)
+m = sys.argv[1] + '/dataset.yaml'
+text = open(m).read()
+shot = float(re.search(r'^shot_time_s: (.*)$', text, re.M).group(1))
+open(m, 'w').write(re.sub(r'^shot_time_s: .*$', 'shot_time_s: %r' % (shot + 0.25), text, flags=re.M))
+EOF
+run estimate_late 0 -- estimate "$work/ds_late" --out "$work/est_late"
+found=$(sed -n 's/.*rerun with --time-offset \([-0-9.e+]*\).*/\1/p' "$work/estimate_late.log")
+if [ -n "$found" ] && "$py" -c "import sys; assert abs(float(sys.argv[1]) + 0.25) <= 0.25" "$found"; then
+  ok "time offset: the warning finds $found s for -0.25 s (within one frame period, 0.25 s)"
+else
+  fail "time offset: warning '$found'"; grep -i offset "$work/estimate_late.log" | sed 's/^/    /'
+fi
+run estimate_corrected 0 -- estimate "$work/ds_late" --time-offset -0.25 --out "$work/est_corr"
+same_estimates time_offset_removed "$work/est_q/estimate.json" "$work/est_corr/estimate.json"
+grep -q "warning" "$work/estimate_corrected.log" && fail "estimate_corrected: still warns"
 
 # --- the bundled example: a WGS84 log in degrees, ROS camera_info, and the
 # maneuver, the log's rate and the speed left to the track ---------------------------------
