@@ -51,6 +51,7 @@ add_subdirectory(scenes)
 add_subdirectory(renderer)
 add_subdirectory(harness)
 add_subdirectory(app)
+include(cmake/Install.cmake)
 
 if(GEOLOC_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "data_files.h"
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/tag_grid_check.h"
@@ -22,7 +23,7 @@ namespace {
 struct CheckArgs {
   bool backends = false;
   bool verbose = false;
-  std::string ground = std::string(GEOLOC_SOURCE_DIR) + "/assets/ground_clutter.png";
+  std::string ground = DataFile("assets/ground_clutter.png");
   std::string json;
   int threads = 1;
 };
@@ -115,7 +116,8 @@ CommandRunner AddCheckCommand(CLI::App& app) {
                 "Also render with OSMesa and compare the backends (noise-free images)");
   cmd->add_flag("--verbose", args->verbose, "One line per view");
   cmd->add_option("--ground", args->ground, "Ground texture of the views")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   cmd->add_option("--json", args->json, "Write the summary as JSON to this file");
   cmd->add_option("--threads", args->threads, "Render threads per view");
   return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };

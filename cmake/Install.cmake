@@ -1,0 +1,39 @@
+# Installing geoloc (GNUInstallDirs): the command, the bundled scenes and
+# example dataset with the assets their worlds name (at the same place
+# relative to them, so that ../../assets/... still resolves), and the docs;
+# CPack makes a Debian package of the same files.
+#   cmake --install build/release --prefix /usr/local
+#   cpack -G DEB --config build/release/CPackConfig.cmake
+include(GNUInstallDirs)
+
+install(TARGETS geoloc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(GEOLOC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/geoloc)
+install(DIRECTORY scenes/paper scenes/tags scenes/datasets
+        DESTINATION ${GEOLOC_INSTALL_DATADIR}/scenes
+        PATTERN make.sh EXCLUDE)  # remakes the example from a source tree
+install(DIRECTORY assets/ DESTINATION ${GEOLOC_INSTALL_DATADIR}/assets
+        FILES_MATCHING PATTERN "*.png" PATTERN "*.gltf")
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# Where an installed geoloc finds its data (app/data_files.h): this path,
+# relative to the directory of the executable.
+file(RELATIVE_PATH GEOLOC_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/geoloc")
+target_compile_definitions(geoloc PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME geoloc)
+set(CPACK_PACKAGE_VENDOR "Geoloc")
+set(CPACK_PACKAGE_CONTACT "Geoloc maintainers <geoloc@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "End-to-end testbed for UAV target geolocation (Zhang et al., IEEE TIE 2018)")
+set(CPACK_PACKAGE_DESCRIPTION
+    "geoloc flies simulated UAV flights over rendered AprilTag scenes, or reads recorded flight "
+    "datasets, and estimates the AHRS yaw bias, the relative altitude and the target position.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # geoloc_VERSION_ARCH.deb
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: from the libraries geoloc links (dpkg-shlibdeps)
+include(CPack)
