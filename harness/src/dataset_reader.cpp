@@ -394,18 +394,19 @@ Dataset ReadDataset(const std::string& dataset, const DatasetReadOptions& option
     }
   }
 
-  // What the manifest leaves out, from the log: over the records the frames
-  // span for the maneuver, over all of them for the rate and speed.
+  // What the manifest leaves out, from the log: the maneuver and the speed
+  // over the records the frames span (not the take-off or the landing), the
+  // rate over all of them.
+  std::vector<estimator::NavMeasurement> span;
+  for (const estimator::NavMeasurement& r : d.navigation.records) {
+    const double t = r.time_s - d.time_offset_s;
+    if (t >= d.frames.front().time_s && t <= d.frames.back().time_s) span.push_back(r);
+  }
+  if (span.size() < 2) span = d.navigation.records;
   if (m.has_maneuver) {
     d.maneuver = m.maneuver;
     d.maneuver_source = "manifest";
   } else {
-    std::vector<estimator::NavMeasurement> span;
-    for (const estimator::NavMeasurement& r : d.navigation.records) {
-      const double t = r.time_s - d.time_offset_s;
-      if (t >= d.frames.front().time_s && t <= d.frames.back().time_s) span.push_back(r);
-    }
-    if (span.size() < 2) span = d.navigation.records;
     d.maneuver = ManeuverFromTrack(span, &d.maneuver_source);
   }
   if (d.navigation.records.size() < 2 && (m.nav_rate_hz == 0.0 || m.speed_mps == 0.0)) {
@@ -425,8 +426,8 @@ Dataset ReadDataset(const std::string& dataset, const DatasetReadOptions& option
     d.speed_mps = m.speed_mps;
     d.speed_source = "manifest";
   } else {
-    d.speed_mps = TrackSpeed(d.navigation.records);
-    d.speed_source = "mean over " + Num(kSpeedWindowS) + " s windows of the track";
+    d.speed_mps = TrackSpeed(span);
+    d.speed_source = "mean over " + Num(kSpeedWindowS) + " s windows of the track the frames span";
     if (!(d.speed_mps > 0.0 && d.speed_mps <= scenes::kMaxSpeedMps)) {
       throw InputError(d.navigation.path + ": the track's ground speed is " + Num(d.speed_mps) +
                        " m/s, outside (0, " + Num(scenes::kMaxSpeedMps) +

@@ -149,7 +149,8 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
 
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << "# geoloc run: " << scenario.name << (failure.empty() ? "" : ": FAILED") << "\n\n";
+  md << (mode == "recorded" ? "# geoloc estimate: " : "# geoloc run: ") << scenario.name
+     << (failure.empty() ? "" : ": FAILED") << "\n\n";
   if (!failure.empty()) {
     md << "**FAILED: " << failure
        << ".** No estimate.json was written; detections.csv and measurements.csv hold what was "

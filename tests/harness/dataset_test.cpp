@@ -267,7 +267,7 @@ struct HandMadeDataset {
   std::string path(const std::string& file) const { return (dir / file).string(); }
 };
 
-TEST(Dataset, HandMadeDatasetReadsAndInterpolatesNothingYet) {
+TEST(Dataset, HandMadeDatasetReads) {
   const HandMadeDataset h("read");
   const Dataset d = ReadDataset(h.dir.string());
   ASSERT_EQ(d.frames.size(), 3u);

@@ -69,7 +69,9 @@ struct Dataset {
   std::string maneuver_source;  // "manifest", or how the track showed it
   double nav_rate_hz = 0.0;     // manifest's, or 1 / median record interval
   std::string nav_rate_source;
-  double speed_mps = 0.0;  // manifest's, or the mean ground speed over kSpeedWindowS windows
+  // manifest's, or the mean ground speed over kSpeedWindowS windows of the
+  // records the frames span
+  double speed_mps = 0.0;
   std::string speed_source;
   double time_offset_s = 0.0;  // navigation time = frame time + this (DatasetReadOptions)
   int shot_frame = 0;          // the frame nearest manifest.shot_time_s

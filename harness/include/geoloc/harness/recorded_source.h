@@ -29,6 +29,7 @@ RecordedSourceOptions RecordedSourceOptionsFor(const Dataset& dataset);
 class RecordedObservationSource : public ObservationSource {
  public:
   // Throws scenes::InputError for bad options (naming the manifest).
+  // `dataset` must outlive the source.
   RecordedObservationSource(const Dataset& dataset, const RecordedSourceOptions& options);
   ~RecordedObservationSource() override;
 
