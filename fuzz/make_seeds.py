@@ -222,12 +222,65 @@ def texture_seeds():
             with open(out, "rb") as f:
                 write("texture", name, f.read())
 
+# --- dataset: the example dataset's four text files, then variants ---------
+# Input layout (dataset_fuzz.cpp): dataset.yaml, frames.csv, navigation.csv,
+# camera.yaml, separated by NUL bytes. Frames are the harness's frame.png
+# (320 x 240, the example's calibration size).
+def dataset_seeds():
+    base = os.path.join(ROOT, "scenes", "datasets", "overflight-small")
+    with open(os.path.join(base, "dataset.yaml")) as f:
+        manifest = f.read().replace("camera_info.yaml", "camera.yaml")
+    with open(os.path.join(base, "frames.csv")) as f:
+        frames_lines = f.read().splitlines()
+    with open(os.path.join(base, "navigation.csv")) as f:
+        nav = f.read()
+    with open(os.path.join(base, "camera_info.yaml")) as f:
+        camera = f.read()
+    frames = []
+    for line in frames_lines:
+        if line.startswith("frames/"):
+            line = "frame.png," + line.split(",", 1)[1]
+        frames.append(line)
+    frames = "\n".join(frames) + "\n"
+    nav_lines = nav.splitlines()
+    # Every fourth record: the seeds stay small, the log's gaps stay under 1 s.
+    short_nav = "\n".join(nav_lines[:2] + nav_lines[2::4]) + "\n"
+
+    def seed(name, m=manifest, fr=frames, n=short_nav, c=camera):
+        write("dataset", name, "\0".join([m, fr, n, c]).encode())
+
+    seed("example.bin")
+    opencv = ("%YAML:1.0\n---\nimage_width: 320\nimage_height: 240\ncamera_matrix: !!opencv-matrix\n"
+              "   rows: 3\n   cols: 3\n   dt: d\n   data: [597.13, 0., 159.5, 0., 597.13, 119.5, 0., 0., 1.]\n"
+              "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+              "   data: [-0.05, 0.01, 0., 0., 0.]\n")
+    seed("opencv_calibration.bin", c=opencv)
+    ned = ["time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg"]
+    for i in range(60):
+        t = i * 0.5
+        ned.append("%g,%g,%g,-45,30,0,0" % (t, -40 + 3.5 * t, 0.1 * i))
+    seed("ned_log.bin", n="# local NED\n" + "\n".join(ned) + "\n",
+         m=manifest.replace("shot_time_s: 32", "shot_time_s: 14"),
+         fr="file,time_s\nframe.png,12\nframe.png,13\nframe.png,14\n")
+    neu = "time_s,north_m,east_m,up_m,yaw_deg,pitch_deg,roll_deg\n0,0,0,45,0,0,0\n1,1,0,45,0,0,0\n"
+    seed("neu_log_two_records.bin", n=neu, fr="file,time_s\nframe.png,0.5\n",
+         m=manifest.replace("shot_time_s: 32", "shot_time_s: 0.5"))
+    seed("time_backwards.bin", n="time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg\n"
+         "1,0,0,-45,0,0,0\n0,1,0,-45,0,0,0\n")
+    seed("one_record.bin", n="time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg\n"
+         "0,0,0,-45,0,0,0\n", fr="file,time_s\nframe.png,0\n",
+         m=manifest.replace("shot_time_s: 32", "shot_time_s: 0"))
+    seed("quoted_csv.bin", fr='file,time_s\n"frame.png",12.75\n"frame,png",13\n')
+    seed("empty_sections.bin", fr="", n="", c="")
+    seed("manifest_only.bin", m="geoloc_dataset: 1\n", fr="", n="", c="")
+
 
 if __name__ == "__main__":
-    for kind in ("scenario", "gltf", "texture"):
+    for kind in ("scenario", "gltf", "texture", "dataset"):
         shutil.rmtree(os.path.join(CORPUS, kind), ignore_errors=True)
     scenario_seeds()
     gltf_seeds()
     texture_seeds()
+    dataset_seeds()
     total = sum(os.path.getsize(os.path.join(d, f)) for d, _, fs in os.walk(CORPUS) for f in fs)
     print("fuzz/make_seeds.py: %d bytes of seeds under %s" % (total, CORPUS))

@@ -45,6 +45,7 @@ TARGETS=(
   "scenario_loader_fuzz scenario yaml.dict 8192 -"
   "gltf_fuzz gltf gltf.dict 8192 fast_unwind_on_malloc=0"
   "texture_fuzz texture texture.dict 4096 fast_unwind_on_malloc=0"
+  "dataset_fuzz dataset dataset.dict 16384 -"
 )
 
 failed=0

@@ -101,6 +101,17 @@ NavigationLog ReadNavigation(const std::string& path, bool* geodetic, std::vecto
     log.position = t.header[p2] == "down_m" ? NavPositionColumns::kNorthEastDown
                                             : NavPositionColumns::kNorthEastUp;
   }
+  // A gimbal's per-record angles would change the camera's mount frame by
+  // frame; the estimators take one fixed mount (the paper's R_cb), so such a
+  // log is refused rather than read with its gimbal columns dropped.
+  for (size_t i = 0; i < t.header.size(); ++i) {
+    if (t.header[i].rfind("gimbal", 0) == 0) {
+      throw InputError(t.Where(t.header_line, t.header_columns[i]) + ": column '" + t.header[i] +
+                       "': per-record gimbal angles are not supported; the estimators take one "
+                       "fixed mount (camera.mount and camera.depression_deg in the manifest). If "
+                       "the gimbal held still, give its angles there and drop the column");
+    }
+  }
   const int yaw = OneOf(t, {"yaw_deg", "yaw_rad"}, "the AHRS yaw (heading, clockwise from north)");
   const int pitch = OneOf(t, {"pitch_deg", "pitch_rad"}, "the AHRS pitch (nose up positive)");
   const int roll = OneOf(t, {"roll_deg", "roll_rad"}, "the AHRS roll (right wing down positive)");

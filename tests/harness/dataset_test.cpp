@@ -334,6 +334,11 @@ TEST(Dataset, NavigationLogErrorsNameFileLineAndColumn) {
   EXPECT_THAT(h.Error(), HasSubstr(nav + ":3:13: yaw_deg: expected a finite number, got 'thirty'"));
   h.nav("time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg\n0,0,0,-45,30,0\n");
   EXPECT_THAT(h.Error(), HasSubstr(nav + ":2:15: 6 fields, but the header (line 1) names 7"));
+  h.nav(
+      "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_tilt_deg\n"
+      "0,0,0,-45,30,0,0,45\n");
+  EXPECT_THAT(h.Error(), HasSubstr(nav + ":1:57: column 'gimbal_tilt_deg': per-record gimbal "
+                                         "angles are not supported"));
 }
 
 TEST(Dataset, FrameWithNoNavigationRecordNearItsTime) {
