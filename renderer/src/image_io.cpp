@@ -88,6 +88,11 @@ void WriteImageAtomically(const std::string& path, int width, int height, int ch
   if (target.extension() == ".png") {
     spec.attribute("png:compressionLevel", 1);
     spec.attribute("png:filter", 0x20);  // PNG_FILTER_UP
+  } else if (target.extension() == ".exr") {
+    // OpenImageIO's OpenEXR writer stamps a missing DateTime with the clock
+    // (the capDate attribute); an empty one keeps the bytes a function of the
+    // pixels (same scenario and seed, same files).
+    spec.attribute("DateTime", "");
   }
   if (!out->open(tmp, spec) || !out->write_image(format, data) || !out->close()) {
     const std::string why = out->geterror();

@@ -3,7 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "geoloc/renderer/image_io.h"
 #include "renderer_test_support.h"
@@ -28,6 +32,27 @@ TEST(Film, WritesDepthAndMaskFiles) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr(".tmp.")));
   }
+  std::filesystem::remove_all(dir);
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Determinism covers image bytes: OpenEXR would stamp each file with the
+// wall-clock time (its capDate attribute) unless told otherwise, so two
+// writes of one depth buffer a second apart must be the same file.
+TEST(Film, DepthExrBytesDoNotDependOnTheTimeOfWriting) {
+  const EmbreeFrameRenderer r(Bundled(), 2);
+  const RenderedFrame frame = r.Render(50);
+  const std::string dir = TempDir("exr_bytes");
+  frame.film.WriteDepthExr(dir + "/a.exr");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // the stamp's resolution: 1 s
+  frame.film.WriteDepthExr(dir + "/b.exr");
+  const std::string a = Bytes(dir + "/a.exr");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, Bytes(dir + "/b.exr"));
   std::filesystem::remove_all(dir);
 }
 
