@@ -30,8 +30,9 @@ int Run(const StudyArgs& a) {
         dir + "/budget.json",
         j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     harness::WriteFileAtomically(dir + "/budget.txt", table);
+    harness::WriteFileAtomically(dir + "/report.html", StudyReport(r, j));
     out << table;
-    return std::vector<std::string>{"budget.csv", "budget.json", "budget.txt"};
+    return std::vector<std::string>{"budget.csv", "budget.json", "budget.txt", "report.html"};
   };
   return RunStudyCommand(a, c);
 }

@@ -23,9 +23,11 @@
 #include "geoloc/harness/geo_exports.h"
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/run_outputs.h"
+#include "geoloc/harness/run_report_html.h"
 #include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/renderer/image_io.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
 #include "input_paths.h"
@@ -148,6 +150,8 @@ int Run(const RunArgs& a) {
     }
     exporter = std::make_unique<harness::DatasetWriter>(export_staged->staging(), o);
   }
+  // A few frames for report.html, cropped around the tags as they go by.
+  harness::FrameSnapshotCollector snapshots;
   Progress progress(source->frame_count(), "frames");
   double render_ms = 0, wait_ms = 0, detect_ms = 0;
   const auto start = std::chrono::steady_clock::now();
@@ -163,6 +167,7 @@ int Run(const RunArgs& a) {
             renderer::WritePng((frames_dir / name).string(), rendered->last_frame().image);
           }
           if (exporter) exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image);
+          snapshots.Offer(f, rendered->last_frame().image);
         }
         progress.Update(f.frame_index + 1);
       });
@@ -213,8 +218,14 @@ int Run(const RunArgs& a) {
   std::vector<ExpectationOutcome> outcomes;
   for (const Expectation& x : expectations) outcomes.push_back(EvaluateExpectation(x, result));
   const bool expectations_met = ReportExpectations(outcomes);
-  harness::WriteRunOutputs(staged.staging(), harness::FormatRunOutputs(scenario, obs, result, mode,
-                                                                       failure, provenance));
+  harness::RunOutputs outputs =
+      harness::FormatRunOutputs(scenario, obs, result, mode, failure, provenance);
+  const std::string scenario_text = scenes::ResolvedScenarioText(
+      scenes::ReadInputFile(a.scenario_path, scenes::kMaxScenarioBytes, "scenario file"),
+      a.scenario_path, a.overrides.All());
+  outputs.report_html = harness::RunReportHtml(scenario, obs, result, mode, failure, provenance,
+                                               scenario_text, snapshots.Pick());
+  harness::WriteRunOutputs(staged.staging(), outputs);
   // Like estimate.json, the map exports exist only for a run that located
   // the target, so nothing reading them mistakes a failure for a fix.
   if (any_ok) {
@@ -234,13 +245,13 @@ int Run(const RunArgs& a) {
   const std::string frames = a.save_frames ? ",frames/" : "";
   if (!any_ok) {
     std::cerr << "geoloc run: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,report.md" << frames
+              << "/{detections.csv,measurements.csv,report.md,report.html" << frames
               << "} marked FAILED (no estimate.json)\n";
     return kExitEstimation;  // before kExitExpectation: the more basic failure
   }
   std::cout << "wrote " << a.out_dir
             << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
-               "target.cot.xml,report.md"
+               "target.cot.xml,report.md,report.html"
             << frames << "}" << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {
     std::cerr << "geoloc run: an expectation failed (see above)\n";

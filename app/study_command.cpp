@@ -5,6 +5,7 @@
 
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/study_report.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
 #include "input_paths.h"
@@ -42,6 +43,19 @@ void AddStudyOptions(CLI::App* cmd, StudyArgs* args) {
 }
 
 harness::StudyProvenance Provenance() { return {kVersion, kSourceRevision, CommandLine()}; }
+
+std::string StudyReport(const harness::StudyResult& r, const nlohmann::json& study) {
+  harness::RepresentativeRun run;
+  try {
+    const std::vector<scenes::Scenario> scenarios =
+        harness::LoadStudyPoints(r.scenario_path, r.overrides, r.axes, r.points);
+    run = harness::RerunStudyRun(scenarios.at(0), r.points.at(0).mode, 0, r.options.seed, 0,
+                                 r.options.threads, r.options.joint_methods);
+  } catch (const std::exception& e) {  // as a Monte Carlo run that throws: reported, not fatal
+    run.failure = e.what();
+  }
+  return harness::StudyReportHtml(study, run);
+}
 
 int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
   const std::string who = "geoloc " + c.name;

@@ -49,4 +49,8 @@ int RunStudyCommand(const StudyArgs& args, const StudyCommand& command);
 // The provenance every study output carries.
 harness::StudyProvenance Provenance();
 
+// report.html of a finished study from its JSON (`study`, as written): the
+// top view shows run 0 of point 0, computed again (harness/study_report.h).
+std::string StudyReport(const harness::StudyResult& result, const nlohmann::json& study);
+
 }  // namespace geoloc::app

@@ -31,14 +31,14 @@ int Run(const SweepArgs& a) {
   };
   c.write = [](const harness::StudyResult& r, const scenes::Scenario&, const std::string& dir,
                std::ostream& out) {
+    const nlohmann::json j = harness::StudyJson(r, Provenance());
     harness::WriteFileAtomically(dir + "/sweep.csv", harness::StudyCsv(r));
     harness::WriteFileAtomically(
         dir + "/sweep.json",
-        harness::StudyJson(r, Provenance())
-                .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
-            "\n");
+        j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    harness::WriteFileAtomically(dir + "/report.html", StudyReport(r, j));
     out << harness::StudyTable(r);
-    return std::vector<std::string>{"sweep.csv", "sweep.json"};
+    return std::vector<std::string>{"sweep.csv", "sweep.json", "report.html"};
   };
   return RunStudyCommand(a.study, c);
 }

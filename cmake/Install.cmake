@@ -15,6 +15,13 @@ install(DIRECTORY assets/ DESTINATION ${GEOLOC_INSTALL_DATADIR}/assets
         FILES_MATCHING PATTERN "*.png" PATTERN "*.gltf")
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# report.html inlines Vega, Vega-Lite and vega-embed from the binary
+# (harness/CMakeLists.txt embeds them; nothing to install for that); their
+# BSD-3-Clause licences go with the binary that carries them.
+foreach(package vega vega-lite vega-embed)
+  install(FILES web/node_modules/${package}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR}/third_party
+          RENAME ${package}.LICENSE)
+endforeach()
 
 # Where an installed geoloc finds its data (app/data_files.h): this path,
 # relative to the directory of the executable.

@@ -18,6 +18,8 @@ PACKAGES=(
   clang libclang-rt-14-dev
   # tests/cli/exports.sh validates estimate.geojson with its is_valid (run with /usr/bin/python3)
   python3-geojson
+  # tests/cli/report.sh opens report.html in headless Chromium (web/check_report.mjs)
+  chromium
 )
 
 missing=()
@@ -27,13 +29,30 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# npm (with Node.js) installs web/'s packages; a newer Node.js already on
+# the machine is kept.
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The JavaScript of report.html (Vega, Vega-Lite, vega-embed; the build
+# embeds their .min.js) and playwright-core for its browser test, at the
+# versions web/package-lock.json pins. Skipped when web/node_modules was
+# installed from this very lock file (its checksum is kept beside it).
+web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/web"
+stamp="$web/node_modules/.geoloc-package-lock.sha256"
+if [ -f "$stamp" ] && [ "$(sha256sum <"$web/package-lock.json")" = "$(cat "$stamp")" ]; then
+  echo "install-deps: web/node_modules matches web/package-lock.json"
+else
+  echo "install-deps: npm ci in $web"
+  npm ci --prefix "$web" --no-audit --no-fund
+  sha256sum <"$web/package-lock.json" >"$stamp"
+fi

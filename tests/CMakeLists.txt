@@ -82,6 +82,15 @@ add_test(NAME geoloc_cli_sweep
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep ${sweep_scenario})
 set_tests_properties(geoloc_cli_sweep PROPERTIES TIMEOUT 600)
 
+# report.html in headless Chromium (web/check_report.mjs): no console
+# error, nothing loaded off the file, every figure drawn with the marks the
+# other outputs' data points call for (about 90 s in a release build).
+# Skipped when chromium is not installed.
+add_test(NAME geoloc_cli_report
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_report)
+set_tests_properties(geoloc_cli_report PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # The renderer's acceptance grid end to end (108 tag views, AprilTag against
 # the analytic pixels; about 3 s in a release build): `geoloc check` exits 4
 # when a bound fails.

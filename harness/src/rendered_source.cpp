@@ -93,6 +93,11 @@ PointSighting RenderedObservationSource::Sight(
   PointSighting s;
   s.in_view = p.centre.in_image;
   if (s.in_view) s.truth_px = p.centre.px;
+  s.truth_corners = true;  // a corner behind the camera has no pixel
+  for (int i = 0; i < 4; ++i) {
+    s.truth_corners = s.truth_corners && p.corners[i].in_front;
+    s.truth_corners_px[i] = p.corners[i].px;
+  }
   const AprilTagDetection* found = nullptr;
   for (const AprilTagDetection& d : detections) {
     if (d.family == tag.spec.family && d.id == tag.spec.id) found = &d;
@@ -104,6 +109,8 @@ PointSighting RenderedObservationSource::Sight(
   if (found) {
     s.detected = true;
     s.measured_px = found->centre_px;
+    s.detected_corners = true;
+    s.detected_corners_px = found->corners_px;
     return s;
   }
   if (!p.centre.in_image) {

@@ -198,7 +198,8 @@ void WriteRunOutputs(const std::string& dir, const RunOutputs& o) {
       {"detections.csv", &o.detections_csv},
       {"measurements.csv", &o.measurements_csv},
       {"estimate.json", &o.estimate_json},
-      {"report.md", &o.report_md}};
+      {"report.md", &o.report_md},
+      {"report.html", &o.report_html}};
   for (const auto& [name, content] : files) {
     if (content->empty()) continue;  // estimate.json of a failed run
     StagedFile((fs::path(dir) / name).string(), "--out").Commit(*content);

@@ -1,6 +1,8 @@
 #include "geoloc/renderer/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -104,6 +106,30 @@ void WriteImageAtomically(const std::string& path, int width, int height, int ch
 void WritePng(const std::string& path, const ImageU8& image) {
   WriteImageAtomically(path, image.width, image.height, image.channels, "uint8",
                        image.pixels.data());
+}
+
+std::string EncodePng(const ImageU8& image) {
+  if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
+      image.pixels.size() !=
+          static_cast<std::size_t>(image.width) * image.height * image.channels) {
+    throw std::runtime_error("EncodePng: an empty image, or its pixels do not match its size");
+  }
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+  void* proxy_ptr = &proxy;
+  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out || !out->open("memory.png", spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) || !out->close()) {
+    throw std::runtime_error("cannot encode a PNG in memory: " +
+                             (out ? out->geterror() : OIIO::geterror()));
+  }
+  return std::string(bytes.begin(), bytes.end());
+}
+
+std::string PngDataUri(const ImageU8& image) {
+  return "data:image/png;base64," + OIIO::Strutil::base64_encode(EncodePng(image));
 }
 
 ImageFileInfo ReadImageInfo(const std::string& path) {

@@ -5,6 +5,7 @@
 // projection plus pixel noise) or rendered (render, then detect). The
 // estimation stage does not know which.
 #include <Eigen/Core>
+#include <array>
 #include <string>
 
 #include "geoloc/estimator/bearing.h"
@@ -21,6 +22,14 @@ struct PointSighting {
   // Why there is no measurement: "out_of_view", "not_detected",
   // "partly_out_of_view", "wrong_id", "high_hamming", ... ("" when detected).
   std::string failure;
+  // Rendered frames only: the tag's four corners, analytic (`truth_corners`:
+  // all four in front of the camera, in the image or not) and as the detector found them
+  // (`detected_corners`, when detected), OpenCV pixels. report.html draws
+  // them; nothing estimates from them.
+  bool truth_corners = false;
+  std::array<Eigen::Vector2d, 4> truth_corners_px{};
+  bool detected_corners = false;
+  std::array<Eigen::Vector2d, 4> detected_corners_px{};
 };
 
 struct FrameObservation {

@@ -1,6 +1,6 @@
 #pragma once
 // The outputs of `geoloc run`: detections.csv, measurements.csv,
-// estimate.json and report.md. The command writes them into a staging
+// estimate.json, report.md and report.html. The command writes them into a staging
 // directory (atomic_file.h, StagedDirectory) that replaces --out as one unit.
 // A run whose estimation failed still writes the detections, the
 // measurements and a report marked FAILED saying why, but no estimate.json,
@@ -19,6 +19,9 @@ struct RunOutputs {
   std::string estimate_json;     // per method: delta psi, h, target (NED and WGS84), errors;
                                  // empty for a failed run
   std::string report_md;         // summary table for people
+  // report.html (run_report_html.h): the caller fills it (it needs the
+  // rendered frames); empty = not written.
+  std::string report_html;
 };
 
 // What produced a run, so a reader of estimate.json can reproduce it: the

@@ -25,6 +25,13 @@ void WriteImageAtomically(const std::string& path, int width, int height, int ch
                           const std::string& type, const void* data);
 void WritePng(const std::string& path, const ImageU8& image);
 
+// The image as PNG bytes in memory (default compression), and as a data:
+// URI (RFC 2397, base64) that an HTML page shows without a file (the
+// reports' frames). Throws std::runtime_error when encoding fails or the
+// image is empty or its pixel count does not match its size.
+std::string EncodePng(const ImageU8& image);
+std::string PngDataUri(const ImageU8& image);
+
 // Caps on an image read from the user's files (textures, glTF images),
 // checked on the header before a pixel is allocated or decoded: a small
 // compressed file can claim a size that would take gigabytes to decode.
