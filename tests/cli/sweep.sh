@@ -11,7 +11,7 @@
 #    --out appears only then.
 # 2. The outputs: the JSON's provenance (version and revision as geoloc
 #    --version prints them, the resolved scenario, which loads), the CSV's
-#    columns, the budget's files.
+#    columns, the budget's files; report.html byte-identical after resuming.
 # 3. Bad input: exit 2, a message naming the option, nothing written.
 # The kill points come from $RANDOM seeded by INTERRUPT_SEED (printed).
 set -u
@@ -98,6 +98,8 @@ interrupted_study() {
   cmp -s "$out/sweep.csv" "$work/whole/sweep.csv"
   check "$name: CSV byte-identical to the uninterrupted sweep" $? \
     "$(diff "$out/sweep.csv" "$work/whole/sweep.csv" | head -4)"
+  cmp -s "$out/report.html" "$work/whole/report.html"
+  check "$name: report.html byte-identical to the uninterrupted sweep's" $? "they differ"
   [ ! -e "$out.journal" ]
   check "$name: journal removed" $? "still there"
   echo "$computed"  >"$out.computed"
