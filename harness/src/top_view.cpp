@@ -89,7 +89,9 @@ json Layer(const std::string& kind, const json& mark, const std::pair<json, json
     enc["detail"] = {{"field", "series"}};
     enc["order"] = {{"field", "order"}, {"type", "quantitative"}};
   } else {
-    enc["shape"] = {{"field", "series"}, {"type", "nominal"}, {"title", ""}};
+    // The colour legend lists every series, the tracks' too; a shape legend
+    // beside it would list only the points.
+    enc["shape"] = {{"field", "series"}, {"type", "nominal"}, {"legend", nullptr}};
   }
   return {{"name", kind},
           {"transform", json::array({{{"filter", "datum.kind === '" + kind + "'"}}})},
