@@ -24,7 +24,10 @@
 #include "geoloc/harness/geo_exports.h"
 #include "geoloc/harness/recorded_source.h"
 #include "geoloc/harness/run_outputs.h"
+#include "geoloc/harness/run_report_html.h"
 #include "geoloc/harness/time_offset.h"
+#include "geoloc/scenes/dataset_manifest.h"
+#include "geoloc/scenes/input_file.h"
 #include "geoloc/version.h"
 #include "progress.h"
 
@@ -122,10 +125,14 @@ int Estimate(const EstimateArgs& a) {
 
   harness::RecordedObservationSource source(dataset, harness::RecordedSourceOptionsFor(dataset));
   Progress progress(source.frame_count(), "frames");
+  // A few frames for report.html, cropped around the tags as they go by.
+  harness::FrameSnapshotCollector snapshots;
   const auto start = std::chrono::steady_clock::now();
   harness::Observations obs = harness::CollectObservations(
-      view.camera.intrinsics, dataset.shot_frame, source,
-      [&](const harness::FrameObservation& f) { progress.Update(f.frame_index + 1); });
+      view.camera.intrinsics, dataset.shot_frame, source, [&](const harness::FrameObservation& f) {
+        snapshots.Offer(f, source.last_image());
+        progress.Update(f.frame_index + 1);
+      });
   obs.truth_known = known;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -192,6 +199,12 @@ int Estimate(const EstimateArgs& a) {
     j["dataset"] = DatasetBlock(dataset, fit, a.check_time_offset && result.goi_bearings >= 3);
     outputs.estimate_json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   }
+  // The page shows the manifest as the user wrote it (its --set overrides
+  // are in estimate.json's provenance).
+  outputs.report_html = harness::RunReportHtml(
+      view, obs, result, "recorded", failure, provenance,
+      scenes::ReadInputFile(dataset.manifest.path, scenes::kMaxManifestBytes, "dataset manifest"),
+      snapshots.Pick());
   harness::WriteRunOutputs(staged.staging(), outputs);
   if (any_ok) {
     harness::WriteGeoExports(staged.staging(),
@@ -209,12 +222,13 @@ int Estimate(const EstimateArgs& a) {
   }
   if (!any_ok) {
     std::cerr << "geoloc estimate: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,report.md} marked FAILED (no estimate.json)\n";
+              << "/{detections.csv,measurements.csv,report.md,report.html} marked FAILED (no "
+                 "estimate.json)\n";
     return kExitEstimation;
   }
   std::cout << "wrote " << a.out_dir
             << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
-               "target.cot.xml,report.md}"
+               "target.cot.xml,report.md,report.html}"
             << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {
     std::cerr << "geoloc estimate: an expectation failed (see above)\n";

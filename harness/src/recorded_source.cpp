@@ -1,6 +1,7 @@
 #include "geoloc/harness/recorded_source.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "geoloc/harness/source_config.h"
 #include "geoloc/scenes/input_file.h"
@@ -58,6 +59,8 @@ PointSighting RecordedObservationSource::Sight(
   } else {
     s.detected = true;
     s.measured_px = found->centre_px;
+    s.detected_corners = true;  // report.html's crops; nothing estimates from them
+    s.detected_corners_px = found->corners_px;
   }
   return s;
 }
@@ -87,6 +90,7 @@ FrameObservation RecordedObservationSource::Observe(int k) {
       detector_->Detect(grey.data(), image.width, image.height);
   f.goi = Sight(dataset_.manifest.goi_tag, detections);
   f.target = Sight(dataset_.manifest.target_tag, detections);
+  last_image_ = std::move(image);
   return f;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # report.html in a browser: geoloc run (rendered; a scenario name that
 # holds "</script>"), geoloc sweep (one axis, synthetic, at two thread
-# counts; a grid; a rendered point) and geoloc budget each write a report
+# counts; a grid; a rendered point), geoloc budget and geoloc estimate (the
+# example dataset) each write a report
 # that headless Chromium opens (web/check_report.mjs, playwright-core) with
 #  * no console error, no uncaught exception and no request off the file
 #    (the page loads nothing: it works offline), and no http(s) src/href;
@@ -131,6 +132,21 @@ browse rendered "$work/rendered" '{
   >"$work/budget.log" 2>&1
 check "geoloc budget" $? "$(tail -3 "$work/budget.log")"
 browse budget "$work/budget" '{("budget-" + q.replace("_", "-")): {"bars_marks": sum(1 for x in rows("budget.csv") if x["quantity"] == q)} for q in ("horizontal_m", "up_m", "h_m", "yaw_bias_deg")}'
+
+# 6. geoloc estimate on the bundled example dataset: recorded frames, their crops.
+"$geoloc" estimate "$src/scenes/datasets/overflight-small" --out "$work/estimate" \
+  >"$work/estimate.log" 2>&1
+check "geoloc estimate (example dataset)" $? "$(tail -3 "$work/estimate.log")"
+browse estimate "$work/estimate" '{}'
+python3 -c "
+import json, sys
+r = json.load(open('$work/shots_estimate/result.json'))
+frames = [f for f in r['figures'] if f['id'].startswith('frame-')]
+ids = [f['id'] for f in r['figures']]
+print('figures', ids)
+sys.exit(0 if 'top-view' in ids and len(frames) >= 2 and all(
+    f['marks'].get('frame_marks') == 1 for f in frames) else 1)"
+check "estimate: the top view and the recorded frames drawn" $? "see above"
 
 echo "report.sh: $checks checks, $failures failed"
 [ "$failures" -eq 0 ]

@@ -22,10 +22,10 @@ struct PointSighting {
   // Why there is no measurement: "out_of_view", "not_detected",
   // "partly_out_of_view", "wrong_id", "high_hamming", ... ("" when detected).
   std::string failure;
-  // Rendered frames only: the tag's four corners, analytic (`truth_corners`:
-  // all four in front of the camera, in the image or not) and as the detector found them
-  // (`detected_corners`, when detected), OpenCV pixels. report.html draws
-  // them; nothing estimates from them.
+  // The tag's four corners, OpenCV pixels: analytic (`truth_corners`, rendered
+  // frames, when all four are in front of the camera, in the image or not)
+  // and as the detector found them (`detected_corners`, rendered and recorded
+  // frames, when detected). report.html draws them; nothing estimates from them.
   bool truth_corners = false;
   std::array<Eigen::Vector2d, 4> truth_corners_px{};
   bool detected_corners = false;

@@ -13,6 +13,7 @@
 #include "geoloc/harness/dataset.h"
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/renderer/image_io.h"
 
 namespace geoloc::harness {
 
@@ -39,6 +40,8 @@ class RecordedObservationSource : public ObservationSource {
   FrameObservation Observe(int frame_index) override;
 
   const NavTimeline& navigation() const { return nav_; }
+  // The frame the last Observe decoded (report.html's crops); empty before.
+  const renderer::ImageU8& last_image() const { return last_image_; }
 
  private:
   PointSighting Sight(int tag_index, const std::vector<AprilTagDetection>& detections) const;
@@ -47,6 +50,7 @@ class RecordedObservationSource : public ObservationSource {
   RecordedSourceOptions options_;
   std::unique_ptr<AprilTagDetector> detector_;
   NavTimeline nav_;
+  renderer::ImageU8 last_image_;
 };
 
 }  // namespace geoloc::harness
