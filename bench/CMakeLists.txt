@@ -5,3 +5,5 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE geoloc_harness benchmark::benchmark geoloc_warnings)
   target_compile_definitions(${name} PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# The loiter altitude stage against its former formulation, kept with the tests.
+target_include_directories(loiter_altitude_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimator)

@@ -1,5 +1,5 @@
 #include <Eigen/Geometry>
-#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -7,6 +7,18 @@
 #include "geoloc/estimator/relative_altitude.h"
 
 namespace geoloc::estimator {
+namespace {
+
+// True when the bearings' times are finite and never decrease.
+bool TimeOrdered(const std::vector<Bearing>& bearings) {
+  for (std::size_t i = 0; i < bearings.size(); ++i) {
+    if (!std::isfinite(bearings[i].nav.time_s)) return false;
+    if (i > 0 && bearings[i].nav.time_s < bearings[i - 1].nav.time_s) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 std::string LoiterAltitudeOptions::Check() const {
   if (!(speed_mps > 0.0)) return "LoiterAltitudeOptions.speed_mps must be > 0";
@@ -43,33 +55,58 @@ RelativeAltitudeResult EstimateLoiterAltitude(const std::vector<Bearing>& bearin
   out.baseline_threshold_m = l2 * options.speed_mps / options.gps_rate_hz;  // eq (12)
   const double min_sin = std::sin(options.min_ray_angle_rad);
 
+  // Every pair's arc baseline S = V (t_j - t_i) against S_pt, eq (12). On
+  // a time-ordered flight (the usual case) S grows with j, also after
+  // rounding (a difference and a product by V > 0 are monotone), so the
+  // pairs of bearing i that pass are a suffix j >= first_j, found once per i
+  // instead of testing all n^2 / 2 pairs; otherwise every pair is tested.
+  const bool time_ordered = TimeOrdered(bearings);
+  auto far_enough = [&](int i, int j) {
+    const double S = options.speed_mps * (bearings[j].nav.time_s - bearings[i].nav.time_s);
+    return !(S < out.baseline_threshold_m);
+  };
+  std::vector<double> squared_norms(n);
+  for (int i = 0; i < n; ++i) squared_norms[i] = rays[i].squaredNorm();
+
   double sum = 0.0, sum_sq = 0.0, sum_ref = 0.0;
+  int first_j = 1;
   for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      // Arc baseline flown between the two views.
-      const double S = options.speed_mps * (bearings[j].nav.time_s - bearings[i].nav.time_s);
-      if (S < out.baseline_threshold_m) continue;
-      const Eigen::Vector3d& dL = rays[i];
+    const Eigen::Vector3d& dL = rays[i];
+    const Eigen::Vector3d& OL = bearings[i].nav.p_in_nav;
+    first_j = std::max(first_j, i + 1);
+    if (time_ordered) {
+      while (first_j < n && !far_enough(i, first_j)) ++first_j;
+    }
+    for (int j = time_ordered ? first_j : i + 1; j < n; ++j) {
+      if (!time_ordered && !far_enough(i, j)) continue;
       const Eigen::Vector3d& dR = rays[j];
       const Eigen::Vector3d J = dL.cross(dR);  // the common perpendicular of Fig. 3
-      if (J.norm() < min_sin) {
+      const double J_squared = J.squaredNorm();
+      if (std::sqrt(J_squared) < min_sin) {
         ++out.pairs_rejected;
         continue;
       }
-      // Eq (13) in the navigation frame: a dL - b dR + c J = O_R - O_L. The
-      // paper writes it in the left camera frame; a rotation changes nothing.
-      const Eigen::Vector3d& OL = bearings[i].nav.p_in_nav;
+      // Eq (13) in the navigation frame: a dL - b dR + c J = O_R - O_L (the
+      // paper writes it in the left camera frame; a rotation changes
+      // nothing). J is orthogonal to dL and dR, so the dot products with dL
+      // and dR drop c and leave a 2 x 2 system,
+      //   a dL.dL - b dL.dR = dL.d,   a dL.dR - b dR.dR = dR.d,
+      // whose determinant is -|J|^2 (Lagrange's identity); Cramer's rule
+      // gives a and b (c is not needed: eq (14) uses the two feet only).
       const Eigen::Vector3d& OR = bearings[j].nav.p_in_nav;
-      Eigen::Matrix3d M;
-      M << dL, -dR, J;
-      const Eigen::Vector3d abc = M.partialPivLu().solve(OR - OL);
-      if (!(abc.x() > 0.0 && abc.y() > 0.0)) {  // the rays meet behind a camera
+      const Eigen::Vector3d d = OR - OL;
+      const double LR = dL.dot(dR);
+      const double Ld = dL.dot(d);
+      const double Rd = dR.dot(d);
+      const double a = (squared_norms[j] * Ld - LR * Rd) / J_squared;
+      const double b = (LR * Ld - squared_norms[i] * Rd) / J_squared;
+      if (!(a > 0.0 && b > 0.0)) {  // the rays meet behind a camera
         ++out.pairs_rejected;
         continue;
       }
       // Eq (14): h is the up component of the midpoint GOI' relative to O_L.
-      const Eigen::Vector3d mid = 0.5 * (OL + abc.x() * dL + OR + abc.y() * dR);
-      const double h = -(mid.z() - OL.z());
+      const double mid_down = 0.5 * (OL.z() + a * dL.z() + OR.z() + b * dR.z());
+      const double h = -(mid_down - OL.z());
       ++out.pairs_used;
       sum += h;
       sum_sq += h * h;
