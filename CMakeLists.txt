@@ -15,6 +15,15 @@ option(GEOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GEOLOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GEOLOC_FUZZ "Build the libFuzzer targets in fuzz/ (clang++; the fuzz preset)" OFF)
 
+# Position-independent code throughout: our static libraries are linked
+# into the geoloc_imaging module as well as into the executable (app/). No
+# semantic interposition: the module hides their symbols and an executable's
+# cannot be interposed, so calls within a library may still be inlined.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Warnings for our targets only (third-party headers are SYSTEM includes).
 add_library(geoloc_warnings INTERFACE)
 target_compile_options(geoloc_warnings INTERFACE -Wall -Wextra -Wpedantic

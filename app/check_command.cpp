@@ -16,6 +16,7 @@
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/tag_grid_check.h"
+#include "imaging_commands.h"
 
 namespace geoloc::app {
 namespace {
@@ -110,8 +111,7 @@ int Run(const CheckArgs& a) {
 
 CommandRunner AddCheckCommand(CLI::App& app) {
   auto args = std::make_shared<CheckArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "check", "Image trust: AprilTag detections on rendered tags against the analytic pixels");
+  CLI::App* cmd = app.add_subcommand(kCheckCommand.name, kCheckCommand.description);
   cmd->add_flag("--backends", args->backends,
                 "Also render with OSMesa and compare the backends (noise-free images)");
   cmd->add_flag("--verbose", args->verbose, "One line per view");

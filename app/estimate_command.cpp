@@ -26,6 +26,7 @@
 #include "geoloc/harness/run_outputs.h"
 #include "geoloc/harness/time_offset.h"
 #include "geoloc/version.h"
+#include "imaging_commands.h"
 #include "progress.h"
 
 namespace geoloc::app {
@@ -227,10 +228,7 @@ int Estimate(const EstimateArgs& a) {
 
 CommandRunner AddEstimateCommand(CLI::App& app) {
   auto args = std::make_shared<EstimateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "estimate",
-      "A recorded flight dataset: detect, calibrate, locate the target, score against its truth; "
-      "write run's outputs (docs/dataset-format.md)");
+  CLI::App* cmd = app.add_subcommand(kEstimateCommand.name, kEstimateCommand.description);
   cmd->add_option("dataset", args->dataset,
                   "Dataset directory (holding dataset.yaml) or the manifest file")
       ->required();

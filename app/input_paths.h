@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/renderer/scene_mesh.h"
 #include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/scenario_path.h"
 
 namespace geoloc::app {
 
@@ -15,10 +15,10 @@ inline std::vector<std::string> InputPaths(const std::string& scenario_path,
   if (!scenario.has_world) return paths;
   const scenes::WorldSpec& w = scenario.world;
   for (const std::string* p : {&w.ground.texture, &w.ground.gltf}) {
-    if (!p->empty()) paths.push_back(renderer::ResolveScenarioPath(scenario, *p));
+    if (!p->empty()) paths.push_back(scenes::ResolveScenarioPath(scenario, *p));
   }
   for (const scenes::ModelSpec& m : w.models) {
-    paths.push_back(renderer::ResolveScenarioPath(scenario, m.gltf));
+    paths.push_back(scenes::ResolveScenarioPath(scenario, m.gltf));
   }
   return paths;
 }

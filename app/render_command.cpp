@@ -13,6 +13,7 @@
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "imaging_commands.h"
 
 namespace geoloc::app {
 namespace {
@@ -130,8 +131,7 @@ int Run(const RenderArgs& a) {
 
 CommandRunner AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Render a scenario's camera frames (truth poses) with JSON sidecars");
+  CLI::App* cmd = app.add_subcommand(kRenderCommand.name, kRenderCommand.description);
   cmd->add_option("scenario", args->scenario_path, "Scenario YAML file with a world: block")
       ->required();
   cmd->add_option("--frames", args->frames, "Frames A:B (A to B-1), A, A: or :B; default all");

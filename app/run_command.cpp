@@ -28,6 +28,7 @@
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
+#include "imaging_commands.h"
 #include "input_paths.h"
 #include "progress.h"
 
@@ -253,8 +254,7 @@ int Run(const RunArgs& a) {
 
 CommandRunner AddRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "run", "One flight: observe, calibrate, locate the target, score; write the outputs");
+  CLI::App* cmd = app.add_subcommand(kRunCommand.name, kRunCommand.description);
   cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")->required();
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
   cmd->add_option("--mode", args->mode,

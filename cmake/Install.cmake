@@ -7,6 +7,13 @@
 include(GNUInstallDirs)
 
 install(TARGETS geoloc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The image module that geoloc loads for the commands that form images
+# (harness/imaging_module.h), and where geoloc looks for it.
+set(GEOLOC_INSTALL_MODULEDIR ${CMAKE_INSTALL_LIBDIR}/geoloc)
+install(TARGETS geoloc_imaging LIBRARY DESTINATION ${GEOLOC_INSTALL_MODULEDIR})
+file(RELATIVE_PATH GEOLOC_MODULE_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${GEOLOC_INSTALL_MODULEDIR}")
+target_compile_definitions(geoloc_harness PRIVATE GEOLOC_MODULE_FROM_BIN="${GEOLOC_MODULE_FROM_BIN}")
 set(GEOLOC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/geoloc)
 install(DIRECTORY scenes/paper scenes/tags scenes/datasets
         DESTINATION ${GEOLOC_INSTALL_DATADIR}/scenes
@@ -20,7 +27,7 @@ install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # relative to the directory of the executable.
 file(RELATIVE_PATH GEOLOC_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_FULL_DATADIR}/geoloc")
-target_compile_definitions(geoloc PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
+target_compile_definitions(geoloc_imaging PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME geoloc)

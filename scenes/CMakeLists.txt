@@ -8,6 +8,7 @@ add_library(geoloc_scenes
   src/input_file.cpp
   src/scenario.cpp
   src/scenario_loader.cpp
+  src/scenario_path.cpp
   src/trajectory.cpp
 )
 target_include_directories(geoloc_scenes PUBLIC include)

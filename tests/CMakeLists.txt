@@ -21,8 +21,10 @@ geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
 # renderer/radiometry_test.cpp: both backends against the SunSky model's
 # analytic grey level of a flat ground (through MakeFrameRenderer only).
-geoloc_module_tests(renderer geoloc_renderer geoloc_harness geoloc_random ZLIB::ZLIB TinyGLTF::TinyGLTF)
-geoloc_module_tests(harness geoloc_harness)
+geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
+                    TinyGLTF::TinyGLTF)
+# The tests link the image pipeline directly (no module to load).
+geoloc_module_tests(harness geoloc_harness_imaging)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.
 geoloc_module_tests(app geoloc_harness)
 target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)
@@ -32,6 +34,13 @@ target_include_directories(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
 add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)
+
+# Start-up (issue 14): --help and a synthetic montecarlo load no image
+# library (the loader's trace), the image commands load geoloc_imaging.so,
+# and without it they exit 7 naming the path.
+add_test(NAME geoloc_cli_startup
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/startup.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_startup)
 
 # The files other tools read (GeoJSON checked by python3-geojson, KML, CoT
 # and JUnit parsed as XML), --expect's exit codes and --version.

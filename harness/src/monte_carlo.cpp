@@ -13,9 +13,8 @@
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
-#include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/imaging_module.h"
 #include "geoloc/harness/run_journal.h"
-#include "geoloc/harness/source_config.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
@@ -160,8 +159,9 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
         ": --mode rendered needs a `world:` block with the GOI's and the target's tags "
         "(docs/scenario-format.md); use --mode synthetic for analytic projection");
   }
-  const RenderedSourceOptions render_options =
-      rendered ? RenderedSourceOptionsFor(scenario, options.threads) : RenderedSourceOptions{};
+  // The image module, loaded before the first run: a missing module is the
+  // command's error (ImagingModuleError), not a failure of every run.
+  const ImagingModule* imaging = rendered ? &Imaging() : nullptr;
   // One run, whatever it throws: a run's failure is a counted outcome, and
   // an exception must never escape a worker thread (std::terminate).
   auto compute = [&](int i) {
@@ -169,8 +169,9 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
     r.run_index = static_cast<std::uint64_t>(i);
     try {
       if (rendered) {
-        RenderedObservationSource source(scenario, options.seed, r.run_index, render_options);
-        const Observations obs = CollectObservations(scenario, source);
+        const std::unique_ptr<ObservationSource> source =
+            imaging->make_rendered_source(scenario, options.seed, r.run_index, options.threads);
+        const Observations obs = CollectObservations(scenario, *source);
         r.detection = SummarizeDetections(obs);
         r.result = EstimateAndScore(scenario, obs, r.run_index, options.joint_methods);
       } else {

@@ -77,14 +77,6 @@ void AddMesh(SceneMesh& mesh, const std::vector<Eigen::Vector3d>& positions,
 
 }  // namespace
 
-std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::string& path) {
-  const std::filesystem::path p(path);
-  if (p.is_absolute() || scenario.source_path.empty()) return p.lexically_normal().string();
-  return (std::filesystem::path(scenario.source_path).parent_path() / p)
-      .lexically_normal()
-      .string();
-}
-
 SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
   SceneMesh mesh;
   const std::string source = SourceOf(scenario);

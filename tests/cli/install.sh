@@ -3,7 +3,8 @@
 # bundled scenes (with their assets), the example dataset and the docs in
 # the GNUInstallDirs places, and the installed geoloc runs from there (its
 # --version, a synthetic and a rendered bundled scenario, the example
-# dataset, and check's ground texture found beside it); CPack builds a
+# dataset, check's ground texture found beside it, the image module in
+# lib/geoloc); CPack builds a
 # Debian package of the same files whose geoloc runs too.
 #   install.sh BUILD_DIR SOURCE_DIR WORK_DIR
 set -u
@@ -20,7 +21,7 @@ else
   fail "cmake --install"; tail -5 "$work/install.log"; exit 1
 fi
 data="$prefix/share/geoloc"
-for f in bin/geoloc share/geoloc/scenes/paper/overflight.yaml share/geoloc/scenes/tags/overflight_tags.yaml \
+for f in bin/geoloc lib/geoloc/geoloc_imaging.so share/geoloc/scenes/paper/overflight.yaml share/geoloc/scenes/tags/overflight_tags.yaml \
          share/geoloc/scenes/datasets/overflight-small/dataset.yaml share/geoloc/assets/ground_clutter.png \
          share/geoloc/assets/crate.gltf share/doc/geoloc/README.md share/doc/geoloc/dataset-format.md \
          share/doc/geoloc/outputs.md; do
@@ -54,7 +55,8 @@ else
 fi
 if [ -n "$deb" ]; then
   dpkg-deb -c "$deb" >"$work/deb_contents.log"
-  for f in ./usr/bin/geoloc ./usr/share/geoloc/scenes/tags/overflight_tags.yaml \
+  for f in ./usr/bin/geoloc ./usr/lib/geoloc/geoloc_imaging.so \
+           ./usr/share/geoloc/scenes/tags/overflight_tags.yaml \
            ./usr/share/geoloc/assets/ground_clutter.png ./usr/share/doc/geoloc/README.md; do
     grep -q " $f\$" "$work/deb_contents.log" || fail "package: $f missing"
   done
@@ -65,6 +67,12 @@ if [ -n "$deb" ]; then
     ok "unpacked package: geoloc --version"
   else
     fail "unpacked package: geoloc --version"
+  fi
+  # The image commands load the module from the package's lib/geoloc.
+  if "$work/unpacked/usr/bin/geoloc" render --help >"$work/unpacked_render.log" 2>&1; then
+    ok "unpacked package: geoloc render --help (the image module found)"
+  else
+    fail "unpacked package: geoloc render --help"; tail -3 "$work/unpacked_render.log"
   fi
 fi
 

@@ -23,6 +23,7 @@
 #include "geoloc/renderer/texture.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/scenario_path.h"
 
 namespace geoloc::renderer {
 
@@ -94,9 +95,8 @@ struct SceneMesh {
 // directory. Throws WorldError naming the file and the field.
 SceneMesh BuildSceneMesh(const scenes::Scenario& scenario);
 
-// Resolves a path written in a scenario file: relative paths are taken from
-// the scenario file's directory (the working directory for a scenario built
-// in code).
-std::string ResolveScenarioPath(const scenes::Scenario& scenario, const std::string& path);
+// Resolves a path written in a scenario file (scenes/scenario_path.h; in
+// scenes so that the commands that render nothing need no renderer).
+using scenes::ResolveScenarioPath;
 
 }  // namespace geoloc::renderer
