@@ -8,7 +8,8 @@
 // ratio to it is what the machinery costs. Where the time goes: ms per run
 // (one thread) of the loiter by method set (usual alone is the simulation
 // and the observations; paper adds the Sec. III calibration, joint the
-// Ceres joint calibration).
+// Ceres joint calibration), and the camera model's projections and
+// undistortions per point (before issue 13's fix) against batched (now).
 //   ./build/release/bench/sweep_bench
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -22,7 +23,10 @@
 
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/sweep.h"
+#include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/scenes/trajectory.h"
 
 namespace {
 
@@ -115,6 +119,63 @@ void BM_LoiterRunCost(benchmark::State& state) {
   state.SetLabel("loiter, methods " + methods + ", one thread");
 }
 
+// The camera model's share of a synthetic run: the GOI's and the target's
+// truth pixels of every frame of the paper's loiter, projected and
+// undistorted, one OpenCV call per point (how the synthetic source and
+// CollectObservations called it before issue 13's fix: the baseline) and
+// one call for all (ProjectAll, NormalizedFromPixels: now). Same pixels.
+struct CameraWork {
+  scenes::CameraModel camera;
+  std::vector<Eigen::Vector3d> p_in_camera;
+};
+
+const CameraWork& LoiterCameraWork() {
+  static const CameraWork work = [] {
+    const scenes::Scenario s = scenes::LoadScenario(Paper("loiter"));
+    CameraWork w{scenes::CameraModel(s.camera.intrinsics), {}};
+    const scenes::Trajectory trajectory(s.flight);
+    const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(s.camera);
+    for (int k = 0; k < scenes::FrameCount(s); ++k) {
+      const geometry::Rigid3d nav_from_camera =
+          scenes::NavFromCamera(trajectory.At(scenes::FrameTime(s, k)), R_body_from_camera);
+      w.p_in_camera.push_back(nav_from_camera.InverseApply(s.goi.p_in_nav));
+      w.p_in_camera.push_back(nav_from_camera.InverseApply(s.target.p_in_nav));
+    }
+    return w;
+  }();
+  return work;
+}
+
+void BM_CameraPerPoint(benchmark::State& state) {
+  const CameraWork& w = LoiterCameraWork();
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const Eigen::Vector3d& p : w.p_in_camera) {
+      if (const auto px = w.camera.Project(p)) sum += w.camera.NormalizedFromPixel(*px).x();
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["points"] = static_cast<double>(w.p_in_camera.size());
+  state.SetLabel("loiter frames, Project + NormalizedFromPixel per point (before)");
+}
+
+void BM_CameraBatched(benchmark::State& state) {
+  const CameraWork& w = LoiterCameraWork();
+  for (auto _ : state) {
+    std::vector<Eigen::Vector2d> pixels;
+    for (const auto& px : w.camera.ProjectAll(w.p_in_camera)) {
+      if (px) pixels.push_back(*px);
+    }
+    double sum = 0.0;
+    for (const Eigen::Vector2d& xy : w.camera.NormalizedFromPixels(pixels)) sum += xy.x();
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["points"] = static_cast<double>(w.p_in_camera.size());
+  state.SetLabel("loiter frames, ProjectAll + NormalizedFromPixels (now)");
+}
+
+BENCHMARK(BM_CameraPerPoint)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_CameraBatched)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Baseline)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_Sweep)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_LoiterRunCost)
@@ -127,20 +188,41 @@ BENCHMARK(BM_LoiterRunCost)
 
 }  // namespace
 
+// Keeps the camera benchmarks' CPU time per iteration for their ratio.
+class CameraRatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      const std::string name = r.benchmark_name();
+      if (name.find("BM_CameraPerPoint") == 0) per_point_ms = r.GetAdjustedCPUTime();
+      if (name.find("BM_CameraBatched") == 0) batched_ms = r.GetAdjustedCPUTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  double per_point_ms = 0.0, batched_ms = 0.0;
+};
+
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
+  CameraRatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
+  if (reporter.per_point_ms > 0 && reporter.batched_ms > 0) {
+    std::printf(
+        "\ncamera model over a loiter's frames: batched %.3f ms, per point %.3f ms (the "
+        "baseline); ratio %.3f\n",
+        reporter.batched_ms, reporter.per_point_ms, reporter.batched_ms / reporter.per_point_ms);
+  }
   std::map<std::string, double>& s = Seconds();
   if (s.count("sweep overflight") && s.count("sweep loiter")) {
     const double sweep = s["sweep overflight"] + s["sweep loiter"];
     const double base = s["baseline overflight"] + s["baseline loiter"];
     std::printf(
         "\nboth 11-point sweeps of %d runs: %.2f s (overflight %.2f s, loiter %.2f s); the "
-        "11 Monte Carlos alone: %.2f s; ratio %.3f; goal: under 15 s on 2 cores\n",
-        kRuns, sweep, s["sweep overflight"], s["sweep loiter"], base,
-        base > 0 ? sweep / base : 0.0);
+        "11 Monte Carlos alone: %.2f s; ratio %.3f; goal: under 15 s on 2 cores: %s\n",
+        kRuns, sweep, s["sweep overflight"], s["sweep loiter"], base, base > 0 ? sweep / base : 0.0,
+        sweep < 15.0 ? "met" : "NOT met");
   }
   return 0;
 }

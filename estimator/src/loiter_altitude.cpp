@@ -54,6 +54,18 @@ RelativeAltitudeResult EstimateLoiterAltitude(const std::vector<Bearing>& bearin
   const int l2 = options.l2 > 0 ? options.l2 : n / 2;
   out.baseline_threshold_m = l2 * options.speed_mps / options.gps_rate_hz;  // eq (12)
   const double min_sin = std::sin(options.min_ray_angle_rad);
+  // |J| < sin(min angle) is decided on |J|^2, without a square root per
+  // pair, except within 1e-12 of the bound, where the square root decides
+  // as before: sqrt is monotone and its rounding and that of min_sin^2 are
+  // far inside the margin, so every pair is kept or rejected as it was.
+  const double min_sin_sq = min_sin * min_sin;
+  const double surely_parallel = min_sin_sq * (1.0 - 1e-12);
+  const double surely_not = min_sin_sq * (1.0 + 1e-12);
+  auto parallel = [&](double J_squared) {
+    if (J_squared < surely_parallel) return true;
+    if (J_squared >= surely_not) return false;
+    return std::sqrt(J_squared) < min_sin;
+  };
 
   // Every pair's arc baseline S = V (t_j - t_i) against S_pt, eq (12). On
   // a time-ordered flight (the usual case) S grows with j, also after
@@ -82,7 +94,7 @@ RelativeAltitudeResult EstimateLoiterAltitude(const std::vector<Bearing>& bearin
       const Eigen::Vector3d& dR = rays[j];
       const Eigen::Vector3d J = dL.cross(dR);  // the common perpendicular of Fig. 3
       const double J_squared = J.squaredNorm();
-      if (std::sqrt(J_squared) < min_sin) {
+      if (parallel(J_squared)) {
         ++out.pairs_rejected;
         continue;
       }

@@ -29,24 +29,34 @@ Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int
   Observations obs;
   const scenes::CameraModel camera(intrinsics);
   obs.frames.reserve(source.frame_count());
+  // Every measured pixel is undistorted in one call after the flight (the
+  // per-call set-up of OpenCV's undistortion cost more than the
+  // undistortion; issue 13): the bearings are filled in at the end.
+  std::vector<Eigen::Vector2d> goi_px, target_px;
+  int shot_bearing = -1;  // index into target_bearings of the shot frame's
   for (int k = 0; k < source.frame_count(); ++k) {
     const FrameObservation f = source.Observe(k);
-    auto bearing = [&](const PointSighting& s) {
+    auto bearing = [&](const PointSighting& s, std::vector<Eigen::Vector2d>& pixels) {
       estimator::Bearing b;
       b.nav = f.nav;
-      b.xy_image = camera.NormalizedFromPixel(s.measured_px);
+      pixels.push_back(s.measured_px);
       return b;
     };
-    if (f.goi.detected) obs.goi_bearings.push_back(bearing(f.goi));
-    if (f.target.detected) obs.target_bearings.push_back(bearing(f.target));
+    if (f.goi.detected) obs.goi_bearings.push_back(bearing(f.goi, goi_px));
+    if (f.target.detected) obs.target_bearings.push_back(bearing(f.target, target_px));
     if (k == shot_frame) {
       obs.target_shot_time_s = f.time_s;
       obs.target_in_view = f.target.detected;
-      if (f.target.detected) obs.target_bearing = obs.target_bearings.back();
+      if (f.target.detected) shot_bearing = static_cast<int>(obs.target_bearings.size()) - 1;
     }
     if (on_frame) on_frame(f);
     obs.frames.push_back(f);
   }
+  const std::vector<Eigen::Vector2d> goi_xy = camera.NormalizedFromPixels(goi_px);
+  for (std::size_t i = 0; i < goi_xy.size(); ++i) obs.goi_bearings[i].xy_image = goi_xy[i];
+  const std::vector<Eigen::Vector2d> target_xy = camera.NormalizedFromPixels(target_px);
+  for (std::size_t i = 0; i < target_xy.size(); ++i) obs.target_bearings[i].xy_image = target_xy[i];
+  if (shot_bearing >= 0) obs.target_bearing = obs.target_bearings[shot_bearing];
   obs.frames_flown = source.frame_count();
   return obs;
 }

@@ -1,6 +1,10 @@
 #include "geoloc/harness/synthetic_source.h"
 
 #include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -25,20 +29,43 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
       R_body_from_camera_(scenes::BodyFromCamera(scenario.camera)),
       nav_(SimulateNavigation(trajectory_, scenario.sensors, seed, run_index)),
       pixel_noise_(scenario.sensors.sigma_px, seed, run_index),
-      frame_count_(scenes::FrameCount(scenario)) {}
+      frame_count_(scenes::FrameCount(scenario)) {
+  // Every frame's truth pose and its pixels of the GOI and the target up
+  // front, all points in one projection call: per point, the call's set-up
+  // cost more than the projection (issue 13). The pixels are Project's,
+  // bit for bit, and the noise is still drawn frame by frame in Observe.
+  truth_.reserve(frame_count_);
+  std::vector<Eigen::Vector3d> p_in_camera;
+  p_in_camera.reserve(2 * static_cast<std::size_t>(frame_count_));
+  for (int k = 0; k < frame_count_; ++k) {
+    truth_.push_back(trajectory_.At(scenes::FrameTime(scenario_, k)));
+    const geometry::Rigid3d nav_from_camera =
+        scenes::NavFromCamera(truth_.back(), R_body_from_camera_);
+    p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.goi.p_in_nav));
+    p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.target.p_in_nav));
+  }
+  truth_px_ = camera_.ProjectAll(p_in_camera);
+  for (std::optional<Eigen::Vector2d>& px : truth_px_) {
+    if (px && !camera_.InImage(*px)) px.reset();  // ProjectAtTruth's test
+  }
+}
 
 FrameObservation SyntheticObservationSource::Observe(int k) {
+  if (k < 0 || k >= frame_count_) {
+    throw std::out_of_range("SyntheticObservationSource::Observe: frame " + std::to_string(k) +
+                            " of " + std::to_string(frame_count_));
+  }
   FrameObservation f;
   f.frame_index = k;
   f.time_s = scenes::FrameTime(scenario_, k);
-  f.truth = trajectory_.At(f.time_s);
+  f.truth = truth_[k];
   f.nav = nav_.At(f.time_s);
   // Both draws happen every frame, in view or not (determinism contract).
   const Eigen::Vector2d goi_noise = pixel_noise_.Draw();
   const Eigen::Vector2d target_noise = pixel_noise_.Draw();
-  auto sight = [&](const Eigen::Vector3d& p, const Eigen::Vector2d& noise) {
+  auto sight = [&](const std::optional<Eigen::Vector2d>& px, const Eigen::Vector2d& noise) {
     PointSighting s;
-    if (auto px = ProjectAtTruth(camera_, R_body_from_camera_, f.truth, p)) {
+    if (px) {
       s.in_view = s.detected = true;
       s.truth_px = *px;
       s.measured_px = *px + noise;
@@ -47,8 +74,8 @@ FrameObservation SyntheticObservationSource::Observe(int k) {
     }
     return s;
   };
-  f.goi = sight(scenario_.goi.p_in_nav, goi_noise);
-  f.target = sight(scenario_.target.p_in_nav, target_noise);
+  f.goi = sight(truth_px_[2 * k], goi_noise);
+  f.target = sight(truth_px_[2 * k + 1], target_noise);
   return f;
 }
 

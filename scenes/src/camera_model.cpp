@@ -122,6 +122,31 @@ std::optional<Eigen::Vector2d> CameraModel::Project(const Eigen::Vector3d& p_in_
   return Eigen::Vector2d(image[0].x, image[0].y);
 }
 
+std::vector<std::optional<Eigen::Vector2d>> CameraModel::ProjectAll(
+    const std::vector<Eigen::Vector3d>& p_in_camera) const {
+  std::vector<std::optional<Eigen::Vector2d>> out(p_in_camera.size());
+  std::vector<cv::Point3d> object;
+  object.reserve(p_in_camera.size());
+  for (const Eigen::Vector3d& p : p_in_camera) {
+    if (p.z() > 0.0) object.emplace_back(p.x(), p.y(), p.z());  // Project's test
+  }
+  if (object.empty()) {
+    return out;
+  }
+  std::vector<cv::Point2d> image;
+  const cv::Vec3d zero(0.0, 0.0, 0.0);
+  cv::projectPoints(object, zero, zero, CameraMatrix(intrinsics_),
+                    DistortionCoefficients(intrinsics_.distortion), image);
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < p_in_camera.size(); ++i) {
+    if (p_in_camera[i].z() > 0.0) {
+      out[i] = Eigen::Vector2d(image[next].x, image[next].y);
+      ++next;
+    }
+  }
+  return out;
+}
+
 Eigen::Vector2d CameraModel::PixelFromNormalized(const Eigen::Vector2d& xy_normalized) const {
   const std::optional<Eigen::Vector2d> pixel =
       Project(Eigen::Vector3d(xy_normalized.x(), xy_normalized.y(), 1.0));

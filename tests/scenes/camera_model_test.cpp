@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/calib3d.hpp>
+#include <optional>
 #include <stdexcept>
 
 namespace geoloc::scenes {
@@ -114,6 +117,55 @@ TEST(CameraModel, DistortionRoundTripAcrossTheImage) {
   // And the other way round, normalized -> pixel -> normalized.
   const Eigen::Vector2d xy(0.45, -0.3);
   EXPECT_LT((camera.NormalizedFromPixel(camera.PixelFromNormalized(xy)) - xy).norm(), 1e-9);
+}
+
+// Bit for bit (a NaN equals a NaN of the same bits).
+bool SameBits(double a, double b) {
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+// The batched calls the synthetic source and CollectObservations use
+// (issue 13) give each point exactly what the one-point calls give: the
+// Monte Carlo figures must not change by a bit.
+TEST(CameraModel, BatchedCallsAreThePerPointOnesBitForBit) {
+  for (const CameraIntrinsics& k : {Pinhole(), Distorted()}) {
+    const CameraModel camera(k);
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 300; ++i) {
+      // A deterministic spread over and beyond the image, some behind the
+      // camera or on its plane.
+      const double u = std::sin(1.7 * i), v = std::cos(2.3 * i), w = std::sin(0.37 * i);
+      points.emplace_back(0.9 * u * (5.0 + 40.0 * w), 0.7 * v * (5.0 + 40.0 * w),
+                          i % 17 == 0 ? 0.0 : 40.0 * w);
+    }
+    const std::vector<std::optional<Eigen::Vector2d>> all = camera.ProjectAll(points);
+    ASSERT_EQ(all.size(), points.size());
+    std::vector<Eigen::Vector2d> pixels;
+    int behind = 0;
+    for (size_t n = 0; n < points.size(); ++n) {
+      const std::optional<Eigen::Vector2d> one = camera.Project(points[n]);
+      ASSERT_EQ(all[n].has_value(), one.has_value()) << n;
+      if (!one) {
+        ++behind;
+        continue;
+      }
+      EXPECT_TRUE(SameBits(all[n]->x(), one->x())) << n;
+      EXPECT_TRUE(SameBits(all[n]->y(), one->y())) << n;
+      pixels.push_back(*one);
+    }
+    EXPECT_GT(behind, 20);
+    const std::vector<Eigen::Vector2d> normalized = camera.NormalizedFromPixels(pixels);
+    ASSERT_EQ(normalized.size(), pixels.size());
+    for (size_t n = 0; n < pixels.size(); ++n) {
+      const Eigen::Vector2d one = camera.NormalizedFromPixel(pixels[n]);
+      EXPECT_TRUE(SameBits(normalized[n].x(), one.x())) << n;
+      EXPECT_TRUE(SameBits(normalized[n].y(), one.y())) << n;
+    }
+  }
+  EXPECT_TRUE(CameraModel(Pinhole()).ProjectAll({}).empty());
 }
 
 TEST(CameraModel, NormalizedFromPixelsOfNothingIsEmpty) {

@@ -3,6 +3,8 @@
 // camera model at the truth pose, plus N(0, sigma_px^2) pixel noise; the
 // navigation state from the sensor simulator. No rendering, no detector.
 #include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
@@ -25,6 +27,9 @@ class SyntheticObservationSource : public ObservationSource {
   NavTimeline nav_;
   PixelNoise pixel_noise_;
   int frame_count_ = 0;
+  std::vector<scenes::TruthPose> truth_;  // per frame
+  // Per frame, the GOI's then the target's truth pixel; empty out of view.
+  std::vector<std::optional<Eigen::Vector2d>> truth_px_;
 };
 
 // The analytic pixel of `p_in_nav` seen from a truth pose (OpenCV

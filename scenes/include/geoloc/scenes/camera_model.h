@@ -58,6 +58,12 @@ class CameraModel {
   // Point in the camera frame -> distorted pixel. Empty when the point is not
   // in front of the camera (z <= 0).
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_in_camera) const;
+  // The same for many points at once: one OpenCV call, whose per-call set-up
+  // (matrix conversions) dominated a synthetic run when made per point
+  // (issue 13). OpenCV projects each point alone, so each pixel is the one
+  // Project gives, bit for bit.
+  std::vector<std::optional<Eigen::Vector2d>> ProjectAll(
+      const std::vector<Eigen::Vector3d>& p_in_camera) const;
 
   // Undistorted normalised image coordinates (x/z, y/z) -> distorted pixel.
   Eigen::Vector2d PixelFromNormalized(const Eigen::Vector2d& xy_normalized) const;
@@ -65,7 +71,9 @@ class CameraModel {
   // Distorted pixel -> undistorted normalised image coordinates (x/z, y/z),
   // by OpenCV's iterative undistortion run to convergence.
   Eigen::Vector2d NormalizedFromPixel(const Eigen::Vector2d& pixel) const;
-  // The same for many pixels at once (one OpenCV call; what the renderer uses).
+  // The same for many pixels at once (one OpenCV call; what the renderer and
+  // CollectObservations use). Each point is undistorted alone, so each
+  // result is NormalizedFromPixel's, bit for bit.
   std::vector<Eigen::Vector2d> NormalizedFromPixels(
       const std::vector<Eigen::Vector2d>& pixels) const;
 
