@@ -1,10 +1,10 @@
 #include "geoloc/harness/study_report.h"
 
 #include <cmath>
+#include <memory>
 
 #include "geoloc/harness/html_report.h"
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
+#include "geoloc/harness/imaging_module.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/harness/top_view.h"
 #include "report_tables.h"
@@ -23,9 +23,10 @@ RepresentativeRun RerunStudyRun(const scenes::Scenario& scenario, const std::str
   run.scenario = scenario;
   // As RunMonteCarlo computes run `run_index` (monte_carlo.cpp).
   if (mode == "rendered") {
-    RenderedObservationSource source(scenario, seed, run_index,
-                                     RenderedSourceOptionsFor(scenario, threads));
-    run.observations = CollectObservations(scenario, source);
+    // Through the image module, as the Monte Carlo's rendered runs are.
+    const std::unique_ptr<ObservationSource> source =
+        Imaging().make_rendered_source(scenario, seed, run_index, threads);
+    run.observations = CollectObservations(scenario, *source);
   } else {
     SyntheticObservationSource source(scenario, seed, run_index);
     run.observations = CollectObservations(scenario, source);
