@@ -105,12 +105,12 @@ int Run(const RenderArgs& a) {
     files.emplace_back("image", image);
     if (scenario.render.depth_exr) {
       const std::string depth = FrameName("depth", k, "exr");
-      frame.film.WriteDepthExr((dir / depth).string());
+      renderer::WholeFilm(frame).WriteDepthExr((dir / depth).string());
       files.emplace_back("depth", depth);
     }
     if (scenario.render.id_mask) {
       const std::string mask = FrameName("mask", k, "png");
-      frame.film.WriteTagMask((dir / mask).string());
+      renderer::WholeFilm(frame).WriteTagMask((dir / mask).string());
       files.emplace_back("mask", mask);
     }
     const std::string sidecar = FrameName("frame", k, "json");

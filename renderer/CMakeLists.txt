@@ -25,6 +25,7 @@ add_library(geoloc_renderer
   src/scene_mesh.cpp
   src/sun_sky.cpp
   src/tag_view.cpp
+  src/tag_windows.cpp
   src/texture.cpp
   src/texture_lanes.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <apriltag/apriltag.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@ namespace geoloc::harness {
 namespace {
 // AprilTag's pixel centres are at (i + 0.5, j + 0.5); OpenCV's at (i, j).
 constexpr double kAprilTagToOpenCvPx = -0.5;
+constexpr std::uint8_t kFlatGrey = 128;
 }  // namespace
 
 std::string AprilTagDetectorOptions::Check() const {
@@ -76,6 +78,33 @@ std::vector<AprilTagDetection> AprilTagDetector::Detect(const std::uint8_t* grey
   }
   apriltag_detections_destroy(found);
   return out;
+}
+
+std::vector<AprilTagDetection> AprilTagDetector::DetectInWindows(
+    const std::uint8_t* grey, int width, int height,
+    const std::vector<renderer::PixelWindow>& windows) {
+  if (!grey || width <= 0 || height <= 0) {
+    throw std::invalid_argument("AprilTagDetector::DetectInWindows: empty image");
+  }
+  int x1 = 0, y1 = 0;
+  for (const renderer::PixelWindow& w : windows) {
+    if (!w.Check(width, height).empty() || w.width <= 0 || w.height <= 0) {
+      throw std::invalid_argument(
+          "AprilTagDetector::DetectInWindows: a window is not in the image");
+    }
+    x1 = std::max(x1, w.x0 + w.width);
+    y1 = std::max(y1, w.y0 + w.height);
+  }
+  if (windows.empty()) return {};
+  // Any flat value: AprilTag marks tiles of too little contrast "no edge".
+  flat_.assign(static_cast<size_t>(width) * y1, kFlatGrey);
+  for (const renderer::PixelWindow& w : windows) {
+    for (int y = w.y0; y < w.y0 + w.height; ++y) {
+      const size_t row = static_cast<size_t>(y) * width + w.x0;
+      std::copy_n(grey + row, w.width, flat_.begin() + static_cast<std::ptrdiff_t>(row));
+    }
+  }
+  return Detect(flat_.data(), x1, y1, width);
 }
 
 std::vector<std::uint8_t> DetectorGrey(const renderer::ImageU8& image) {

@@ -133,6 +133,12 @@ const MethodStats* MonteCarloResult::Find(const std::string& name) const {
   return nullptr;
 }
 
+scenes::RenderRegion RenderedStudyRegion(const scenes::Scenario& scenario) {
+  if (scenario.render.region != scenes::RenderRegion::kDefault) return scenario.render.region;
+  return scenario.renderer == scenes::RendererBackend::kOsmesa ? scenes::RenderRegion::kFull
+                                                               : scenes::RenderRegion::kTags;
+}
+
 MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options) {
   if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
   MonteCarloResult out;
@@ -162,6 +168,9 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   }
   const RenderedSourceOptions render_options =
       rendered ? RenderedSourceOptionsFor(scenario, options.threads) : RenderedSourceOptions{};
+  scenes::Scenario rendered_scenario = scenario;  // with the study's region resolved
+  rendered_scenario.render.region = RenderedStudyRegion(scenario);
+  out.render_region = rendered_scenario.render.region;
   // One run, whatever it throws: a run's failure is a counted outcome, and
   // an exception must never escape a worker thread (std::terminate).
   auto compute = [&](int i) {
@@ -169,7 +178,8 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
     r.run_index = static_cast<std::uint64_t>(i);
     try {
       if (rendered) {
-        RenderedObservationSource source(scenario, options.seed, r.run_index, render_options);
+        RenderedObservationSource source(rendered_scenario, options.seed, r.run_index,
+                                         render_options);
         const Observations obs = CollectObservations(scenario, source);
         r.detection = SummarizeDetections(obs);
         r.result = EstimateAndScore(scenario, obs, r.run_index, options.joint_methods);
@@ -332,6 +342,7 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   j["maneuver"] = r.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
   j["mode"] = r.options.mode;
   if (r.options.mode == "rendered") {
+    j["render_region"] = scenes::RenderRegionName(r.render_region);
     const DetectionStats& d = r.detection;
     nlohmann::json misses = nlohmann::json::object();
     for (const auto& [cause, count] : d.misses) misses[cause] = count;

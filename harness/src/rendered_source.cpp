@@ -139,9 +139,27 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   }
   const auto t1 = Clock::now();
   const renderer::ImageU8& image = last_frame_->image;
-  const std::vector<std::uint8_t> grey = DetectorGrey(image);
-  const std::vector<AprilTagDetection> detections =
-      detector_->Detect(grey.data(), image.width, image.height);
+  std::vector<std::uint8_t> converted;  // colour frames only
+  const std::uint8_t* grey = image.pixels.data();
+  if (image.channels != 1) {
+    converted = DetectorGrey(image);
+    grey = converted.data();
+  }
+  std::vector<AprilTagDetection> detections;
+  if (last_frame_->region == scenes::RenderRegion::kFull) {
+    detections = detector_->Detect(grey, image.width, image.height);
+  } else {
+    // The tag windows' pixels only (none: nothing to detect; the image's
+    // border around them is not shown to the detector). Overlapping windows
+    // were merged, so a tag is found once.
+    const renderer::PixelWindow& area = last_frame_->area;
+    std::vector<renderer::PixelWindow> windows = last_frame_->windows;
+    for (renderer::PixelWindow& w : windows) {
+      w.x0 -= area.x0;
+      w.y0 -= area.y0;
+    }
+    detections = detector_->DetectInWindows(grey, image.width, image.height, windows);
+  }
   const auto t2 = Clock::now();
 
   f.goi = Sight(goi_tag_, detections);
@@ -158,6 +176,7 @@ FrameObservation RenderedObservationSource::Observe(int k) {
     }
     last_stats_.unknown_detections += !known;
   }
+  last_detections_ = detections;
   return f;
 }
 

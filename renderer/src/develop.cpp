@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "develop_lanes.h"
 #include "geoloc/random/random.h"
+#include "geoloc/scenes/camera_model.h"
 
 namespace geoloc::renderer {
 
@@ -27,6 +30,21 @@ std::string DevelopOptions::Check() const {
 }
 
 namespace {
+
+// A pixel's own scalar streams, for the draws the lanes leave: keys (seed,
+// frame, tag << 32 | y << 14 | x), x and y below 2^14 (kMaxImageSidePx). The
+// tags ("PXZG", "PXPO", "PXRG") keep them apart from the rows' keys (< 2^14)
+// and from the harness's streams ("NOIS" << 32 | k, sensor_simulator.h).
+enum class PixelStream : std::uint64_t {
+  kZiggurat = 0x50585A47ull,  // the ziggurat's finish of a grey pixel's normal
+  kPoisson = 0x5058504Full,   // a dark grey pixel's exact Poisson
+  kColour = 0x50585247ull,    // every draw of a colour (or grey scalar-path) pixel
+};
+Random PixelRandom(std::uint64_t seed, std::uint64_t frame, PixelStream stream, int x, int y) {
+  return Random(seed, frame,
+                static_cast<std::uint64_t>(stream) << 32 | static_cast<std::uint64_t>(y) << 14 |
+                    static_cast<std::uint64_t>(x));
+}
 
 // A linear value (after noise) as an 8-bit level.
 inline std::uint8_t Encode(float linear, bool linear_output, float inv_gamma) {
@@ -52,9 +70,17 @@ void EncodeRow(const float* __restrict linear, int n, bool linear_output, float 
 
 }  // namespace
 
-ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_index) {
+ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_index, int x0_px,
+                int y0_px) {
   if (const std::string bad = o.Check(); !bad.empty()) {
     throw std::invalid_argument("DevelopOptions: " + bad);
+  }
+  if (x0_px < 0 || y0_px < 0 || x0_px + film.width() > scenes::kMaxImageSidePx ||
+      y0_px + film.height() > scenes::kMaxImageSidePx) {
+    throw std::invalid_argument("Develop: the film's window (" + std::to_string(x0_px) + ", " +
+                                std::to_string(y0_px) + ") + " + std::to_string(film.width()) +
+                                " x " + std::to_string(film.height()) + " lies beyond " +
+                                std::to_string(scenes::kMaxImageSidePx) + " px");
   }
   ImageU8 image;
   image.width = film.width();
@@ -71,10 +97,13 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
   // Colour, and noise-free grey: pixel by pixel.
   const auto develop_rows = [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y) {
-      Random rng(o.seed, frame_index, static_cast<std::uint64_t>(y));
       std::uint8_t* out = &image.pixels[static_cast<size_t>(y) * image.width * image.channels];
       for (int x = 0; x < image.width; ++x) {
         const Rgb m = film.Mean(x, y);
+        // Constructed only when drawn from (a few hashes).
+        std::optional<Random> rng;
+        if (noisy)
+          rng = PixelRandom(o.seed, frame_index, PixelStream::kColour, x0_px + x, y0_px + y);
         float values[3] = {m.r, m.g, m.b};
         if (!o.rgb) values[0] = film.grey() ? m.r : m.Luminance();
         for (int c = 0; c < image.channels; ++c) {
@@ -85,8 +114,8 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
             const double mean = std::min(linear, 4.0f) * full_well;
             const double electrons =
                 mean >= 30.0
-                    ? std::max(0.0, mean + std::sqrt(mean + read_variance) * rng.Gaussian())
-                    : rng.Poisson(mean) + o.read_noise_e * rng.Gaussian();
+                    ? std::max(0.0, mean + std::sqrt(mean + read_variance) * rng->Gaussian())
+                    : rng->Poisson(mean) + o.read_noise_e * rng->Gaussian();
             linear = static_cast<float>(electrons / full_well);
           }
           *out++ = Encode(linear, linear_output, inv_gamma);
@@ -96,9 +125,10 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
   };
 
   // Noisy grey (what the detector sees), a row at a time: the same model,
-  // the normals drawn eight pixels at a time (develop_lanes.h), the draws the
-  // lanes leave and the dark pixels' exact Poisson finished in pixel order by
-  // the row's scalar generator.
+  // the normals drawn eight pixels at a time from each pixel's hashed bits
+  // (develop_lanes.h, keyed by the row's generator (seed, frame, image row)),
+  // the draws the lanes leave and the dark pixels' exact Poisson finished by
+  // the pixel's own generators (PixelRandom).
   const int padded =
       (image.width + develop_lanes::kLanes - 1) / develop_lanes::kLanes * develop_lanes::kLanes;
   const float full_well_f = static_cast<float>(full_well);
@@ -110,13 +140,14 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
     const float gain = exposure;
     const float well = full_well_f;
     for (int y = y0; y < y1; ++y) {
-      Random rng(o.seed, frame_index, static_cast<std::uint64_t>(y));
-      develop_lanes::LaneStreams streams(rng);
+      const int image_y = y0_px + y;
+      const std::uint64_t row_key =
+          Random(o.seed, frame_index, static_cast<std::uint64_t>(image_y)).Next();
       film.MeanGreyRow(y, mean.data());
       float* const m = mean.data();
       for (int x = 0; x < image.width; ++x)
         m[x] = std::min(std::max(0.0f, m[x] * gain), 4.0f) * well;
-      develop_lanes::DrawNormals(streams, padded, normal.data(), layer.data(), o.simd);
+      develop_lanes::DrawNormals(row_key, x0_px, padded, normal.data(), layer.data(), o.simd);
       // About one draw in 36 is left (2.8 %); skip eight at a time where none is.
       for (int x0 = 0; x0 < image.width; x0 += develop_lanes::kLanes) {
         std::uint64_t word;
@@ -124,6 +155,8 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
         if (word == ~std::uint64_t{0}) continue;  // all eight -1
         for (int x = x0; x < std::min(x0 + develop_lanes::kLanes, image.width); ++x) {
           if (layer[x] >= 0) {
+            Random rng =
+                PixelRandom(o.seed, frame_index, PixelStream::kZiggurat, x0_px + x, image_y);
             normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
           }
         }
@@ -133,6 +166,7 @@ ImageU8 Develop(const Film& film, const DevelopOptions& o, std::uint64_t frame_i
           m, normal.data(), padded, static_cast<float>(read_variance), e, o.simd);
       for (int x = 0; any_dark && x < image.width; ++x) {
         if (e[x] < 0.0f) {  // dark: exact Poisson shot noise, then the read noise
+          Random rng = PixelRandom(o.seed, frame_index, PixelStream::kPoisson, x0_px + x, image_y);
           e[x] = static_cast<float>(rng.Poisson(m[x]) + o.read_noise_e * normal[x]);
         }
       }

@@ -16,19 +16,23 @@ EmbreeFrameRenderer::EmbreeFrameRenderer(const scenes::Scenario& scenario, int t
 
 RenderedFrame EmbreeFrameRenderer::Render(int frame) const {
   const auto t0 = std::chrono::steady_clock::now();
-  Film film = tracer_->Render(setup_.SamplePoses(frame));
+  const std::vector<geometry::Rigid3d> poses = setup_.SamplePoses(frame);
+  std::vector<PixelWindow> windows = setup_.Windows(poses);
+  std::vector<Film> films = tracer_->Render(poses, windows);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return setup_.Finish(frame, setup_.FramePose(frame), std::move(film), ms, threads_);
+  return setup_.Finish(frame, setup_.FramePose(frame), std::move(windows), std::move(films), ms,
+                       threads_);
 }
 
 RenderedFrame EmbreeFrameRenderer::RenderAt(const geometry::Rigid3d& nav_from_camera,
                                             int frame) const {
   const auto t0 = std::chrono::steady_clock::now();
-  Film film = tracer_->Render({nav_from_camera});
+  std::vector<PixelWindow> windows = setup_.Windows({nav_from_camera});
+  std::vector<Film> films = tracer_->Render({nav_from_camera}, windows);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return setup_.Finish(frame, nav_from_camera, std::move(film), ms, threads_);
+  return setup_.Finish(frame, nav_from_camera, std::move(windows), std::move(films), ms, threads_);
 }
 
 nlohmann::json EmbreeFrameRenderer::Sidecar(

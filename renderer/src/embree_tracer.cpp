@@ -36,23 +36,37 @@ EmbreeTracer::EmbreeTracer(const EmbreeScene& scene, const Camera& camera,
 }
 
 Film EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses) const {
+  return std::move(Render(sample_poses, {camera_.window()}).front());
+}
+
+std::vector<Film> EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses,
+                                       const std::vector<PixelWindow>& windows) const {
   const int spp = camera_.samples_per_pixel();
   if (sample_poses.size() != 1 && static_cast<int>(sample_poses.size()) != spp) {
     throw std::invalid_argument("EmbreeTracer::Render: give one pose, or one per sample (" +
                                 std::to_string(spp) + ")");
   }
+  const PixelWindow& area = camera_.window();
+  std::vector<Film> films;
+  for (const PixelWindow& w : windows) {
+    if (w.width <= 0 || w.height <= 0 || w.x0 < area.x0 || w.y0 < area.y0 ||
+        w.x0 + w.width > area.x0 + area.width || w.y0 + w.height > area.y0 + area.height) {
+      throw std::invalid_argument("EmbreeTracer::Render: a window lies outside the camera's");
+    }
+    films.emplace_back(w.width, w.height, spp, scene_.grey());
+  }
+  if (windows.empty()) return films;
   std::vector<NavFromCameraF> poses;
   for (int s = 0; s < spp; ++s) poses.emplace_back(sample_poses[sample_poses.size() == 1 ? 0 : s]);
-  const int width = camera_.window().width;
-  const int height = camera_.window().height;
-  Film film(width, height, spp, scene_.grey());
   const int central = camera_.central_sample();
   const bool packets = options_.packets;
   const bool grey = scene_.grey();
   const bool simd = options_.simd;
   const TextureKernel kernel = simd ? TextureKernel::kAuto : TextureKernel::kPortable;
 
-  const auto render_tile = [&](int tx0, int tx1, int ty0, int ty1) {
+  // Columns tx0 .. tx1 - 1 of rows ty0 .. ty1 - 1 of the camera's table into
+  // `film`, whose pixel (0, 0) is table pixel (ox, oy).
+  const auto render_tile = [&](Film& film, int ox, int oy, int tx0, int tx1, int ty0, int ty1) {
     const ScopedFlushToZero flush_to_zero;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -131,25 +145,42 @@ Film EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses) co
           if (s == central) {
             for (int i = 0; i < count; ++i) {
               const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-              film.SetCentral(x0 + i, y, hit ? rh.ray.tfar[i] : INFINITY,
+              film.SetCentral(x0 + i - ox, y - oy, hit ? rh.ray.tfar[i] : INFINITY,
                               hit ? scene_.surface(rh.hit.geomID[i]).tag_index : -1);
             }
           }
         }
-        for (int i = 0; i < count; ++i) film.Add(x0 + i, y, sum[i]);
+        for (int i = 0; i < count; ++i) film.Add(x0 + i - ox, y - oy, sum[i]);
       }
     }
   };
 
+  // Tasks: bands of tile_px rows of each window.
+  struct Band {
+    int window, y0, y1;  // rows of the window's film
+  };
+  std::vector<Band> bands;
   const int tile = options_.tile_px;
+  for (size_t i = 0; i < windows.size(); ++i) {
+    for (int y = 0; y < windows[i].height; y += tile) {
+      bands.push_back({static_cast<int>(i), y, std::min(windows[i].height, y + tile)});
+    }
+  }
   tbb::task_arena arena(ThreadCount(options_.threads));
   arena.execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<int>(0, height, tile),
-        [&](const tbb::blocked_range<int>& r) { render_tile(0, width, r.begin(), r.end()); },
+        tbb::blocked_range<size_t>(0, bands.size(), 1),
+        [&](const tbb::blocked_range<size_t>& r) {
+          for (size_t b = r.begin(); b < r.end(); ++b) {
+            const PixelWindow& w = windows[bands[b].window];
+            const int ox = w.x0 - area.x0, oy = w.y0 - area.y0;
+            render_tile(films[bands[b].window], ox, oy, ox, ox + w.width, oy + bands[b].y0,
+                        oy + bands[b].y1);
+          }
+        },
         tbb::simple_partitioner());
   });
-  return film;
+  return films;
 }
 
 long long EmbreeTracer::TraceOnly(const geometry::Rigid3d& pose_in, bool packets) const {

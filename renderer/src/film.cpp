@@ -1,6 +1,8 @@
 #include "geoloc/renderer/film.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "geoloc/renderer/image_io.h"
 
@@ -30,6 +32,29 @@ void Film::MeanGreyRow(int y, float* out) const {
     return;
   }
   for (int x = 0; x < width_; ++x) out[x] = (sum_[row + x] * inv).Luminance();
+}
+
+void Film::CopyFrom(const Film& other, int x0, int y0) {
+  if (other.spp_ != spp_ || other.grey_ != grey_ || x0 < 0 || y0 < 0 ||
+      x0 + other.width_ > width_ || y0 + other.height_ > height_) {
+    throw std::invalid_argument("Film::CopyFrom: the film does not fit at (" + std::to_string(x0) +
+                                ", " + std::to_string(y0) + ")");
+  }
+  for (int y = 0; y < other.height_; ++y) {
+    const size_t from = other.Index(0, y), to = Index(x0, y0 + y);
+    const auto n = static_cast<std::ptrdiff_t>(other.width_);
+    if (grey_) {
+      std::copy_n(other.grey_sum_.begin() + static_cast<std::ptrdiff_t>(from), n,
+                  grey_sum_.begin() + static_cast<std::ptrdiff_t>(to));
+    } else {
+      std::copy_n(other.sum_.begin() + static_cast<std::ptrdiff_t>(from), n,
+                  sum_.begin() + static_cast<std::ptrdiff_t>(to));
+    }
+    std::copy_n(other.depth_.begin() + static_cast<std::ptrdiff_t>(from), n,
+                depth_.begin() + static_cast<std::ptrdiff_t>(to));
+    std::copy_n(other.tag_.begin() + static_cast<std::ptrdiff_t>(from), n,
+                tag_.begin() + static_cast<std::ptrdiff_t>(to));
+  }
 }
 
 void Film::WriteDepthExr(const std::string& path) const {

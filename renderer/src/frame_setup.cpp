@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -76,7 +77,38 @@ FrameSetup::FrameSetup(const scenes::Scenario& scenario, PixelWindow window)
       model_(CheckedIntrinsics(scenario)),
       camera_(std::make_unique<TabulatedCamera>(model_, scenario_.render.spp, window)),
       mesh_(std::make_shared<const SceneMesh>(BuildSceneMesh(scenario_))),
-      sun_sky_(SunSkyOptionsFor(scenario_.render)) {}
+      sun_sky_(SunSkyOptionsFor(scenario_.render)),
+      region_(scenario_.render.region == scenes::RenderRegion::kTags ? scenes::RenderRegion::kTags
+                                                                     : scenes::RenderRegion::kFull),
+      tag_window_options_(TagWindowOptionsFor(scenario_)) {
+  if (region_ == scenes::RenderRegion::kTags) {
+    if (const std::string bad = tag_window_options_.Check(); !bad.empty()) {
+      throw WorldError(
+          (scenario_.source_path.empty() ? std::string("<scenario>") : scenario_.source_path) +
+          ": render.region: tags: " + bad);
+    }
+    area_bounds_ = ImageNormalizedBounds(model_, camera_->window());
+  }
+}
+
+std::vector<PixelWindow> FrameSetup::Windows(
+    const std::vector<geometry::Rigid3d>& sample_poses) const {
+  if (region_ == scenes::RenderRegion::kFull) return {camera_->window()};
+  return TagWindows(model_, area_bounds_, camera_->window(), sample_poses, mesh_->tags,
+                    tag_window_options_);
+}
+
+Film WholeFilm(const RenderedFrame& frame) {
+  if (frame.region == scenes::RenderRegion::kFull && frame.films.size() == 1) return frame.films[0];
+  const bool grey = frame.films.empty() || frame.films[0].grey();
+  const int spp = frame.films.empty() ? 1 : frame.films[0].samples_per_pixel();
+  Film whole(frame.area.width, frame.area.height, spp, grey);
+  for (size_t i = 0; i < frame.films.size(); ++i) {
+    whole.CopyFrom(frame.films[i], frame.windows[i].x0 - frame.area.x0,
+                   frame.windows[i].y0 - frame.area.y0);
+  }
+  return whole;
+}
 
 geometry::Rigid3d FrameSetup::FramePose(int frame) const {
   return scenes::TruthNavFromCamera(scenario_, scenes::FrameTime(scenario_, frame));
@@ -97,17 +129,34 @@ std::vector<geometry::Rigid3d> FrameSetup::SamplePoses(int frame) const {
   return poses;
 }
 
-RenderedFrame FrameSetup::Finish(int frame, const geometry::Rigid3d& nav_from_camera, Film film,
+RenderedFrame FrameSetup::Finish(int frame, const geometry::Rigid3d& nav_from_camera,
+                                 std::vector<PixelWindow> windows, std::vector<Film> films,
                                  double render_ms, int threads) const {
+  if (windows.size() != films.size()) {
+    throw std::invalid_argument("FrameSetup::Finish: one film per window");
+  }
   RenderedFrame out;
   out.frame = frame;
   out.time_s = scenes::FrameTime(scenario_, frame);
   out.nav_from_camera = nav_from_camera;
-  out.film = std::move(film);
+  out.region = region_;
+  out.area = camera_->window();
+  out.windows = std::move(windows);
+  out.films = std::move(films);
   const auto t0 = std::chrono::steady_clock::now();
   DevelopOptions develop = DevelopOptionsFor(scenario_.render);
   develop.threads = threads;
-  out.image = Develop(out.film, develop, static_cast<std::uint64_t>(frame));
+  if (region_ == scenes::RenderRegion::kFull) {
+    out.image = Develop(out.films.at(0), develop, static_cast<std::uint64_t>(frame), out.area.x0,
+                        out.area.y0);
+  } else {
+    std::vector<ImageU8> images;
+    for (size_t i = 0; i < out.films.size(); ++i) {
+      images.push_back(Develop(out.films[i], develop, static_cast<std::uint64_t>(frame),
+                               out.windows[i].x0, out.windows[i].y0));
+    }
+    out.image = ComposeWindows(out.area, develop.rgb ? 3 : 1, out.windows, images);
+  }
   out.render_ms = render_ms;
   out.develop_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -126,8 +175,13 @@ nlohmann::json FrameSetup::Sidecar(
   j["frame"] = frame.frame;
   j["time_s"] = frame.time_s;
   for (const auto& [role, name] : files) j["files"][role] = name;
-  const PixelWindow& w = camera_->window();
-  j["window"] = {{"x0", w.x0}, {"y0", w.y0}, {"width", w.width}, {"height", w.height}};
+  const auto window_json = [](const PixelWindow& w) {
+    return json{{"x0", w.x0}, {"y0", w.y0}, {"width", w.width}, {"height", w.height}};
+  };
+  j["window"] = window_json(camera_->window());
+  j["region"] = scenes::RenderRegionName(frame.region);
+  j["traced_windows"] = json::array();
+  for (const PixelWindow& w : frame.windows) j["traced_windows"].push_back(window_json(w));
   j["pixel_convention"] = "opencv: the centre of the top-left pixel is (0, 0)";
   j["intrinsics"] = {{"width_px", k.width_px},
                      {"height_px", k.height_px},

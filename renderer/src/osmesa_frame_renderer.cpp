@@ -27,6 +27,14 @@ OsmesaFrameRenderer::OsmesaFrameRenderer(const scenes::Scenario& scenario, int t
   if (const std::string bad = options_.Check(); !bad.empty()) {
     throw std::invalid_argument("OsmesaOptions: " + bad);
   }
+  if (setup_.region() == scenes::RenderRegion::kTags) {
+    // docs/renderer.md, "Tag windows": the rasteriser draws whole frames.
+    throw WorldError(
+        (scenario.source_path.empty() ? std::string("<scenario>") : scenario.source_path) +
+        ": render.region: tags is not supported by renderer: osmesa, which rasterises whole "
+        "frames; use render.region: full (--set render.region=full) or renderer: embree "
+        "(--renderer embree)");
+  }
   const int lp_threads = options_.llvmpipe_threads > 0 ? options_.llvmpipe_threads : threads;
   context_ = std::make_unique<OsmesaContext>(lp_threads);
   scene_ = std::make_unique<OsmesaScene>();
@@ -110,10 +118,12 @@ RenderedFrame OsmesaFrameRenderer::Finish(const std::vector<geometry::Rigid3d>& 
                                           int frame) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   const auto t0 = std::chrono::steady_clock::now();
-  Film film = RenderFilm(sample_poses);
+  std::vector<Film> films;
+  films.push_back(RenderFilm(sample_poses));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return setup_.Finish(frame, nav_from_camera, std::move(film), ms, threads_);
+  return setup_.Finish(frame, nav_from_camera, {setup_.camera().window()}, std::move(films), ms,
+                       threads_);
 }
 
 RenderedFrame OsmesaFrameRenderer::Render(int frame) const {

@@ -221,6 +221,18 @@ std::string DetectorSpec::Check() const {
   });
 }
 
+const char* RenderRegionName(RenderRegion region) {
+  switch (region) {
+    case RenderRegion::kFull:
+      return "full";
+    case RenderRegion::kTags:
+      return "tags";
+    case RenderRegion::kDefault:
+      break;
+  }
+  return "default";
+}
+
 std::string Scenario::Check() const {
   std::string p = FirstProblem({
       InRange("geodetic_origin.latitude_deg", geodetic_origin.latitude_deg, -90.0, 90.0),

@@ -218,6 +218,8 @@ void ReadRender(const Block& r, RenderSpec* render) {
                        &render->output);
   r.Bool("depth_exr", &render->depth_exr);
   r.Bool("id_mask", &render->id_mask);
+  r.Enum<RenderRegion>("region", {{"full", RenderRegion::kFull}, {"tags", RenderRegion::kTags}},
+                       &render->region);
 }
 
 Scenario Read(const Context& ctx, const YAML::Node& root) {
@@ -287,10 +289,10 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   if (top.Has("detector")) ReadDetectorBlock(top.Child("detector", DetectorKeys()), &s.detector);
   if (top.Has("render")) {
     s.has_render = true;
-    ReadRender(top.Child("render",
-                         {"spp", "seed", "exposure", "gamma", "sun_azimuth_deg",
-                          "sun_elevation_deg", "sun_irradiance", "sky_ambient", "shadows", "noise",
-                          "exposure_time_s", "motion_blur", "output", "depth_exr", "id_mask"}),
+    ReadRender(top.Child("render", {"spp", "seed", "exposure", "gamma", "sun_azimuth_deg",
+                                    "sun_elevation_deg", "sun_irradiance", "sky_ambient", "shadows",
+                                    "noise", "exposure_time_s", "motion_blur", "output",
+                                    "depth_exr", "id_mask", "region"}),
                &s.render);
   }
   return s;

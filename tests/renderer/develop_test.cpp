@@ -55,24 +55,25 @@ TEST(Random, GaussianHasTheStandardNormalsMomentsAndTails) {
   ExpectStandardNormal(draws);
 }
 
-// The sensor's lane-parallel draws (eight streams' rectangle tests, the rest
-// finished by the scalar generator, as Develop does), with both kernels.
+// The sensor's lane-parallel draws (each pixel's hashed bits through the
+// rectangle test, the rest finished by a scalar generator, as Develop does),
+// with both kernels, over many rows of keys as Develop draws them.
 TEST(Random, LaneNormalsHaveTheStandardNormalsMomentsAndTails) {
   for (const bool simd : {true, false}) {
     SCOPED_TRACE(simd ? "AVX2 where the CPU has it" : "portable");
-    Random rng(4, 5, 6);
-    develop_lanes::LaneStreams streams(rng);
     constexpr int kRow = 1024;
     std::vector<float> normal(kRow);
     std::vector<std::int8_t> layer(kRow);
     std::vector<double> draws;
     draws.reserve(kDraws);
     int finished_by_scalar = 0;
-    while (static_cast<int>(draws.size()) < kDraws) {
-      develop_lanes::DrawNormals(streams, kRow, normal.data(), layer.data(), simd);
+    Random finish(4, 5, 6);
+    for (std::uint64_t row = 0; static_cast<int>(draws.size()) < kDraws; ++row) {
+      const std::uint64_t key = Random(4, 5, row).Next();
+      develop_lanes::DrawNormals(key, 0, kRow, normal.data(), layer.data(), simd);
       for (int x = 0; x < kRow; ++x) {
         if (layer[x] >= 0) {
-          normal[x] = static_cast<float>(rng.GaussianBeyondRectangle(layer[x], normal[x]));
+          normal[x] = static_cast<float>(finish.GaussianBeyondRectangle(layer[x], normal[x]));
           ++finished_by_scalar;
         }
         draws.push_back(normal[x]);
@@ -86,6 +87,80 @@ TEST(Random, LaneNormalsHaveTheStandardNormalsMomentsAndTails) {
     for (int i = 0; i < Random::Ziggurat::kLayers; ++i) left += (1.0 - z.ratio[i]) / 128.0;
     const double n = static_cast<double>(draws.size());
     EXPECT_NEAR(finished_by_scalar / n, left, 5 * std::sqrt(left * (1 - left) / n));
+  }
+}
+
+// Per-pixel draws must not correlate with their neighbours: the correlation
+// of each pixel's normal with the next column's, the next row's and the next
+// diagonal's over 2^20 pixels, against 0 (standard error 1/sqrt(n)).
+TEST(Random, LaneNormalsOfNeighbouringPixelsAreUncorrelated) {
+  constexpr int kWidth = 1024, kHeight = 1024;
+  std::vector<float> image(static_cast<size_t>(kWidth) * kHeight);
+  std::vector<std::int8_t> layer(kWidth);
+  Random finish(1, 2, 3);
+  for (int y = 0; y < kHeight; ++y) {
+    float* row = &image[static_cast<size_t>(y) * kWidth];
+    develop_lanes::DrawNormals(Random(9, 9, static_cast<std::uint64_t>(y)).Next(), 0, kWidth, row,
+                               layer.data(), true);
+    for (int x = 0; x < kWidth; ++x) {
+      if (layer[x] >= 0)
+        row[x] = static_cast<float>(finish.GaussianBeyondRectangle(layer[x], row[x]));
+    }
+  }
+  const auto correlation = [&](int dx, int dy) {
+    double s = 0.0;
+    long long n = 0;
+    for (int y = 0; y + dy < kHeight; ++y) {
+      for (int x = 0; x + dx < kWidth; ++x) {
+        s += static_cast<double>(image[static_cast<size_t>(y) * kWidth + x]) *
+             image[static_cast<size_t>(y + dy) * kWidth + x + dx];
+        ++n;
+      }
+    }
+    return std::pair{s / static_cast<double>(n), 5.0 / std::sqrt(static_cast<double>(n))};
+  };
+  for (const auto& [dx, dy] : {std::pair{1, 0}, {0, 1}, {1, 1}, {8, 0}, {16, 0}}) {
+    const auto [rho, bound] = correlation(dx, dy);
+    EXPECT_NEAR(rho, 0.0, bound) << "offset (" << dx << ", " << dy << ")";
+  }
+}
+
+// A window of the image develops to the same bytes as those pixels of the
+// whole frame (render.region: tags): grey with dark pixels (exact Poisson)
+// and bright ones, both kernels, and colour.
+TEST(Sensor, AWindowDevelopsToTheSamePixelsAsTheWholeFrame) {
+  const int w = 203, h = 57, x0 = 37, y0 = 11, ww = 61, wh = 23;
+  for (const bool rgb : {false, true}) {
+    Film whole(w, h, 1, !rgb), window(ww, wh, 1, !rgb);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const Rgb value(0.004f * static_cast<float>(x + y), 0.003f * static_cast<float>(x),
+                        0.002f * static_cast<float>(y));
+        whole.Add(x, y, value);
+        if (x >= x0 && x < x0 + ww && y >= y0 && y < y0 + wh) window.Add(x - x0, y - y0, value);
+      }
+    }
+    for (const bool simd : {true, false}) {
+      DevelopOptions o;
+      o.electrons_at_white = 3000.0;
+      o.read_noise_e = 4.0;
+      o.rgb = rgb;
+      o.simd = simd;
+      const ImageU8 full = Develop(whole, o, 5);
+      const ImageU8 part = Develop(window, o, 5, x0, y0);
+      const int c = full.channels;
+      ASSERT_EQ(part.channels, c);
+      int differ = 0;
+      for (int y = 0; y < wh; ++y) {
+        for (int x = 0; x < ww * c; ++x) {
+          differ += part.pixels[static_cast<size_t>(y) * ww * c + x] !=
+                    full.pixels[static_cast<size_t>(y + y0) * w * c + x0 * c + x];
+        }
+      }
+      EXPECT_EQ(differ, 0) << (rgb ? "rgb" : "grey") << (simd ? ", simd" : ", portable");
+      // And the noise is there: another origin gives other bytes.
+      EXPECT_NE(Develop(window, o, 5, x0 + 1, y0).pixels, part.pixels);
+    }
   }
 }
 

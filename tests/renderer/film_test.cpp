@@ -18,8 +18,8 @@ TEST(Film, WritesDepthAndMaskFiles) {
   const EmbreeFrameRenderer r(Bundled(), 2);
   const RenderedFrame frame = r.Render(50);
   const std::string dir = TempDir("files");
-  frame.film.WriteDepthExr(dir + "/depth.exr");
-  frame.film.WriteTagMask(dir + "/mask.png");
+  frame.films.at(0).WriteDepthExr(dir + "/depth.exr");
+  frame.films.at(0).WriteTagMask(dir + "/mask.png");
   WritePng(dir + "/frame.png", frame.image);
   const ImageU8 back = ReadImageU8(dir + "/frame.png");
   EXPECT_EQ(back.pixels, frame.image.pixels);

@@ -54,8 +54,8 @@ TEST(FrameSetup, SidecarCarriesPoseIntrinsicsAndTagPixels) {
     const RenderedFrame f = r.Render(k);
     const int u = static_cast<int>(std::lround(p.centre.px.x()));
     const int v = static_cast<int>(std::lround(p.centre.px.y()));
-    EXPECT_EQ(f.film.Tag(u, v), 0) << "frame " << k;
-    EXPECT_NEAR(f.film.Depth(u, v), pose.InverseApply(r.mesh().tags[0].centre_in_nav).z(),
+    EXPECT_EQ(f.films.at(0).Tag(u, v), 0) << "frame " << k;
+    EXPECT_NEAR(f.films.at(0).Depth(u, v), pose.InverseApply(r.mesh().tags[0].centre_in_nav).z(),
                 0.3);  // the central sample is up to 0.5 px from the projected centre
   }
   EXPECT_TRUE(seen);

@@ -117,9 +117,9 @@ Deviation Measure(const RenderedFrame& f, const Light& l) {
   d.channels = f.image.channels;
   d.pixels = f.image.pixels.size();
   for (const std::uint8_t p : f.image.pixels) d.level = std::max(d.level, std::abs(p - level));
-  for (int y = 0; y < f.film.height(); ++y) {
-    for (int x = 0; x < f.film.width(); ++x) {
-      const Rgb m = f.film.Mean(x, y);
+  for (int y = 0; y < f.films.at(0).height(); ++y) {
+    for (int x = 0; x < f.films.at(0).width(); ++x) {
+      const Rgb m = f.films.at(0).Mean(x, y);
       for (const float c : {m.r, m.g, m.b}) {
         d.radiance = std::max(d.radiance, std::abs(c - radiance) / radiance);
       }

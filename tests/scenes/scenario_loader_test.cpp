@@ -101,6 +101,18 @@ TEST(ScenarioLoader, MinimalFileTakesTheDefaults) {
   EXPECT_EQ(s.estimator.fixed_point_max_iterations, EstimatorSpec().fixed_point_max_iterations);
 }
 
+// render.region: absent is kDefault (each command picks), else as written,
+// from the file or --set.
+TEST(ScenarioLoader, RenderRegionIsReadAndDefaultsToTheCommandsChoice) {
+  EXPECT_EQ(LoadScenarioFromString(kMinimal, "x.yaml").render.region, RenderRegion::kDefault);
+  EXPECT_EQ(LoadScenarioFromString(std::string(kMinimal) + "render: {region: tags}\n", "x.yaml")
+                .render.region,
+            RenderRegion::kTags);
+  EXPECT_EQ(LoadScenarioFromString(kMinimal, "x.yaml", {"render.region=full"}).render.region,
+            RenderRegion::kFull);
+  EXPECT_STREQ(RenderRegionName(RenderRegion::kTags), "tags");
+}
+
 TEST(ScenarioLoader, TheExampleOfTheFormatDocLoads) {
   const Scenario s = LoadScenarioFromString(
       "maneuver: loiter\n"
@@ -299,6 +311,8 @@ TEST(ScenarioLoader, WorldAndRenderKeysAreChecked) {
               HasSubstr("render.motion_blur needs render.exposure_time_s > 0"));
   EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {output: cmyk}\n"),
               HasSubstr("render.output: unknown value 'cmyk' (allowed: grey, rgb)"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "render: {region: windows}\n"),
+              HasSubstr("render.region: unknown value 'windows' (allowed: full, tags)"));
   EXPECT_THAT(ErrorOf(kMinimal, {"render.noise.read_noise_e=3"}),
               HasSubstr("render.noise.read_noise_e needs render.noise.electrons_at_white > 0"));
   EXPECT_THAT(

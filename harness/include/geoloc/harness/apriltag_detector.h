@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/renderer/camera.h"
 #include "geoloc/renderer/image_io.h"
 
 struct apriltag_detector;
@@ -56,11 +57,25 @@ class AprilTagDetector {
   // Not thread-safe: one detector per thread.
   std::vector<AprilTagDetection> Detect(const std::uint8_t* grey, int width, int height,
                                         int stride_px = 0);
+  // The same on the pixels of `windows` only (the tag windows of
+  // render.region: tags; rectangles of the width x height image), giving
+  // what Detect gives on the whole image when the detector's view of each
+  // tag lies in its window. The windows are put on a flat image (AprilTag
+  // thresholds flat regions to "no edge" and skips them) that starts at the
+  // image's pixel (0, 0) and ends at the windows' last row and column:
+  // AprilTag's quad fit computes in float from the points' image
+  // coordinates, so a window detected as an image of its own gives quads
+  // rounded otherwise (measured: up to 0.12 px on the bundled overflight's
+  // axis-aligned GOI tag). Throws std::invalid_argument for a window outside
+  // the image.
+  std::vector<AprilTagDetection> DetectInWindows(const std::uint8_t* grey, int width, int height,
+                                                 const std::vector<renderer::PixelWindow>& windows);
 
  private:
   AprilTagDetectorOptions options_;
   std::vector<std::unique_ptr<renderer::AprilTagFamily>> families_;
   apriltag_detector* detector_ = nullptr;
+  std::vector<std::uint8_t> flat_;  // DetectInWindows' image, kept between frames
 };
 
 // The detector's input from an 8-bit image: the image itself when grey;

@@ -90,8 +90,10 @@ struct MonteCarloResult {
   std::uint64_t trace_run = 0;
   std::vector<double> yaw_bias_trace_deg;
   std::vector<double> h_trace_m;
-  double seconds = 0.0;         // wall time of the runs
-  DetectionStats detection;     // rendered mode: over every run and frame
+  double seconds = 0.0;      // wall time of the runs
+  DetectionStats detection;  // rendered mode: over every run and frame
+  // Rendered mode: the pixels traced (RenderedStudyRegion), kFull or kTags.
+  scenes::RenderRegion render_region = scenes::RenderRegion::kFull;
   std::vector<RunResult> runs;  // every run that gave a result, in run order
 
   // Runs that threw instead of giving a result, counted by cause
@@ -110,6 +112,12 @@ struct MonteCarloResult {
 
   const MethodStats* Find(const std::string& name) const;
 };
+
+// The region a rendered study traces: render.region when the scenario sets
+// it, else kTags with the Embree backend (the detections are those of full
+// frames, docs/renderer.md "Tag windows") and kFull with OSMesa, which draws
+// whole frames only.
+scenes::RenderRegion RenderedStudyRegion(const scenes::Scenario& scenario);
 
 // Throws scenes::InputError when options.Check() fails (before any run or
 // journal is touched), and OutputError /

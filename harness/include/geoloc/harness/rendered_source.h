@@ -56,6 +56,8 @@ class RenderedObservationSource : public ObservationSource {
   // The last frame rendered (for --save-frames), and its stats.
   const renderer::RenderedFrame& last_frame() const { return *last_frame_; }
   const RenderedFrameStats& last_stats() const { return last_stats_; }
+  // Every detection of the last frame, in its image's pixels.
+  const std::vector<AprilTagDetection>& last_detections() const { return last_detections_; }
   const renderer::FrameRenderer& renderer() const { return *renderer_; }
   const RenderedSourceOptions& options() const { return options_; }  // families filled in
   // The simulated navigation log the frames are matched to (--export-dataset).
@@ -76,6 +78,7 @@ class RenderedObservationSource : public ObservationSource {
   std::future<renderer::RenderedFrame> pending_;  // the prefetched next frame
   int pending_index_ = -1;
   RenderedFrameStats last_stats_;
+  std::vector<AprilTagDetection> last_detections_;
 };
 
 }  // namespace geoloc::harness

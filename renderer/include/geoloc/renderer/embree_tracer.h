@@ -32,8 +32,15 @@ class EmbreeTracer {
                EmbreeTracerOptions options = {});
 
   // `sample_poses` (nav_from_camera) holds one pose per sample index (all the same without
-  // motion blur), or a single pose for all samples.
+  // motion blur), or a single pose for all samples. The camera's whole window.
   Film Render(const std::vector<geometry::Rigid3d>& sample_poses) const;
+  // Only `windows` (full-image pixels, inside the camera's window): one film
+  // each, its size. A pixel gets the same value as in the whole window when
+  // its window's columns start on a multiple of 16 from the camera window's
+  // first column (the packets then hold the same rays) or at its end.
+  // Throws std::invalid_argument for a window outside the camera's.
+  std::vector<Film> Render(const std::vector<geometry::Rigid3d>& sample_poses,
+                           const std::vector<PixelWindow>& windows) const;
 
   // The bare Embree loop: the same primary rays, tiles and threads, nothing
   // but intersection (rtcIntersect1 or rtcIntersect16). Returns the number of

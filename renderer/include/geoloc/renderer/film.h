@@ -48,6 +48,11 @@ class Film {
   float Depth(int x, int y) const { return depth_[Index(x, y)]; }
   int Tag(int x, int y) const { return tag_[Index(x, y)]; }
 
+  // Every pixel of `other` (same samples per pixel and channels) into this
+  // film at (x0, y0): its sums, depth and tag. Throws std::invalid_argument
+  // when it does not fit.
+  void CopyFrom(const Film& other, int x0, int y0);
+
   // Float EXR of the depth, metres (+inf where the ray met no geometry).
   void WriteDepthExr(const std::string& path) const;
   // 16-bit grey PNG: 1 + tag index under the central sample, 0 = no tag.

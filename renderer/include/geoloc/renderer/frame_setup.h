@@ -24,6 +24,7 @@
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/renderer/scene_mesh.h"
 #include "geoloc/renderer/sun_sky.h"
+#include "geoloc/renderer/tag_windows.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario.h"
@@ -49,12 +50,25 @@ TagProjection ProjectTag(const scenes::CameraModel& camera,
 struct RenderedFrame {
   int frame = 0;
   double time_s = 0.0;
-  geometry::Rigid3d nav_from_camera;  // at the frame time (mid-exposure)
-  Film film;
+  geometry::Rigid3d nav_from_camera;                          // at the frame time (mid-exposure)
+  scenes::RenderRegion region = scenes::RenderRegion::kFull;  // kFull or kTags
+  PixelWindow area;  // the rendered part of the image (the camera's window), full-image pixels
+  // What was traced, full-image pixels: `area` for region full; the tag
+  // windows (tag_windows.h) for tags, none when no tag's print reaches the
+  // image (a frame that costs nothing).
+  std::vector<PixelWindow> windows;
+  std::vector<Film> films;  // one per window, its size
+  // The area's 8-bit image. For tags: the windows' pixels (the same bytes as
+  // the whole frame's), elsewhere kTagWindowBackground, with a one-pixel
+  // kTagWindowBorder frame just outside each window.
   ImageU8 image;
   double render_ms = 0.0;   // tracing or rasterising, and shading
   double develop_ms = 0.0;  // image development (develop.h)
 };
+
+// The area's film: the film for region full; for tags the windows' films on
+// a film that saw nothing elsewhere (zero radiance, +inf depth, no tag).
+Film WholeFilm(const RenderedFrame& frame);
 
 DevelopOptions DevelopOptionsFor(const scenes::RenderSpec& render);
 
@@ -62,7 +76,7 @@ class FrameSetup {
  public:
   // Runs Scenario::Check() (WorldError naming the file otherwise), loads the
   // world (WorldError naming the file and field) and tabulates the camera's
-  // rays for `window` (the whole image by default).
+  // rays for `window` (the whole image by default); tag windows lie in it.
   explicit FrameSetup(const scenes::Scenario& scenario, PixelWindow window = {});
 
   const scenes::Scenario& scenario() const { return scenario_; }
@@ -79,10 +93,20 @@ class FrameSetup {
   // (s * m) mod spp (m coprime to spp, so time and stratum decorrelate).
   std::vector<geometry::Rigid3d> SamplePoses(int frame) const;
 
-  // Film -> frame: image development (Develop) seeded by the frame index,
-  // with the timings. `threads` 0 = all cores.
-  RenderedFrame Finish(int frame, const geometry::Rigid3d& nav_from_camera, Film film,
-                       double render_ms, int threads) const;
+  // The region the backends trace: render.region, kDefault read as kFull.
+  scenes::RenderRegion region() const { return region_; }
+  // The rectangles to trace for a frame seen from `sample_poses` (one per
+  // sample, or one): the camera's whole window for region full; the tag
+  // windows (tag_windows.h, TagWindows) for tags.
+  std::vector<PixelWindow> Windows(const std::vector<geometry::Rigid3d>& sample_poses) const;
+  const TagWindowOptions& tag_window_options() const { return tag_window_options_; }
+
+  // Films -> frame: image development (Develop) of each window's film,
+  // seeded by the frame index and keyed by the window's place in the image,
+  // composed into the area's image, with the timings. `threads` 0 = all cores.
+  RenderedFrame Finish(int frame, const geometry::Rigid3d& nav_from_camera,
+                       std::vector<PixelWindow> windows, std::vector<Film> films, double render_ms,
+                       int threads) const;
 
   // The frame's sidecar: pose, intrinsics, each tag's analytic pixels,
   // whether it is in view and whether the scene hides it (docs/renderer.md).
@@ -96,6 +120,9 @@ class FrameSetup {
   std::unique_ptr<TabulatedCamera> camera_;
   std::shared_ptr<const SceneMesh> mesh_;
   SunSkyOptions sun_sky_;
+  scenes::RenderRegion region_ = scenes::RenderRegion::kFull;
+  TagWindowOptions tag_window_options_;
+  NormalizedBounds area_bounds_;  // the area's normalised bounds, for the tag windows
 };
 
 }  // namespace geoloc::renderer

@@ -154,6 +154,11 @@ enum class GroundKind { kPlane, kGltf };
 enum class TagRole { kGoi, kTarget, kClutter };
 enum class RenderOutput { kGrey, kRgb };
 enum class RendererBackend { kEmbree, kOsmesa };
+// Which pixels of a frame are traced (`render.region`; docs/renderer.md,
+// "Tag windows"). kDefault (the key absent) is kFull for `geoloc run` and
+// `geoloc render` and kTags for `montecarlo --mode rendered` and `sweep`.
+enum class RenderRegion { kDefault, kFull, kTags };
+const char* RenderRegionName(RenderRegion region);  // "default", "full", "tags"
 
 // The AprilTag detector of the rendered mode (`detector:`); the families
 // come from world.tags. Defaults are AprilTag 3's, but for full resolution.
@@ -223,6 +228,9 @@ struct RenderSpec {
   RenderOutput output = RenderOutput::kGrey;
   bool depth_exr = false;  // also write camera-z depth, float EXR, metres
   bool id_mask = false;    // also write a 16-bit PNG of 1 + tag index (0 = no tag)
+  // full: every pixel; tags: only windows around each tag's projected print,
+  // with the margin blur, filter and detector need (docs/renderer.md).
+  RenderRegion region = RenderRegion::kDefault;
 };
 
 struct Scenario {
