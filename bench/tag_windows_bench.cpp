@@ -35,8 +35,8 @@ constexpr int kRounds = 3;
 constexpr int kTableRuns = 20;
 
 std::string Tags(int which) {
-  return std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/" +
-         (which == 0 ? "overflight" : "loiter") + "_tags.yaml";
+  return std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/" + (which == 0 ? "overflight" : "loiter") +
+         "_tags.yaml";
 }
 
 harness::MonteCarloResult Run(int which, const char* region, int runs, double* seconds) {
