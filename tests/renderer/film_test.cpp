@@ -47,9 +47,9 @@ TEST(Film, DepthExrBytesDoNotDependOnTheTimeOfWriting) {
   const EmbreeFrameRenderer r(Bundled(), 2);
   const RenderedFrame frame = r.Render(50);
   const std::string dir = TempDir("exr_bytes");
-  frame.film.WriteDepthExr(dir + "/a.exr");
+  frame.films.at(0).WriteDepthExr(dir + "/a.exr");
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // the stamp's resolution: 1 s
-  frame.film.WriteDepthExr(dir + "/b.exr");
+  frame.films.at(0).WriteDepthExr(dir + "/b.exr");
   const std::string a = Bytes(dir + "/a.exr");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, Bytes(dir + "/b.exr"));
