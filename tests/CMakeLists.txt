@@ -58,10 +58,14 @@ set_tests_properties(geoloc_cli_dataset PROPERTIES TIMEOUT 900)
 
 # Installing into a temporary prefix and as a Debian package (cmake/Install.cmake):
 # the installed geoloc's --version, bundled scenarios and example dataset.
-add_test(NAME geoloc_cli_install
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR}
-                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_install)
-set_tests_properties(geoloc_cli_install PROPERTIES TIMEOUT 900)
+# The release build's: a package of sanitizer binaries is nothing anyone
+# installs, and its commands run under the sanitizers in the other tests.
+if(NOT GEOLOC_SANITIZE)
+  add_test(NAME geoloc_cli_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_install)
+  set_tests_properties(geoloc_cli_install PROPERTIES TIMEOUT 900)
+endif()
 
 # Interrupted work (SIGINT, SIGKILL at random points) resumes to the same
 # bytes and never leaves a half-written --out. Rendered Monte Carlo in the

@@ -2,36 +2,14 @@
 
 #include <algorithm>
 
+#include "geoloc/harness/geo_exports.h"
 #include "vega_scripts.h"
 
 namespace geoloc::harness {
 
-std::string HtmlEscape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+// HTML5 reads XML's five predefined entities (&apos; included), so the
+// page and the KML/CoT exports share one escaping (geo_exports.h).
+std::string HtmlEscape(const std::string& text) { return XmlEscape(text); }
 
 std::string ScriptSafeJson(const nlohmann::json& value) {
   const std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -73,7 +73,8 @@ TEST(ScriptSafeJson, HoldsNoMarkupAndParsesBackToTheSameValue) {
 }
 
 TEST(HtmlEscape, EscapesTheFiveMarkupCharacters) {
-  EXPECT_EQ(HtmlEscape("<a href=\"x\">&'</a>"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;");
+  EXPECT_EQ(HtmlEscape("<a href=\"x\">&'</a>"),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&apos;&lt;/a&gt;");
 }
 
 // Counts the occurrences of `needle` in `hay`.

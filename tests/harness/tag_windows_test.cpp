@@ -25,6 +25,14 @@ namespace geoloc::harness {
 namespace {
 
 constexpr double kCentreTolerancePx = 0.005;
+// Under the sanitizers (ten times slower or more) every kStride-th view and
+// frame is compared: the same code under ASan and UBSan in a bounded time;
+// the release suite compares every one.
+#ifdef GEOLOC_SANITIZE
+constexpr int kStride = 9;
+#else
+constexpr int kStride = 1;
+#endif
 
 std::string Source(const std::string& rel) { return std::string(GEOLOC_SOURCE_DIR) + "/" + rel; }
 
@@ -108,8 +116,9 @@ void ExpectSameSighting(const PointSighting& full, const PointSighting& tags,
 // clipped to the image: tag windows inside it against all of it.
 TEST(TagWindows, GiveTheFullFramesDetectionsOverTheCheckGrid) {
   AprilTagDetector detector;
-  int views = 0, detected = 0;
+  int views = 0, detected = 0, index = 0;
   for (renderer::TagViewCase c : TagAcceptanceGrid(Source("assets/ground_clutter.png"))) {
+    if (index++ % kStride != 0) continue;
     c.electrons_at_white = 0.0;
     c.read_noise_e = 0.0;
     c.threads = 2;
@@ -149,8 +158,8 @@ TEST(TagWindows, GiveTheFullFramesDetectionsOverTheCheckGrid) {
     detected += !df.empty();
     ++views;
   }
-  EXPECT_EQ(views, 108);
-  EXPECT_EQ(detected, 108);  // the comparison is over detections, not over misses
+  EXPECT_EQ(views, (108 + kStride - 1) / kStride);
+  EXPECT_EQ(detected, views);  // the comparison is over detections, not over misses
 }
 
 // Every frame of both bundled tag scenarios through the rendered source,
@@ -171,8 +180,9 @@ TEST(TagWindows, GiveTheFullFramesDetectionsOnEveryFrameOfTheBundledScenarios) {
     RenderedObservationSource full(full_scenario, 1, 0, RenderedSourceOptionsFor(full_scenario, 2));
     RenderedObservationSource tags(tags_scenario, 1, 0, RenderedSourceOptionsFor(tags_scenario, 2));
     ASSERT_EQ(full.frame_count(), tags.frame_count());
-    int detections = 0, misses = 0, empty_frames = 0, false_positives_outside = 0;
-    for (int k = 0; k < full.frame_count(); ++k) {
+    int detections = 0, misses = 0, empty_frames = 0, false_positives_outside = 0, compared = 0;
+    for (int k = 0; k < full.frame_count(); k += kStride) {
+      ++compared;
       const std::string where = std::string(file) + " frame " + std::to_string(k);
       const FrameObservation f = full.Observe(k);
       const FrameObservation t = tags.Observe(k);
@@ -197,12 +207,13 @@ TEST(TagWindows, GiveTheFullFramesDetectionsOnEveryFrameOfTheBundledScenarios) {
       empty_frames += tags.last_frame().windows.empty();
     }
     // What was compared: detections and misses both.
-    EXPECT_GT(detections, full.frame_count() / 2);
+    EXPECT_GT(detections, compared / 2);
     EXPECT_GT(misses, 0);
     std::printf(
-        "%s: %d frames, %d detections, %d misses compared, %d frames with no window; %d false "
-        "positives of the full frames outside the windows\n",
-        file, full.frame_count(), detections, misses, empty_frames, false_positives_outside);
+        "%s: %d of %d frames, %d detections, %d misses compared, %d frames with no window; %d "
+        "false positives of the full frames outside the windows\n",
+        file, compared, full.frame_count(), detections, misses, empty_frames,
+        false_positives_outside);
     EXPECT_LE(false_positives_outside, 2);
   }
 }
