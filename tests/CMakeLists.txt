@@ -156,3 +156,18 @@ add_test(NAME geoloc_readme_example
          COMMAND bash -c "out=$(\"$0\") || { echo \"$out\"; exit 1; }; echo \"$out\"; \
 grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$out\""
                  $<TARGET_FILE:geoloc_readme_example>)
+
+# The sanitizer build's command-line tests run with AddressSanitizer and
+# UBSan but without LeakSanitizer: at the exit of a rendered `geoloc run`
+# (the image module dlopen'ed, the renderer's worker threads alive) LSan's
+# stop-the-world tracer crashed with SIGSEGV ("Tracer caught signal 11",
+# 2026-12-15), failing runs whose outputs were complete. The gtest programs,
+# which run the same code in-process, keep leak detection.
+if(GEOLOC_SANITIZE)
+  foreach(t geoloc_cli_bad_input geoloc_cli_exports geoloc_cli_dataset geoloc_cli_interrupt
+            geoloc_cli_sweep geoloc_cli_startup geoloc_check_tag_grid)
+    if(TEST ${t})
+      set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+  endforeach()
+endif()
