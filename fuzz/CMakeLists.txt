@@ -9,7 +9,8 @@ endif()
 # so that the fuzzer sees the branches of the readers it drives, not just
 # those of the harness. Third-party libraries (yaml-cpp, tinygltf,
 # OpenImageIO) are Debian's and uninstrumented.
-foreach(lib geoloc_estimator geoloc_scenes geoloc_renderer geoloc_harness)
+foreach(lib geoloc_estimator geoloc_scenes geoloc_renderer geoloc_harness
+            geoloc_harness_imaging)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
@@ -30,7 +31,8 @@ endfunction()
 geoloc_fuzz_target(scenario_loader_fuzz geoloc_scenes)
 geoloc_fuzz_target(gltf_fuzz geoloc_renderer geoloc_scenes)
 geoloc_fuzz_target(texture_fuzz geoloc_renderer geoloc_scenes)
-geoloc_fuzz_target(dataset_fuzz geoloc_harness geoloc_renderer geoloc_scenes)
+# ReadDataset lives in the image half of the harness (harness/CMakeLists.txt).
+geoloc_fuzz_target(dataset_fuzz geoloc_harness_imaging geoloc_harness geoloc_renderer geoloc_scenes)
 
 # Builds the four and nothing else (scripts/fuzz.sh).
 add_custom_target(geoloc_fuzz DEPENDS scenario_loader_fuzz gltf_fuzz texture_fuzz dataset_fuzz)
