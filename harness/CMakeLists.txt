@@ -22,13 +22,19 @@ add_library(geoloc_harness
   src/geo_exports.cpp
   src/geodetic.cpp
   src/imaging_module.cpp
+  src/journal_checksum.cpp
   src/monte_carlo.cpp
   src/report.cpp
   src/run_journal.cpp
   src/run_outputs.cpp
   src/sensor_simulator.cpp
   src/statistics.cpp
-  src/sweep.cpp
+  src/study_figures.cpp  # a sweep's or budget's points: the figures as JSON
+  src/study_journal.cpp  # the study journal directory
+  src/study_outputs.cpp  # sweep.json, sweep.csv, the text table
+  src/study_runner.cpp   # RunStudy: the points in turn
+  src/study_text.cpp
+  src/sweep_axes.cpp     # --vary and the grid
   src/synthetic_source.cpp
   src/time_offset.cpp
   src/html_report.cpp

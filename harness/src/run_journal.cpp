@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <cerrno>
 #include <chrono>
@@ -13,6 +12,7 @@
 
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/scenes/input_file.h"
+#include "journal_checksum.h"
 
 namespace geoloc::harness {
 namespace {
@@ -134,20 +134,12 @@ DetectionStats FromDetection(const json& j) {
   return d;
 }
 
-std::string Crc(const std::string& text) {
-  const uLong crc =
-      crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size()));
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%08lx", static_cast<unsigned long>(crc));
-  return buf;
-}
-
 // The JSON of one journal line, or nothing when the line fails its check.
 std::optional<json> CheckedLine(const std::string& line) {
   const auto tab = line.rfind('\t');
   if (tab == std::string::npos) return std::nullopt;
   const std::string text = line.substr(0, tab);
-  if (line.substr(tab + 1) != Crc(text)) return std::nullopt;
+  if (line.substr(tab + 1) != Crc32Hex(text)) return std::nullopt;
   try {
     return json::parse(text);
   } catch (const json::exception&) {
@@ -217,7 +209,7 @@ RunJournal::RunJournal(std::string path, json study, bool resume) : path_(std::m
   }
   if (!exists) {
     StagedFile staged(path_, "journal");  // checks the directory, refuses a directory
-    staged.Commit(header.dump() + "\t" + Crc(header.dump()) + "\n");
+    staged.Commit(header.dump() + "\t" + Crc32Hex(header.dump()) + "\n");
   }
   std::string content;
   try {
@@ -277,7 +269,7 @@ RunJournal::~RunJournal() {
 }
 
 void RunJournal::WriteLine(const std::string& text) {
-  const std::string line = text + "\t" + Crc(text) + "\n";
+  const std::string line = text + "\t" + Crc32Hex(text) + "\n";
   // One write(2) per record: a kill leaves whole lines or a torn last one.
   size_t done = 0;
   while (done < line.size()) {

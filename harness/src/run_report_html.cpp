@@ -181,16 +181,10 @@ std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& 
 
   page.Heading("Top view");
   const TopViewFigures top = TopViewSpecs(scenario, obs, result);
-  page.Figure("top-view", "The flight (as the paper's Figs. 4 and 10)", top.flight,
-              "North up, east right, metres from geodetic_origin: the UAV's true and measured "
-              "(navigation) track, the GOI and the target, the UAV at the single shot, and each "
-              "method's target estimate.");
-  std::string notes;
-  for (const std::string& n : top.notes) notes += " " + n + ".";
-  page.Figure("target-zoom", "Around the target", top.target_zoom,
-              "The true target, " + std::to_string(top.estimates) + " estimate(s) and " +
-                  std::to_string(top.ellipses) +
-                  " 1-sigma error ellipse(s) from the methods' own covariances (dashed)." + notes);
+  AddTopViewFigures(page, top,
+                    "North up, east right, metres from geodetic_origin: the UAV's true and "
+                    "measured (navigation) track, the GOI and the target, the UAV at the single "
+                    "shot, and each method's target estimate.");
 
   page.Heading("Detection");
   json errors = json::array();

@@ -328,17 +328,11 @@ void TopViewSection(HtmlReport& page, const json& study, const json& first,
   page.Paragraph(which);
   page.Table(MethodTableHeader(run.observations.truth_known),
              MethodTableRows(run.result, run.observations.truth_known));
-  page.Figure("top-view", "The flight (as the paper's Figs. 4 and 10)", top.flight,
-              "North up, east right, metres from geodetic_origin: the UAV's true and measured "
-              "track, the GOI and the target, the UAV at the single shot and each method's "
-              "estimate. " +
-                  which);
-  std::string notes;
-  for (const std::string& n : top.notes) notes += " " + n + ".";
-  page.Figure("target-zoom", "Around the target", top.target_zoom,
-              "The true target, " + std::to_string(top.estimates) + " estimate(s) and " +
-                  std::to_string(top.ellipses) +
-                  " 1-sigma error ellipse(s) from the methods' own covariances (dashed)." + notes);
+  AddTopViewFigures(page, top,
+                    "North up, east right, metres from geodetic_origin: the UAV's true and "
+                    "measured track, the GOI and the target, the UAV at the single shot and each "
+                    "method's estimate. " +
+                        which);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "geoloc/harness/html_report.h"
+
 namespace geoloc::harness {
 
 using nlohmann::json;
@@ -173,6 +175,17 @@ TopViewFigures TopViewSpecs(const scenes::Scenario& s, const Observations& obs,
   out.flight = Chart(flight, flight_bounds.Domains(0.08, 5.0), true);
   out.target_zoom = Chart(zoom, zoom_bounds.Domains(0.3, 1.0), false);
   return out;
+}
+
+void AddTopViewFigures(HtmlReport& page, const TopViewFigures& top,
+                       const std::string& flight_caption) {
+  page.Figure("top-view", "The flight (as the paper's Figs. 4 and 10)", top.flight, flight_caption);
+  std::string notes;
+  for (const std::string& n : top.notes) notes += " " + n + ".";
+  page.Figure("target-zoom", "Around the target", top.target_zoom,
+              "The true target, " + std::to_string(top.estimates) + " estimate(s) and " +
+                  std::to_string(top.ellipses) +
+                  " 1-sigma error ellipse(s) from the methods' own covariances (dashed)." + notes);
 }
 
 }  // namespace geoloc::harness

@@ -48,4 +48,12 @@ struct TopViewFigures {
 TopViewFigures TopViewSpecs(const scenes::Scenario& scenario, const Observations& observations,
                             const RunResult& result);
 
+class HtmlReport;
+
+// Adds both figures to `page` (the ids "top-view" and "target-zoom" that
+// docs/outputs.md lists): the flight under `flight_caption`, the target's
+// surroundings with the count of estimates and ellipses and the notes.
+void AddTopViewFigures(HtmlReport& page, const TopViewFigures& top,
+                       const std::string& flight_caption);
+
 }  // namespace geoloc::harness
