@@ -46,6 +46,7 @@ add_library(geoloc_harness_imaging
   src/apriltag_detector.cpp
   src/dataset_reader.cpp
   src/dataset_writer.cpp
+  src/frame_pipeline.cpp
   src/linked_imaging.cpp
   src/recorded_source.cpp
   src/rendered_source.cpp

@@ -15,6 +15,7 @@ namespace geoloc::harness {
 std::string RenderedSourceOptions::Check() const {
   if (render_threads < 0) return "render threads must be >= 0 (0 = all cores)";
   if (max_hamming < 0) return "detector max_hamming must be >= 0";
+  if (detectors < 1 || detectors > 64) return "detectors must be in [1, 64]";
   return detector.Check();
 }
 
@@ -82,6 +83,7 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
 }
 
 RenderedObservationSource::~RenderedObservationSource() {
+  pipeline_.reset();                      // joins its threads, which use the renderer
   if (pending_.valid()) pending_.wait();  // the renderer must outlive its work
 }
 
@@ -132,49 +134,46 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   f.nav = nav_.At(f.time_s);
 
   const auto t0 = Clock::now();
-  if (pending_index_ == k && pending_.valid()) {
-    *last_frame_ = pending_.get();
+  std::vector<AprilTagDetection> detections;
+  double detect_ms = 0.0;
+  if (options_.detectors > 1) {
+    // A frame other than the pipeline's next (frames skipped): start again there.
+    if (!pipeline_ || pipeline_->next_index() != k) {
+      pipeline_.reset();
+      pipeline_ =
+          std::make_unique<FramePipeline>([this](int frame) { return renderer_->Render(frame); },
+                                          options_.detector, options_.detectors, k, frame_count_);
+    }
+    DetectedFrame done = pipeline_->Next();
+    *last_frame_ = std::move(done.frame);
+    detections = std::move(done.detections);
+    detect_ms = done.detect_ms;
   } else {
-    if (pending_.valid()) pending_.wait();
-    *last_frame_ = renderer_->Render(k);
-  }
-  pending_index_ = -1;
-  if (options_.prefetch && k + 1 < frame_count_) {
-    pending_ =
-        std::async(std::launch::async, [this, next = k + 1] { return renderer_->Render(next); });
-    pending_index_ = k + 1;
+    if (pending_index_ == k && pending_.valid()) {
+      *last_frame_ = pending_.get();
+    } else {
+      if (pending_.valid()) pending_.wait();
+      *last_frame_ = renderer_->Render(k);
+    }
+    pending_index_ = -1;
+    if (options_.prefetch && k + 1 < frame_count_) {
+      pending_ =
+          std::async(std::launch::async, [this, next = k + 1] { return renderer_->Render(next); });
+      pending_index_ = k + 1;
+    }
   }
   const auto t1 = Clock::now();
-  const renderer::ImageU8& image = last_frame_->image;
-  std::vector<std::uint8_t> converted;  // colour frames only
-  const std::uint8_t* grey = image.pixels.data();
-  if (image.channels != 1) {
-    converted = DetectorGrey(image);
-    grey = converted.data();
+  if (options_.detectors == 1) {
+    detections = DetectInFrame(*detector_, *last_frame_);
+    detect_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
   }
-  std::vector<AprilTagDetection> detections;
-  if (last_frame_->region == scenes::RenderRegion::kFull) {
-    detections = detector_->Detect(grey, image.width, image.height);
-  } else {
-    // The tag windows' pixels only (none: nothing to detect; the image's
-    // border around them is not shown to the detector). Overlapping windows
-    // were merged, so a tag is found once.
-    const renderer::PixelWindow& area = last_frame_->area;
-    std::vector<renderer::PixelWindow> windows = last_frame_->windows;
-    for (renderer::PixelWindow& w : windows) {
-      w.x0 -= area.x0;
-      w.y0 -= area.y0;
-    }
-    detections = detector_->DetectInWindows(grey, image.width, image.height, windows);
-  }
-  const auto t2 = Clock::now();
 
   f.goi = Sight(goi_tag_, detections);
   f.target = Sight(target_tag_, detections);
   last_stats_ = {};
   last_stats_.render_ms = last_frame_->render_ms + last_frame_->develop_ms;
   last_stats_.wait_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  last_stats_.detect_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  last_stats_.detect_ms = detect_ms;
   last_stats_.detections = static_cast<int>(detections.size());
   for (const AprilTagDetection& d : detections) {
     bool known = false;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/frame_pipeline.h"
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/renderer/frame_renderer.h"
@@ -25,13 +26,20 @@ struct RenderedSourceOptions {
   // Render frame k + 1 while frame k is detected (frames are observed in
   // order), so rendering and detection overlap.
   bool prefetch = true;
+  // Detector instances on separate frames (harness/frame_pipeline.h): with
+  // 2 or more, one thread renders ahead and each detector takes the next
+  // rendered frame, the results handed back in frame order, the same as
+  // with 1 (prefetch is then moot). 1: one detector in the caller's thread.
+  int detectors = 1;
   std::string Check() const;  // empty when valid
 };
 
 // Per-frame timing and counts, for the throughput report.
 struct RenderedFrameStats {
   double render_ms = 0.0;  // tracing, shading and the sensor model (may overlap detection)
-  double wait_ms = 0.0;    // time Observe() waited for the frame's image
+  double wait_ms = 0.0;    // time Observe() waited for the frame's image (with detectors >= 2,
+                           // and for its detections)
+  // detection, on the detector's thread (with detectors >= 2 beside rendering)
   double detect_ms = 0.0;
   int detections = 0;          // every tag the detector reported
   int unknown_detections = 0;  // ids that no tag of the world carries
@@ -70,6 +78,7 @@ class RenderedObservationSource : public ObservationSource {
   RenderedSourceOptions options_;
   std::unique_ptr<renderer::FrameRenderer> renderer_;
   std::unique_ptr<AprilTagDetector> detector_;
+  std::unique_ptr<FramePipeline> pipeline_;  // detectors >= 2; before renderer_ in destruction
   NavTimeline nav_;
   int frame_count_ = 0;
   int goi_tag_ = -1;
