@@ -1,6 +1,6 @@
 // Renderer speed and detector agreement (the figures: docs/performance.md).
 //   build-render/bench/render_bench                      all of it
-//   build-render/bench/render_bench --benchmark_filter=Render|Bare
+//   build-render/bench/render_bench --benchmark_filter=Render|Bare|SameWork
 // At 1280x960 (the bundled scenario, scenes/tags/overflight_tags.yaml, made
 // larger): Mrays/s and ms per frame for 1 and 4 spp on 1 and 2 threads, the
 // bare Embree loop over the same primary rays (rtcIntersect1 and
@@ -127,6 +127,32 @@ BENCHMARK(BM_BareEmbree)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The same-work loop (issue 14): the renderer's rays through rtcIntersect16,
+// one bilinear texture tap per hit, the film (EmbreeTracer::TraceAndTap).
+// The renderer's rate over this loop's, same spp and threads, is printed
+// after the table.
+void BM_SameWorkLoop(benchmark::State& state) {
+  const int spp = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const EmbreeFrameRenderer& r = RendererFor(spp, threads);
+  const auto poses = r.setup().SamplePoses(kFrame);
+  double ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    geoloc::renderer::Film film = r.tracer().TraceAndTap(poses);
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(film);
+  }
+  state.counters["Mrays/s"] = benchmark::Counter(1280.0 * 960.0 * spp * 1e-6 * state.iterations(),
+                                                 benchmark::Counter::kIsRate);
+  state.counters["ms/frame"] = ms / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_SameWorkLoop)
+    ->ArgsProduct({{1, 4}, {1, 2}})
+    ->ArgNames({"spp", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Camera set-up (the ray table) at 640 x 480 with the bundled lens
 // (distortion on): the TabulatedCamera (pixel centres undistorted in
 // parallel chunks, sub-samples interpolated), and for comparison the former
@@ -207,6 +233,20 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (render > 0 && get(bare) > 0) {
         std::printf("renderer / bare loop (1 spp, 2 threads, %s): %.2f\n", bare,
                     render / get(bare));
+      }
+    }
+    // The acceptance figure of issue 14: the renderer's rays per second over
+    // the same-work loop's (goal >= 0.9), same spp and threads, this run.
+    for (const int spp : {1, 4}) {
+      for (const int threads : {1, 2}) {
+        const std::string suffix =
+            "spp:" + std::to_string(spp) + "/threads:" + std::to_string(threads);
+        const double renderer = get("BM_Render/" + suffix + "/crate:0/real_time");
+        const double loop = get("BM_SameWorkLoop/" + suffix + "/real_time");
+        if (renderer > 0 && loop > 0) {
+          std::printf("renderer / same-work loop (%d spp, %d threads): %.2f\n", spp, threads,
+                      renderer / loop);
+        }
       }
     }
   }

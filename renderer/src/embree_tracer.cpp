@@ -243,4 +243,83 @@ long long EmbreeTracer::TraceOnly(const geometry::Rigid3d& pose_in, bool packets
   return hits;
 }
 
+Film EmbreeTracer::TraceAndTap(const std::vector<geometry::Rigid3d>& sample_poses) const {
+  if (!scene_.grey()) throw std::logic_error("EmbreeTracer::TraceAndTap: the world is not grey");
+  const int spp = camera_.samples_per_pixel();
+  if (sample_poses.size() != 1 && static_cast<int>(sample_poses.size()) != spp) {
+    throw std::invalid_argument("EmbreeTracer::TraceAndTap: give one pose, or one per sample");
+  }
+  std::vector<NavFromCameraF> poses;
+  for (int s = 0; s < spp; ++s) poses.emplace_back(sample_poses[sample_poses.size() == 1 ? 0 : s]);
+  const int width = camera_.window().width;
+  const int height = camera_.window().height;
+  const int tile = options_.tile_px;
+  const bool simd = options_.simd;
+  const TextureKernel kernel = simd ? TextureKernel::kAuto : TextureKernel::kPortable;
+  const SceneMesh& mesh = scene_.mesh();
+  Film film(width, height, spp, true);
+  tbb::task_arena arena(ThreadCount(options_.threads));
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, height, tile),
+        [&](const tbb::blocked_range<int>& rows) {
+          const ScopedFlushToZero flush_to_zero;
+          RTCIntersectContext context;
+          rtcInitIntersectContext(&context);
+          context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+          alignas(64) RTCRayHit16 rh;
+          alignas(64) int valid[kPacketSize];
+          alignas(64) float u[kPacketSize], v[kPacketSize], tap[kPacketSize];
+          float albedo[kPacketSize], sum[kPacketSize];
+          PacketRays rays;
+          for (int y = rows.begin(); y < rows.end(); ++y) {
+            for (int x = 0; x < width; x += kPacketSize) {
+              const int count = std::min(kPacketSize, width - x);
+              for (int i = 0; i < kPacketSize; ++i) sum[i] = 0.0f;
+              for (int s = 0; s < spp; ++s) {
+                FillPrimaryRays<false>(poses[s], camera_.Row(y, s), x, count, simd, rh, valid,
+                                       rays);
+                rtcIntersect16(valid, scene_.scene(), &context, &rh);
+                unsigned lanes = 0;
+                for (int i = 0; i < count; ++i) {
+                  albedo[i] = 0.0f;  // sky
+                  lanes |= static_cast<unsigned>(rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) << i;
+                }
+                while (lanes != 0) {  // the lanes of one surface at a time, as GreyAlbedo
+                  const unsigned geom = rh.hit.geomID[__builtin_ctz(lanes)];
+                  const Surface& surface = mesh.surfaces[geom];
+                  unsigned same = 0;
+                  for (int i = 0; i < count; ++i) {
+                    if ((lanes >> i & 1u) && rh.hit.geomID[i] == geom) same |= 1u << i;
+                  }
+                  lanes &= ~same;
+                  if (!surface.texture) {
+                    for (int i = 0; i < count; ++i) {
+                      if (same >> i & 1u) albedo[i] = surface.factor.r;
+                    }
+                    continue;
+                  }
+                  const int first = __builtin_ctz(same);
+                  for (int i = 0; i < kPacketSize; ++i) {
+                    const int l = (same >> i & 1u) ? i : first;  // unused lanes repeat one
+                    const SurfaceTriangle& tri = surface.triangles[rh.hit.primID[l]];
+                    u[i] = tri.uv0[0] + rh.hit.u[l] * tri.duv1[0] + rh.hit.v[l] * tri.duv2[0];
+                    v[i] = tri.uv0[1] + rh.hit.u[l] * tri.duv1[1] + rh.hit.v[l] * tri.duv2[1];
+                  }
+                  surface.texture->BilinearGrey(u, v, tap, kernel);
+                  for (int i = 0; i < count; ++i) {
+                    if (same >> i & 1u) albedo[i] = tap[i] * surface.factor.r;
+                  }
+                }
+                for (int i = 0; i < count; ++i) sum[i] += albedo[i];
+              }
+              for (int i = 0; i < count; ++i) film.Add(x + i, y, Rgb(sum[i]));
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  return film;
+}
+
 }  // namespace geoloc::renderer

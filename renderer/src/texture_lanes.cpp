@@ -346,6 +346,15 @@ __attribute__((target("avx2"))) void SampleGrey8Avx2(const LevelTable& t, const 
   _mm256_storeu_ps(out + base, acc);
 }
 
+// One bilinear tap at level 0 for 8 lanes (BilinearGrey).
+__attribute__((target("avx2"))) void BilinearGrey8Avx2(const LevelTable& t, const float* pairs,
+                                                       bool repeat, const float* u, const float* v,
+                                                       float* out) {
+  const Level8 level = LevelLanes8(t, _mm256_setzero_si256());
+  _mm256_storeu_ps(out, Bilinear8(level, pairs, repeat, _mm256_loadu_ps(u), _mm256_loadu_ps(v),
+                                  _mm256_set1_ps(1.0f), _mm256_setzero_ps()));
+}
+
 }  // namespace
 
 void MipTexture::SampleGrey(const TextureLanes& lanes, float* out, TextureKernel kernel) const {
@@ -358,6 +367,29 @@ void MipTexture::SampleGrey(const TextureLanes& lanes, float* out, TextureKernel
     return;
   }
   SampleGreyPortable(table, texels_.data(), repeat, lanes, out);
+}
+
+void MipTexture::BilinearGrey(const float* u, const float* v, float* out,
+                              TextureKernel kernel) const {
+  if (channels_ != 1) {
+    throw std::logic_error("MipTexture::BilinearGrey: the texture has 3 channels");
+  }
+  const LevelTable& table = lane_levels_;
+  const bool repeat = wrap_ == TextureWrap::kRepeat;
+  if (kernel == TextureKernel::kAuto && CpuHasAvx2()) {
+    BilinearGrey8Avx2(table, lane_pairs_.data(), repeat, u, v, out);
+    BilinearGrey8Avx2(table, lane_pairs_.data(), repeat, u + 8, v + 8, out + 8);
+    return;
+  }
+  alignas(64) int level[kLanes] = {};
+  alignas(64) float weight[kLanes], acc[kLanes] = {};
+  for (int l = 0; l < kLanes; ++l) weight[l] = 1.0f;
+  if (repeat) {
+    BilinearLanes<true>(table, texels_.data(), level, u, v, weight, acc);
+  } else {
+    BilinearLanes<false>(table, texels_.data(), level, u, v, weight, acc);
+  }
+  for (int l = 0; l < kLanes; ++l) out[l] = acc[l];
 }
 
 }  // namespace geoloc::renderer

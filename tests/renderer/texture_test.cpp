@@ -84,5 +84,41 @@ TEST(Texture, SampleGreyMatchesSampleLaneByLane) {
   EXPECT_THROW(rgb.SampleGrey(TextureLanes{}, out), std::logic_error);
 }
 
+// The bare loop's tap (render_bench's same-work loop): one bilinear tap of
+// level 0 per lane, the scalar Bilinear(0, u, v) lane by lane (to 1e-5: the
+// lane kernels wrap u and v into [0, 1) before scaling, as SampleGrey does,
+// so their fractions round otherwise far outside [0, 1]), its AVX2 and
+// portable kernels to the bit.
+TEST(Texture, BilinearGreyIsBilinearAtLevelZeroLaneByLane) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (const auto& [w, h] : {std::pair{64, 32}, std::pair{48, 40}}) {
+    std::vector<float> grey(static_cast<size_t>(w) * h);
+    for (float& g : grey) g = unit(rng);
+    for (TextureWrap wrap : {TextureWrap::kRepeat, TextureWrap::kClamp}) {
+      const MipTexture t(w, h, grey, wrap);
+      for (int packet = 0; packet < 100; ++packet) {
+        alignas(64) float u[kTextureLanes], v[kTextureLanes];
+        for (int l = 0; l < kTextureLanes; ++l) {
+          u[l] = 6.0f * unit(rng) - 3.0f;
+          v[l] = 6.0f * unit(rng) - 3.0f;
+        }
+        float out[kTextureLanes], portable[kTextureLanes];
+        t.BilinearGrey(u, v, out);
+        t.BilinearGrey(u, v, portable, TextureKernel::kPortable);
+        for (int l = 0; l < kTextureLanes; ++l) {
+          ASSERT_EQ(out[l], portable[l]) << "lane " << l;
+          ASSERT_NEAR(out[l], t.Bilinear(0, u[l], v[l]).r, 1e-5f)
+              << w << "x" << h << " wrap " << static_cast<int>(wrap) << " u " << u[l] << " v "
+              << v[l];
+        }
+      }
+    }
+  }
+  const MipTexture rgb(2, 2, std::vector<Rgb>(4, Rgb(0.5f)), TextureWrap::kRepeat);
+  float uv[kTextureLanes] = {}, out[kTextureLanes];
+  EXPECT_THROW(rgb.BilinearGrey(uv, uv, out), std::logic_error);
+}
+
 }  // namespace
 }  // namespace geoloc::renderer

@@ -46,6 +46,14 @@ class EmbreeTracer {
   // but intersection (rtcIntersect1 or rtcIntersect16). Returns the number of
   // rays that hit, so the work cannot be optimised away.
   long long TraceOnly(const geometry::Rigid3d& nav_from_camera, bool packets) const;
+  // The same-work loop of issue 14 (render_bench): the same primary rays,
+  // tiles, threads and sample order as Render on the whole window, through
+  // rtcIntersect16, then one bilinear tap of level 0 of the surface's texture
+  // per hit (MipTexture::BilinearGrey; its factor where it has none), the
+  // pixel's samples summed into a grey film. No ray differentials, footprint
+  // filter, shading, shadow rays, depth or tag. Grey worlds only
+  // (std::logic_error otherwise); poses as for Render.
+  Film TraceAndTap(const std::vector<geometry::Rigid3d>& sample_poses) const;
 
  private:
   const EmbreeScene& scene_;

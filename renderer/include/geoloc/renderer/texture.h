@@ -97,6 +97,13 @@ class MipTexture {
   // one. Throws std::logic_error for a three-channel texture.
   void SampleGrey(const TextureLanes& lanes, float* out,
                   TextureKernel kernel = TextureKernel::kAuto) const;
+  // One bilinear tap of level 0 for each of kTextureLanes lanes of a
+  // one-channel texture (Bilinear(0, u[l], v[l]) to float rounding; AVX2 and
+  // portable kernels give the same bits): the tap of render_bench's
+  // same-work loop (EmbreeTracer::TraceAndTap). Throws std::logic_error for
+  // a three-channel texture.
+  void BilinearGrey(const float* u, const float* v, float* out,
+                    TextureKernel kernel = TextureKernel::kAuto) const;
 
  private:
   struct Level {
