@@ -163,6 +163,24 @@ std::vector<Eigen::Vector2d> CameraModel::NormalizedFromPixels(
   if (pixels.empty()) {
     return normalized;
   }
+  if (intrinsics_.distortion.IsZero()) {
+    // OpenCV's undistortPoints without distortion: x = (u - cx) / fx as
+    // (u - cx) * (1 / fx), then its identity tilt and rectification, whose
+    // last "+ 0" turns -0 into +0. Its iterations start at that point and
+    // stay there (zero coefficients), yet the EPS test rarely stops them:
+    // the reprojection is off by rounding (1e-13 px at u ~ 500) against the
+    // 1e-14 asked, so all 100 ran, a third of a synthetic loiter run's CPU
+    // (docs/performance.md). The same arithmetic gives OpenCV's bits
+    // (camera_model_test compares them over the image and beyond).
+    const double ifx = 1.0 / intrinsics_.fx_px;
+    const double ify = 1.0 / intrinsics_.fy_px;
+    normalized.reserve(pixels.size());
+    for (const Eigen::Vector2d& p : pixels) {
+      normalized.emplace_back((p.x() - intrinsics_.cx_px) * ifx + 0.0,
+                              (p.y() - intrinsics_.cy_px) * ify + 0.0);
+    }
+    return normalized;
+  }
   std::vector<cv::Point2d> src;
   src.reserve(pixels.size());
   for (const Eigen::Vector2d& p : pixels) {

@@ -168,6 +168,52 @@ TEST(CameraModel, BatchedCallsAreThePerPointOnesBitForBit) {
   EXPECT_TRUE(CameraModel(Pinhole()).ProjectAll({}).empty());
 }
 
+// Without distortion NormalizedFromPixels skips OpenCV (its iterations
+// change nothing there; camera_model.cpp) and must give cv::undistortPoints'
+// bits: pixels over the image and far beyond, the principal point itself
+// (a zero result: +0 as OpenCV gives it), sub-ulp offsets around it, both
+// the bundled paper cameras' intrinsics and odd ones.
+TEST(CameraModel, ZeroDistortionUndistortionIsOpenCvsBitForBit) {
+  std::vector<CameraIntrinsics> cameras = {Pinhole()};
+  cameras.push_back(CameraIntrinsics::FromFieldOfView(1024, 1024, 30.0, true));
+  cameras.push_back(CameraIntrinsics::FromFieldOfView(1280, 960, 62.0, false));
+  CameraIntrinsics odd = Pinhole();
+  odd.fx_px = 1234.567891;
+  odd.fy_px = 0.3333333333;
+  odd.cx_px = -7.125;
+  odd.cy_px = 1e5 / 3.0;
+  cameras.push_back(odd);
+  int compared = 0;
+  for (const CameraIntrinsics& k : cameras) {
+    const CameraModel camera(k);
+    std::vector<Eigen::Vector2d> pixels = ImageGrid(k, 40);
+    for (int i = 0; i < 2000; ++i) {
+      pixels.emplace_back(k.width_px * (3.0 * std::sin(0.731 * i) + 0.5),
+                          k.height_px * (3.0 * std::cos(1.913 * i) + 0.5));
+    }
+    pixels.emplace_back(k.cx_px, k.cy_px);
+    pixels.emplace_back(std::nextafter(k.cx_px, -1e9), std::nextafter(k.cy_px, 1e9));
+    pixels.emplace_back(-1e7, 1e7);
+    const std::vector<Eigen::Vector2d> ours = camera.NormalizedFromPixels(pixels);
+    std::vector<cv::Point2d> src, dst;
+    for (const Eigen::Vector2d& p : pixels) src.emplace_back(p.x(), p.y());
+    const cv::Matx33d matrix(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
+    cv::undistortPoints(
+        src, dst, matrix, cv::Matx<double, 5, 1>(0.0, 0.0, 0.0, 0.0, 0.0), cv::noArray(),
+        cv::noArray(),
+        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-14));
+    ASSERT_EQ(ours.size(), dst.size());
+    for (size_t n = 0; n < dst.size(); ++n) {
+      ASSERT_TRUE(SameBits(ours[n].x(), dst[n].x))
+          << "u " << pixels[n].x() << ": " << ours[n].x() << " vs " << dst[n].x;
+      ASSERT_TRUE(SameBits(ours[n].y(), dst[n].y))
+          << "v " << pixels[n].y() << ": " << ours[n].y() << " vs " << dst[n].y;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 4 * (41 * 41 + 2000 + 3));
+}
+
 TEST(CameraModel, NormalizedFromPixelsOfNothingIsEmpty) {
   const CameraModel camera(Distorted());
   EXPECT_TRUE(camera.NormalizedFromPixels({}).empty());
