@@ -625,6 +625,17 @@ class SceneBuilder {
     const int tex = pbr.baseColorTexture.index;
     if (tex < 0) return;
     const std::string mname = Index("materials", static_cast<std::size_t>(material));
+    // An offset, scale or rotation of the texture coordinates that we would
+    // silently drop: the texture would land in the wrong place. Not in
+    // extensionsRequired when the exporter also wrote plain coordinates,
+    // so it is looked for where it is used.
+    if (pbr.baseColorTexture.extensions.count("KHR_texture_transform") > 0) {
+      throw InputError(path_ + ": " + mname +
+                       ".pbrMetallicRoughness.baseColorTexture uses KHR_texture_transform (an "
+                       "offset, scale or rotation of its texture "
+                       "coordinates), which this renderer does not implement; bake the "
+                       "transform into TEXCOORD_0 and export the model without it");
+    }
     const int image = reader_
                           .At(model_.textures, "textures", tex,
                               mname + ".pbrMetallicRoughness.baseColorTexture.index")

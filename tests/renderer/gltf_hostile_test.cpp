@@ -270,6 +270,27 @@ TEST(GltfHostile, UnimplementedRequiredExtensions) {
                            "KHR_draco_mesh_compression"));
 }
 
+TEST(GltfHostile, TextureTransformIsRefusedWhereItIsUsed) {
+  // KHR_texture_transform only in extensionsUsed (an exporter that wrote it
+  // as optional): the texture would be placed wrongly without it.
+  ImageU8 image;
+  image.width = image.height = 2;
+  image.channels = 1;
+  image.pixels = {0, 255, 255, 0};
+  json g = Textured(RealPng(TempDir(), image));
+  g["extensionsUsed"] = {"KHR_texture_transform"};
+  g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+      {"KHR_texture_transform", {{"offset", {0.5, 0}}, {"scale", {2, 2}}}}};
+  const std::string e = ErrorOf(g);
+  EXPECT_THAT(e, HasSubstr("materials[0].pbrMetallicRoughness.baseColorTexture uses "
+                           "KHR_texture_transform"));
+  EXPECT_THAT(e, HasSubstr("bake the transform into TEXCOORD_0"));
+  // The same texture without it loads.
+  g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"].erase("extensions");
+  g.erase("extensionsUsed");
+  EXPECT_NO_THROW(LoadGltf(Write("plain.gltf", g)));
+}
+
 TEST(GltfHostile, DevicesFifosDirectoriesAndHugeFilesAreNotRead) {
   const std::string dir = TempDir();
   EXPECT_THAT(ErrorOf(std::string("/dev/zero")), HasSubstr("character device"));
