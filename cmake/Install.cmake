@@ -15,7 +15,7 @@ file(RELATIVE_PATH GEOLOC_MODULE_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_PREFIX}/${GEOLOC_INSTALL_MODULEDIR}")
 target_compile_definitions(geoloc_harness PRIVATE GEOLOC_MODULE_FROM_BIN="${GEOLOC_MODULE_FROM_BIN}")
 set(GEOLOC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/geoloc)
-install(DIRECTORY scenes/paper scenes/tags scenes/datasets
+install(DIRECTORY scenes/paper scenes/tags scenes/datasets scenes/templates
         DESTINATION ${GEOLOC_INSTALL_DATADIR}/scenes
         PATTERN make.sh EXCLUDE)  # remakes the example from a source tree
 install(DIRECTORY assets/ DESTINATION ${GEOLOC_INSTALL_DATADIR}/assets
@@ -35,6 +35,8 @@ endforeach()
 file(RELATIVE_PATH GEOLOC_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_FULL_DATADIR}/geoloc")
 target_compile_definitions(geoloc_imaging PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
+# and `geoloc scenario new`, in the executable, its templates.
+target_compile_definitions(geoloc PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME geoloc)

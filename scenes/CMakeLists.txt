@@ -9,6 +9,7 @@ add_library(geoloc_scenes
   src/scenario.cpp
   src/scenario_loader.cpp
   src/scenario_path.cpp
+  src/scenario_printer.cpp
   src/trajectory.cpp
 )
 target_include_directories(geoloc_scenes PUBLIC include)

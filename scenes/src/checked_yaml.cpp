@@ -122,6 +122,19 @@ std::string Context::Where(const std::string& dotted_path, const YAML::Mark& mar
          (columns_ ? ":" + std::to_string(mark.column + 1) : "");
 }
 
+void Context::RecordKeys(const std::string& dotted_path,
+                         const std::vector<std::string>& known) const {
+  if (!keys_) return;
+  std::string block;
+  for (size_t i = 0; i < dotted_path.size(); ++i) {
+    block += dotted_path[i];
+    if (dotted_path[i] == '[') {
+      while (i + 1 < dotted_path.size() && dotted_path[i + 1] != ']') ++i;
+    }
+  }
+  (*keys_)[block] = known;
+}
+
 void Context::Fail(const std::string& dotted_path, const YAML::Mark& mark,
                    const std::string& message) const {
   throw ScenarioError(Where(dotted_path, mark) + ": " + message);
@@ -130,6 +143,7 @@ void Context::Fail(const std::string& dotted_path, const YAML::Mark& mark,
 Block::Block(const Context& ctx, const YAML::Node& node, std::string path, YAML::Mark mark,
              std::vector<std::string> known)
     : ctx_(ctx), path_(std::move(path)), mark_(mark), known_(std::move(known)) {
+  ctx_.RecordKeys(path_, known_);
   if (!node.IsMap()) {
     ctx_.Fail(path_, mark_,
               (path_.empty() ? "the document" : path_) + ": expected a map of keys, got " +

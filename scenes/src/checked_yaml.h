@@ -41,13 +41,20 @@ class Context {
 
   std::string Where(const std::string& dotted_path, const YAML::Mark& mark) const;
 
+  // When set, every block made records the keys it may hold under its path,
+  // list indices written [] ("world.tags[]"): what the format reads, for
+  // the test that holds docs/scenario-format.md to it (ScenarioKeysRead).
+  void RecordKeysInto(std::map<std::string, std::vector<std::string>>* keys) { keys_ = keys; }
+  void RecordKeys(const std::string& dotted_path, const std::vector<std::string>& known) const;
+
   [[noreturn]] void Fail(const std::string& dotted_path, const YAML::Mark& mark,
                          const std::string& message) const;
 
  private:
   std::string source_;
   bool columns_ = false;
-  std::map<std::string, std::string> created_;  // dotted path -> override text
+  std::map<std::string, std::string> created_;                       // dotted path -> override text
+  std::map<std::string, std::vector<std::string>>* keys_ = nullptr;  // RecordKeysInto
 };
 
 template <typename E>

@@ -6,11 +6,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "checked_yaml.h"
+#include "geoloc/scenes/scenario_keys.h"
 #include "scenario_blocks.h"
 
 namespace geoloc::scenes {
@@ -299,8 +301,10 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
 }
 
 Scenario Load(const std::string& yaml_text, const std::string& source_name,
-              const std::vector<std::string>& overrides) {
+              const std::vector<std::string>& overrides,
+              std::map<std::string, std::vector<std::string>>* keys_read = nullptr) {
   Context ctx(source_name);
+  ctx.RecordKeysInto(keys_read);
   YAML::Node root = checked_yaml::ParseDocument(yaml_text, source_name);
   for (const std::string& text : overrides) {
     checked_yaml::ApplyOverride(text, &root, &ctx);
@@ -424,6 +428,13 @@ std::string ResolvedScenarioText(const std::string& yaml_text, const std::string
   if (!out.good())
     throw ScenarioError(source_name + ": cannot write the YAML back: " + out.GetLastError());
   return std::string(out.c_str()) + "\n";
+}
+
+std::map<std::string, std::vector<std::string>> ScenarioKeysRead(const std::string& yaml_text,
+                                                                 const std::string& source_name) {
+  std::map<std::string, std::vector<std::string>> keys;
+  Load(yaml_text, source_name, {}, &keys);
+  return keys;
 }
 
 }  // namespace geoloc::scenes

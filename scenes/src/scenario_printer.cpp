@@ -1,0 +1,276 @@
+#include "geoloc/scenes/scenario_printer.h"
+
+#include <charconv>
+#include <sstream>
+#include <string>
+
+namespace geoloc::scenes {
+namespace {
+
+// The shortest text that reads back to the same double (std::to_chars).
+std::string Exact(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+// YAML double-quoted string (names and paths are UTF-8 already).
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", static_cast<unsigned char>(c));
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+class Writer {
+ public:
+  void Open(const std::string& key, const std::string& comment = "") {
+    Line(key + ":", comment);
+    indent_ += 2;
+  }
+  void Close() { indent_ -= 2; }
+  void Item() { item_ = true; }
+  void Value(const std::string& key, const std::string& value, const std::string& comment = "") {
+    Line(key + ": " + value, comment);
+  }
+  void Number(const std::string& key, double value, const std::string& unit = "") {
+    Value(key, Exact(value), unit);
+  }
+  void Integer(const std::string& key, long long value, const std::string& unit = "") {
+    Value(key, std::to_string(value), unit);
+  }
+  void Bool(const std::string& key, bool value) { Value(key, value ? "true" : "false"); }
+  void Comment(const std::string& text) { Line("", text); }
+  std::string Text() const { return out_.str(); }
+
+ private:
+  void Line(const std::string& text, const std::string& comment) {
+    std::string line(indent_, ' ');
+    if (item_) {
+      line.replace(line.size() - 2, 2, "- ");
+      item_ = false;
+    }
+    line += text;
+    if (!comment.empty()) {
+      if (!text.empty()) line += std::string(line.size() < 40 ? 40 - line.size() : 1, ' ');
+      line += "# " + comment;
+    }
+    out_ << line << "\n";
+  }
+  std::ostringstream out_;
+  int indent_ = 0;
+  bool item_ = false;
+};
+
+void Point(Writer& w, const Eigen::Vector3d& p) {
+  w.Number("north_m", p.x(), "m, NED");
+  w.Number("east_m", p.y(), "m, NED");
+  w.Number("down_m", p.z(), "m, NED");
+}
+
+}  // namespace
+
+std::string PrintResolvedScenario(const Scenario& s) {
+  Writer w;
+  w.Comment("resolved: every key with its value, defaults filled in (docs/scenario-format.md)");
+  w.Value("name", Quoted(s.name));
+  w.Value("maneuver", s.maneuver == Maneuver::kOverflight ? "overflight" : "loiter");
+  w.Open("geodetic_origin");
+  w.Number("latitude_deg", s.geodetic_origin.latitude_deg, "deg, WGS84");
+  w.Number("longitude_deg", s.geodetic_origin.longitude_deg, "deg, WGS84");
+  w.Number("height_m", s.geodetic_origin.height_m, "m, ellipsoidal");
+  w.Close();
+
+  const CameraSpec& c = s.camera;
+  w.Open("camera");
+  w.Value("mount", c.mount == CameraMountKind::kForward ? "forward" : "side",
+          c.mount == CameraMountKind::kForward ? "looks ahead" : "looks to starboard");
+  w.Number("depression_deg", c.depression_deg, "deg below the body x-y plane (beta)");
+  w.Number("frame_rate_hz", c.frame_rate_hz, "Hz");
+  w.Integer("width_px", c.intrinsics.width_px, "px");
+  w.Integer("height_px", c.intrinsics.height_px, "px");
+  w.Number("fx_px", c.intrinsics.fx_px, "px (fov_deg resolves to these four)");
+  w.Number("fy_px", c.intrinsics.fy_px, "px");
+  w.Number("cx_px", c.intrinsics.cx_px, "px, OpenCV convention");
+  w.Number("cy_px", c.intrinsics.cy_px, "px");
+  w.Open("distortion", "OpenCV's model, unitless");
+  const Distortion& d = c.intrinsics.distortion;
+  w.Number("k1", d.k1);
+  w.Number("k2", d.k2);
+  w.Number("p1", d.p1);
+  w.Number("p2", d.p2);
+  w.Number("k3", d.k3);
+  w.Close();
+  w.Close();
+
+  const FlightSpec& f = s.flight;
+  w.Open("flight");
+  w.Value("path", f.path == PathKind::kLine ? "line" : "arc");
+  w.Number("altitude_m", f.altitude_m, "m above the origin (down = -altitude_m)");
+  w.Number("speed_mps", f.speed_mps, "m/s");
+  if (f.path == PathKind::kLine) {
+    w.Open("line");
+    w.Number("start_north_m", f.line.start_north_m, "m, NED");
+    w.Number("start_east_m", f.line.start_east_m, "m, NED");
+    w.Number("heading_deg", f.line.heading_deg, "deg clockwise from north");
+    w.Number("length_m", f.line.length_m, "m");
+    w.Close();
+  } else {
+    w.Open("arc");
+    w.Number("center_north_m", f.arc.center_north_m, "m, NED");
+    w.Number("center_east_m", f.arc.center_east_m, "m, NED");
+    w.Number("radius_m", f.arc.radius_m, "m");
+    w.Number("start_angle_deg", f.arc.start_angle_deg, "deg, bearing from the centre at t = 0");
+    w.Number("sweep_deg", f.arc.sweep_deg, "deg");
+    w.Value("direction",
+            f.arc.direction == ArcDirection::kClockwise ? "clockwise" : "counterclockwise",
+            "seen from above");
+    w.Close();
+  }
+  w.Close();
+
+  const SensorSpec& n = s.sensors;
+  w.Open("sensors", "the noise that is simulated (synthetic mode; GPS, baro, AHRS in both)");
+  w.Number("gps_rate_hz", n.gps_rate_hz, "Hz");
+  w.Number("sigma_horizontal_m", n.sigma_horizontal_m, "m, 1 sigma");
+  w.Number("sigma_baro_m", n.sigma_baro_m, "m, 1 sigma");
+  w.Number("yaw_bias_deg", n.yaw_bias_deg, "deg (delta psi)");
+  w.Number("sigma_yaw_deg", n.sigma_yaw_deg, "deg, 1 sigma");
+  w.Number("sigma_pitch_deg", n.sigma_pitch_deg, "deg, 1 sigma");
+  w.Number("sigma_roll_deg", n.sigma_roll_deg, "deg, 1 sigma");
+  w.Number("sigma_px", n.sigma_px,
+           s.has_world ? "px, 1 sigma; rendered mode: assumed, not added" : "px, 1 sigma");
+  w.Close();
+
+  w.Open("goi");
+  Point(w, s.goi.p_in_nav);
+  w.Close();
+  w.Open("target");
+  Point(w, s.target.p_in_nav);
+  w.Number("shot_time_s", s.target.shot_time_s, "s; snaps to the nearest frame");
+  w.Close();
+
+  const EstimatorSpec& e = s.estimator;
+  w.Open("estimator");
+  w.Value("linearization",
+          e.linearization == WlsLinearization::kPaperSingle ? "paper_single" : "iterated");
+  w.Integer("max_wls_iterations", e.max_wls_iterations);
+  w.Number("wls_step_tolerance_deg", e.wls_step_tolerance_deg, "deg");
+  w.Integer("l1", e.l1, "GPS samples; 0 = int(N/2)");
+  w.Integer("l2", e.l2, "GPS samples; 0 = int(N/2)");
+  w.Value("rectification", e.rectification == OverflightRectification::kMountOnly
+                               ? "mount_only"
+                               : "measured_attitude");
+  w.Number("fixed_point_tolerance_deg", e.fixed_point_tolerance_deg, "deg");
+  w.Integer("fixed_point_max_iterations", e.fixed_point_max_iterations);
+  w.Number("initial_yaw_bias_deg", e.initial_yaw_bias_deg, "deg");
+  w.Number("terrain_height_error_m", e.terrain_height_error_m, "m");
+  std::string methods;
+  for (const std::string& m : e.methods) methods += (methods.empty() ? "" : ", ") + m;
+  w.Value("methods", "[" + methods + "]");
+  const SensorSpec assumed = e.noise_model.Applied(s.sensors);
+  w.Open("noise_model", "the noise the estimators assume");
+  w.Number("sigma_horizontal_m", assumed.sigma_horizontal_m, "m");
+  w.Number("sigma_baro_m", assumed.sigma_baro_m, "m");
+  w.Number("sigma_yaw_deg", assumed.sigma_yaw_deg, "deg");
+  w.Number("sigma_pitch_deg", assumed.sigma_pitch_deg, "deg");
+  w.Number("sigma_roll_deg", assumed.sigma_roll_deg, "deg");
+  w.Number("sigma_px", assumed.sigma_px, "px");
+  w.Close();
+  w.Close();
+
+  w.Value("renderer", s.renderer == RendererBackend::kEmbree ? "embree" : "osmesa");
+  const DetectorSpec& dt = s.detector;
+  w.Open("detector");
+  w.Number("quad_decimate", dt.quad_decimate);
+  w.Number("quad_sigma", dt.quad_sigma, "px");
+  w.Bool("refine_edges", dt.refine_edges);
+  w.Number("decode_sharpening", dt.decode_sharpening);
+  w.Integer("max_hamming", dt.max_hamming, "bits");
+  w.Integer("threads", dt.threads);
+  w.Close();
+
+  if (s.has_world) {
+    const WorldSpec& world = s.world;
+    w.Open("world");
+    w.Open("ground");
+    if (world.ground.kind == GroundKind::kPlane) {
+      w.Value("kind", "plane");
+      w.Value("texture", Quoted(world.ground.texture), "relative to the scenario file");
+      w.Number("texture_size_m", world.ground.texture_size_m, "m per texture tile");
+      w.Number("down_m", world.ground.down_m, "m, NED");
+      w.Number("albedo", world.ground.albedo);
+    } else {
+      w.Value("kind", "gltf");
+      w.Value("gltf", Quoted(world.ground.gltf), "relative to the scenario file");
+    }
+    w.Close();
+    if (world.tags.empty()) w.Value("tags", "[]");
+    if (!world.tags.empty()) w.Open("tags");
+    for (const TagSpec& t : world.tags) {
+      w.Item();
+      w.Value("family", t.family);
+      w.Integer("id", t.id);
+      w.Number("size_m", t.size_m, "m, the black border square");
+      Point(w, t.p_in_nav);
+      w.Number("yaw_deg", t.yaw_deg, "deg clockwise from north");
+      w.Value("role", t.role == TagRole::kGoi      ? "goi"
+                      : t.role == TagRole::kTarget ? "target"
+                                                   : "clutter");
+      w.Number("black_albedo", t.black_albedo);
+      w.Number("white_albedo", t.white_albedo);
+    }
+    if (!world.tags.empty()) w.Close();
+    if (world.models.empty()) w.Value("models", "[]");
+    if (!world.models.empty()) w.Open("models");
+    for (const ModelSpec& m : world.models) {
+      w.Item();
+      w.Value("gltf", Quoted(m.gltf), "relative to the scenario file");
+      Point(w, m.p_in_nav);
+      w.Number("yaw_deg", m.yaw_deg, "deg clockwise from north");
+      w.Number("scale", m.scale);
+    }
+    if (!world.models.empty()) w.Close();
+    w.Close();
+
+    const RenderSpec& r = s.render;
+    w.Open("render");
+    w.Integer("spp", r.spp, "samples per pixel");
+    w.Value("seed", std::to_string(r.seed));
+    w.Number("exposure", r.exposure);
+    w.Number("gamma", r.gamma);
+    w.Number("sun_azimuth_deg", r.sun_azimuth_deg, "deg clockwise from north");
+    w.Number("sun_elevation_deg", r.sun_elevation_deg, "deg");
+    w.Number("sun_irradiance", r.sun_irradiance);
+    w.Number("sky_ambient", r.sky_ambient);
+    w.Bool("shadows", r.shadows);
+    w.Open("noise");
+    w.Number("electrons_at_white", r.noise.electrons_at_white, "e-");
+    w.Number("read_noise_e", r.noise.read_noise_e, "e- rms");
+    w.Close();
+    w.Number("exposure_time_s", r.exposure_time_s, "s");
+    w.Bool("motion_blur", r.motion_blur);
+    w.Value("output", r.output == RenderOutput::kGrey ? "grey" : "rgb");
+    w.Bool("depth_exr", r.depth_exr);
+    w.Bool("id_mask", r.id_mask);
+    if (r.region == RenderRegion::kDefault) {
+      w.Comment("region: not set: full for run and render, tags for montecarlo, sweep, budget");
+    } else {
+      w.Value("region", RenderRegionName(r.region));
+    }
+    w.Close();
+  }
+  return w.Text();
+}
+
+}  // namespace geoloc::scenes
