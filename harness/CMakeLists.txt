@@ -19,6 +19,7 @@ add_library(geoloc_harness
   src/detection_stats.cpp
   src/estimator_config.cpp
   src/evaluation.cpp
+  src/feasibility.cpp
   src/geo_exports.cpp
   src/geodetic.cpp
   src/imaging_module.cpp

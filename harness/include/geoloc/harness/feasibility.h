@@ -1,0 +1,117 @@
+#pragma once
+// Can a scenario work, before anything is flown or rendered? For the GOI,
+// the target and every tag: the frames it is in view, its size in pixels at
+// the closest and farthest of them (f x size / range), whether the detector can resolve that
+// size; the stereo pairs the paper's pair selection finds over the baseline
+// (eqs (10), (12)); and warnings, each saying what to change, for geometry
+// that cannot work (a camera looking away, the GOI never in view, tags too
+// small, the shot frame without the target). `geoloc scenario check` prints
+// it; `geoloc run` words its failures the same way (evaluation.cpp).
+//
+// Everything is computed from the truth flight and the one camera model
+// (scenes::CameraModel, scenes::TruthNavFromCamera): no noise, no image.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "geoloc/scenes/scenario.h"
+
+namespace geoloc::harness {
+
+struct FeasibilityOptions {
+  // Pixels per tag cell below which the detector no longer decodes a tag.
+  // AprilTag samples each cell of the code; about 3 px a cell (24 px across
+  // the 8 cells of a tag36h11 border square) is where detections start to
+  // fail in `geoloc check` (docs/renderer.md). Pixels per cell, > 0.
+  double min_px_per_cell = 3.0;
+  // Below this the code cannot be sampled at all, and a frame gives no
+  // measurement: a fatal warning when the GOI or the target has too few.
+  // Between the floor and the guide a tag may or may not be detected (the
+  // bundled loiter's 1.5 m tag36h11 tags at 86 m are 21 px, 2.6 px a cell,
+  // and detected in every frame): a warning only. Pixels per cell, in
+  // (0, min_px_per_cell].
+  double floor_px_per_cell = 1.5;
+  // Bearings of the GOI the calibration needs: eq (9) needs two and the
+  // altitude a stereo pair (eqs (10)-(14)). Frames, >= 2.
+  int min_goi_frames = 2;
+  std::string Check() const;  // empty when valid
+};
+
+// Cells across the black border square (the quad the detector finds) of an
+// AprilTag family the library ships (tag36h11: 8); 0 for an unknown name.
+// The renderer's AprilTagFamily::width_at_border() is the reference
+// (tests/renderer/ checks the two agree).
+int TagBorderCells(const std::string& family);
+
+// One object's view over the flight. A point (the GOI or the target of a
+// synthetic scenario) has no size; a tag's size is the shortest edge of its
+// border square seen face-on at its range, f x size_m / range_m (f the
+// mean of fx_px and fy_px), pixels.
+struct ObjectFeasibility {
+  std::string name;  // "goi", "target", "world.tags[2]"
+  bool is_tag = false;
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres
+  std::string family;                                  // tags only
+  int id = 0;                                          // tags only
+  double size_m = 0.0;                                 // tags only: border square edge, metres
+  int frames_in_view = 0;                              // the centre projects inside the image
+  int first_frame = -1;                                // first and last frame in view (-1: none)
+  int last_frame = -1;
+  int closest_frame = -1;   // the in-view frame nearest the camera (-1: none)
+  int farthest_frame = -1;  // the in-view frame farthest from it
+  double closest_range_m = 0.0;
+  double farthest_range_m = 0.0;
+  double closest_size_px = 0.0;   // tags: at closest_frame
+  double farthest_size_px = 0.0;  // tags: at farthest_frame
+  double min_size_px = 0.0;       // tags: the guide, min_px_per_cell x border cells
+  double floor_size_px = 0.0;     // tags: the floor, floor_px_per_cell x border cells
+  // Frames that give a measurement: for a tag, in view with its four corners
+  // in the image and at least floor_size_px; for a point, frames_in_view.
+  int frames_usable = 0;
+};
+
+struct FeasibilityWarning {
+  bool fatal = false;   // the scenario cannot work as it is
+  std::string subject;  // "goi", "target", "world.tags[2]", "flight"
+  std::string message;  // what is wrong and what to change
+};
+
+struct FeasibilityReport {
+  bool rendered = false;  // judged for the rendered mode (tags detected) or synthetic
+  int frame_count = 0;
+  double duration_s = 0.0;
+  int shot_frame = 0;  // the frame target.shot_time_s snaps to (the nearest)
+  double shot_frame_time_s = 0.0;
+  ObjectFeasibility goi;
+  ObjectFeasibility target;
+  std::vector<ObjectFeasibility> tags;  // world.tags, in order
+  // The GOI's bearings: its frames_usable, or in rendered mode those of its
+  // tag (world.tags with role goi).
+  int goi_bearings = 0;
+  bool target_at_shot = false;  // the target gives a measurement at the shot frame
+  // The paper's stereo pairs over the GOI's noise-free bearings: eq (10)
+  // (overflight, D_pt) or eq (12) (loiter, S_pt), by the estimator itself.
+  int stereo_pairs = 0;
+  double baseline_threshold_m = 0.0;
+  std::string stereo_message;  // the estimator's message when there is none
+  std::vector<FeasibilityWarning> warnings;
+  bool Feasible() const;  // no fatal warning
+};
+
+// `rendered`: judge the tags the detector must find (a scenario with a
+// world, in the rendered mode); otherwise the GOI and target are points that
+// are measured whenever they are in view. Throws scenes::InputError when
+// `options.Check()` fails; `scenario` must pass Scenario::Check().
+FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& scenario, bool rendered,
+                                     const FeasibilityOptions& options = {});
+
+// "0.4 m tag is 9 px at its closest, below ~24 px for tag36h11" for a tag
+// never large enough ("" otherwise): the words of `scenario check` and of
+// `geoloc run`'s failures.
+std::string TagSizeNote(const ObjectFeasibility& tag);
+
+// The report as text: the frames, one row per object, the stereo pairs and
+// the warnings.
+std::string FormatFeasibility(const FeasibilityReport& report);
+
+}  // namespace geoloc::harness

@@ -1,0 +1,475 @@
+#include "geoloc/harness/feasibility.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "geoloc/estimator/relative_altitude.h"
+#include "geoloc/geometry/rotation.h"
+#include "geoloc/harness/estimator_config.h"
+#include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/camera_pose.h"
+#include "geoloc/scenes/input_file.h"
+#include "geoloc/scenes/trajectory.h"
+
+namespace geoloc::harness {
+namespace {
+
+std::string Num(double value, int precision = 4) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+std::string Fixed(double value, int decimals) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << value;
+  return out.str();
+}
+
+// The camera at every frame of the flight, and what it needs to project.
+struct Flight {
+  const scenes::Scenario& scenario;
+  scenes::CameraModel camera;
+  Eigen::Matrix3d R_body_from_camera;
+  std::vector<scenes::TruthPose> poses;
+  std::vector<geometry::Rigid3d> nav_from_camera;
+};
+
+Flight FlyTruth(const scenes::Scenario& s) {
+  Flight f{s, scenes::CameraModel(s.camera.intrinsics), scenes::BodyFromCamera(s.camera), {}, {}};
+  const scenes::Trajectory trajectory(s.flight);
+  const int n = scenes::FrameCount(s);
+  for (int k = 0; k < n; ++k) {
+    f.poses.push_back(trajectory.At(scenes::FrameTime(s, k)));
+    f.nav_from_camera.push_back(scenes::NavFromCamera(f.poses.back(), f.R_body_from_camera));
+  }
+  return f;
+}
+
+// The border square's corners, as the renderer places them (scene_mesh.cpp:
+// right = east and "down" = south at yaw 0, turned clockwise by yaw).
+std::array<Eigen::Vector3d, 4> TagCorners(const scenes::TagSpec& tag) {
+  const double a = geometry::DegToRad(tag.yaw_deg);
+  const Eigen::Vector3d right(-std::sin(a), std::cos(a), 0.0);
+  const Eigen::Vector3d down(-std::cos(a), -std::sin(a), 0.0);
+  const double half = 0.5 * tag.size_m;
+  const int cx[4] = {-1, 1, 1, -1};
+  const int cy[4] = {1, 1, -1, -1};
+  std::array<Eigen::Vector3d, 4> corners;
+  for (int k = 0; k < 4; ++k) {
+    corners[k] = tag.p_in_nav + half * (cx[k] * right + cy[k] * down);
+  }
+  return corners;
+}
+
+// Sees one object over every frame; `tag` is null for a point.
+ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen::Vector3d& p_in_nav,
+                          const scenes::TagSpec* tag, const FeasibilityOptions& options,
+                          std::vector<int>* usable_frames) {
+  ObjectFeasibility o;
+  o.name = name;
+  o.p_in_nav = p_in_nav;
+  std::array<Eigen::Vector3d, 4> corners{};
+  const double f_px = 0.5 * (f.camera.intrinsics().fx_px + f.camera.intrinsics().fy_px);
+  if (tag) {
+    o.is_tag = true;
+    o.family = tag->family;
+    o.id = tag->id;
+    o.size_m = tag->size_m;
+    o.min_size_px = options.min_px_per_cell * TagBorderCells(tag->family);
+    o.floor_size_px = options.floor_px_per_cell * TagBorderCells(tag->family);
+    corners = TagCorners(*tag);
+  }
+  for (int k = 0; k < static_cast<int>(f.poses.size()); ++k) {
+    const std::optional<Eigen::Vector2d> centre =
+        scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], p_in_nav);
+    if (!centre || !f.camera.InImage(*centre)) continue;
+    ++o.frames_in_view;
+    if (o.first_frame < 0) o.first_frame = k;
+    o.last_frame = k;
+    const double range_m = (p_in_nav - f.poses[k].p_in_nav).norm();
+    // The size across, f * size / range: the tag's edge as it would be
+    // seen face-on at that range (the foreshortened axis is shorter; the
+    // detector tolerates that, docs/scenario-format.md "scenario check").
+    const double size_px = tag ? f_px * tag->size_m / range_m : 0.0;
+    bool whole = true;  // every corner projects into the image
+    for (int c = 0; tag && c < 4 && whole; ++c) {
+      const auto p = scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], corners[c]);
+      whole = p && f.camera.InImage(*p);
+    }
+    if (o.closest_frame < 0 || range_m < o.closest_range_m) {
+      o.closest_frame = k;
+      o.closest_range_m = range_m;
+      o.closest_size_px = size_px;
+    }
+    if (o.farthest_frame < 0 || range_m > o.farthest_range_m) {
+      o.farthest_frame = k;
+      o.farthest_range_m = range_m;
+      o.farthest_size_px = size_px;
+    }
+    const bool usable = !tag || (whole && o.floor_size_px > 0.0 && size_px >= o.floor_size_px);
+    if (usable) {
+      ++o.frames_usable;
+      if (usable_frames) usable_frames->push_back(k);
+    }
+  }
+  return o;
+}
+
+// Why a point is in no frame: the camera looks away from it, or it passes
+// outside the field of view; with what to change.
+std::string WhyNeverInView(const Flight& f, const std::string& what, const Eigen::Vector3d& p) {
+  const scenes::Scenario& s = f.scenario;
+  const bool side = s.camera.mount == scenes::CameraMountKind::kSide;
+  bool ever_right = false;  // starboard of the track in some frame
+  bool ever_ahead = false;
+  int nearest = -1;
+  double nearest_outside_px = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d nearest_px = Eigen::Vector2d::Zero();
+  const auto& in = s.camera.intrinsics;
+  for (int k = 0; k < static_cast<int>(f.poses.size()); ++k) {
+    const scenes::TruthPose& pose = f.poses[k];
+    const Eigen::Vector2d heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+    const Eigen::Vector2d d = (p - pose.p_in_nav).head<2>();
+    // NED: a positive z of heading x d turns north towards east, clockwise
+    // seen from above: d is to the right (starboard).
+    if (heading.x() * d.y() - heading.y() * d.x() > 0.0) ever_right = true;
+    if (heading.dot(d) > 0.0) ever_ahead = true;
+    const auto px = scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], p);
+    if (!px) continue;
+    const double du = std::max({0.0, -0.5 - px->x(), px->x() - (in.width_px - 0.5)});
+    const double dv = std::max({0.0, -0.5 - px->y(), px->y() - (in.height_px - 0.5)});
+    const double outside = std::hypot(du, dv);
+    if (outside < nearest_outside_px) {
+      nearest_outside_px = outside;
+      nearest = k;
+      nearest_px = *px;
+    }
+  }
+  const std::string never = "the " + what + " is in view in 0 frames: ";
+  if (side && !ever_right) {
+    if (s.flight.path == scenes::PathKind::kArc &&
+        s.flight.arc.direction == scenes::ArcDirection::kCounterClockwise) {
+      return never +
+             "camera.mount is side, which looks to starboard (right of the track), but on a "
+             "counterclockwise arc the circle's centre is on the left, so the camera looks away "
+             "from the circle; set flight.arc.direction: clockwise";
+    }
+    return never + "camera.mount is side, which looks to starboard (right of the track), but the " +
+           what + " is left of the track in every frame; fly the other way (the " + what +
+           " on the right) or move the " + what;
+  }
+  if (!side && !ever_ahead) {
+    return never + "camera.mount is forward, which looks ahead along the track, but the " + what +
+           " is behind the UAV in every frame; start the flight before the " + what +
+           " or reverse its direction";
+  }
+  if (nearest < 0) {
+    return never + "it is behind the camera in every frame; move the " + what +
+           " in front of the camera's view or change camera.depression_deg";
+  }
+  const scenes::TruthPose& pose = f.poses[nearest];
+  const Eigen::Vector3d d = p - pose.p_in_nav;
+  const double below_deg = geometry::RadToDeg(std::atan2(d.z(), d.head<2>().norm()));
+  const double half_v_deg = geometry::RadToDeg(std::atan(0.5 * in.height_px / in.fy_px));
+  return never + "at its nearest to the image (frame " + std::to_string(nearest) +
+         ", t = " + Num(pose.time_s) + " s) it would be at pixel (" + Fixed(nearest_px.x(), 0) +
+         ", " + Fixed(nearest_px.y(), 0) + "), outside the " + std::to_string(in.width_px) + " x " +
+         std::to_string(in.height_px) + " image, " + Fixed(d.norm(), 1) + " m away and " +
+         Fixed(below_deg, 1) + " deg below the horizon; the camera looks " +
+         Num(s.camera.depression_deg) + " deg down and sees +-" + Fixed(half_v_deg, 1) +
+         " deg about that; move the " + what +
+         " nearer the track, or change camera.depression_deg or camera.fov_deg";
+}
+
+// The smallest tag edge that the detector would resolve at the tag's
+// closest frame, rounded up to 0.1 m.
+double SizeNeededM(const ObjectFeasibility& tag) {
+  if (!(tag.closest_size_px > 0.0)) return 0.0;
+  return std::ceil(10.0 * tag.size_m * tag.min_size_px / tag.closest_size_px) / 10.0;
+}
+
+// "detected in N: <why>" for a tag that is in view but too seldom usable.
+std::string WhyUndetected(const ObjectFeasibility& tag) {
+  if (tag.closest_size_px < tag.floor_size_px) {
+    return TagSizeNote(tag) + "; set " + tag.name + ".size_m to at least " + Num(SizeNeededM(tag)) +
+           " m, or fly closer (flight.altitude_m) or narrow camera.fov_deg";
+  }
+  return "its " + Num(tag.size_m) + " m tag is large enough (" + Fixed(tag.closest_size_px, 0) +
+         " px at its closest) but never wholly inside the image; keep the whole tag in view";
+}
+
+const scenes::TagSpec* TagWithRole(const scenes::Scenario& s, scenes::TagRole role, int* index) {
+  for (size_t i = 0; i < s.world.tags.size(); ++i) {
+    if (s.world.tags[i].role == role) {
+      *index = static_cast<int>(i);
+      return &s.world.tags[i];
+    }
+  }
+  return nullptr;
+}
+
+std::string TagName(int index) { return "world.tags[" + std::to_string(index) + "]"; }
+
+}  // namespace
+
+std::string FeasibilityOptions::Check() const {
+  if (!(std::isfinite(min_px_per_cell) && min_px_per_cell > 0.0)) {
+    return "FeasibilityOptions.min_px_per_cell must be > 0 (got " + Num(min_px_per_cell) + ")";
+  }
+  if (!(std::isfinite(floor_px_per_cell) && floor_px_per_cell > 0.0 &&
+        floor_px_per_cell <= min_px_per_cell)) {
+    return "FeasibilityOptions.floor_px_per_cell must be in (0, min_px_per_cell] (got " +
+           Num(floor_px_per_cell) + ")";
+  }
+  if (min_goi_frames < 2) {
+    return "FeasibilityOptions.min_goi_frames must be >= 2 (got " + std::to_string(min_goi_frames) +
+           ")";
+  }
+  return "";
+}
+
+int TagBorderCells(const std::string& family) {
+  // width_at_border of AprilTag 3's families (the generated tag*.c files).
+  static const std::pair<const char*, int> kCells[] = {
+      {"tag16h5", 6},        {"tag25h9", 7},          {"tag36h10", 8},
+      {"tag36h11", 8},       {"tagCircle21h7", 5},    {"tagCircle49h12", 5},
+      {"tagCustom48h12", 6}, {"tagStandard41h12", 5}, {"tagStandard52h13", 6},
+  };
+  for (const auto& [name, cells] : kCells) {
+    if (family == name) return cells;
+  }
+  return 0;
+}
+
+bool FeasibilityReport::Feasible() const {
+  return std::none_of(warnings.begin(), warnings.end(),
+                      [](const FeasibilityWarning& w) { return w.fatal; });
+}
+
+std::string TagSizeNote(const ObjectFeasibility& tag) {
+  if (!tag.is_tag || tag.frames_in_view == 0 || !(tag.min_size_px > 0.0)) return "";
+  if (tag.closest_size_px >= tag.min_size_px) return "";
+  return Num(tag.size_m) + " m tag is " + Fixed(tag.closest_size_px, 0) + " px, below ~" +
+         Fixed(tag.min_size_px, 0) + " px for " + tag.family + " (at its closest, frame " +
+         std::to_string(tag.closest_frame) + ")";
+}
+
+FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
+                                     const FeasibilityOptions& options) {
+  if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
+  const Flight f = FlyTruth(s);
+  FeasibilityReport r;
+  r.rendered = rendered;
+  r.frame_count = static_cast<int>(f.poses.size());
+  r.duration_s = scenes::Trajectory(s.flight).duration_s();
+  // The frame nearest shot_time_s, as evaluation.cpp takes it.
+  r.shot_frame =
+      std::clamp(static_cast<int>(std::lround(s.target.shot_time_s * s.camera.frame_rate_hz)), 0,
+                 r.frame_count - 1);
+  r.shot_frame_time_s = scenes::FrameTime(s, r.shot_frame);
+  auto warn = [&r](bool fatal, const std::string& subject, const std::string& message) {
+    r.warnings.push_back({fatal, subject, message});
+  };
+
+  std::vector<int> goi_frames, target_frames;
+  r.goi = Observe(f, "goi", s.goi.p_in_nav, nullptr, options, rendered ? nullptr : &goi_frames);
+  r.target = Observe(f, "target", s.target.p_in_nav, nullptr, options,
+                     rendered ? nullptr : &target_frames);
+  int goi_tag = -1, target_tag = -1;
+  if (s.has_world) {
+    TagWithRole(s, scenes::TagRole::kGoi, &goi_tag);
+    TagWithRole(s, scenes::TagRole::kTarget, &target_tag);
+    for (size_t i = 0; i < s.world.tags.size(); ++i) {
+      const int index = static_cast<int>(i);
+      std::vector<int>* frames = !rendered             ? nullptr
+                                 : index == goi_tag    ? &goi_frames
+                                 : index == target_tag ? &target_frames
+                                                       : nullptr;
+      r.tags.push_back(
+          Observe(f, TagName(index), s.world.tags[i].p_in_nav, &s.world.tags[i], options, frames));
+      if (rendered && TagBorderCells(s.world.tags[i].family) == 0) {
+        warn(true, TagName(index),
+             TagName(index) + ".family '" + s.world.tags[i].family +
+                 "' is not a family the AprilTag library ships; use one of tag16h5, tag25h9, "
+                 "tag36h10, tag36h11, tagCircle21h7, tagCircle49h12, tagCustom48h12, "
+                 "tagStandard41h12, tagStandard52h13");
+      }
+    }
+  }
+  r.goi_bearings = static_cast<int>(goi_frames.size());
+  r.target_at_shot =
+      std::find(target_frames.begin(), target_frames.end(), r.shot_frame) != target_frames.end();
+
+  // The GOI: the calibration needs its bearings (eqs (9)-(14)).
+  if (r.goi.frames_in_view == 0) {
+    warn(true, "goi", WhyNeverInView(f, "GOI", s.goi.p_in_nav));
+  } else if (rendered && goi_tag < 0) {
+    warn(true, "goi",
+         "no world.tags item has role: goi, so the rendered mode never detects the GOI; mark the "
+         "GOI with a tag (role: goi, at goi's north_m, east_m, down_m)");
+  } else if (r.goi_bearings < options.min_goi_frames) {
+    std::string message = "the GOI is in view in " + std::to_string(r.goi.frames_in_view) +
+                          " frames, detected in " + std::to_string(r.goi_bearings);
+    if (rendered) {
+      message += ": " + WhyUndetected(r.tags[goi_tag]);
+    } else {
+      message += "; the calibration needs at least " + std::to_string(options.min_goi_frames) +
+                 ": fly longer in view of the GOI";
+    }
+    warn(true, "goi", message);
+  }
+
+  // The paper's stereo pairs over the noise-free bearings of the GOI: the
+  // estimator's own pair selection, eq (10) or (12).
+  if (r.goi_bearings >= 2) {
+    std::vector<estimator::Bearing> bearings;
+    for (const int k : goi_frames) {
+      const Eigen::Vector3d p_in_camera = f.nav_from_camera[k].InverseApply(s.goi.p_in_nav);
+      estimator::Bearing b;
+      b.nav.time_s = f.poses[k].time_s;
+      b.nav.p_in_nav = f.poses[k].p_in_nav;
+      b.nav.attitude = scenes::AttitudeOf(f.poses[k]);
+      b.xy_image = p_in_camera.head<2>() / p_in_camera.z();
+      bearings.push_back(b);
+    }
+    const estimator::RelativeAltitudeResult altitude =
+        s.maneuver == scenes::Maneuver::kOverflight
+            ? estimator::EstimateOverflightAltitude(bearings, f.R_body_from_camera,
+                                                    OverflightOptionsFor(s).altitude)
+            : estimator::EstimateLoiterAltitude(bearings, f.R_body_from_camera, 0.0,
+                                                LoiterOptionsFor(s).altitude);
+    r.stereo_pairs = altitude.pairs_used;
+    r.baseline_threshold_m = altitude.baseline_threshold_m;
+    if (altitude.pairs_used == 0) {
+      r.stereo_message = altitude.message;
+      warn(true, "flight", "no stereo pair of the GOI's bearings: " + altitude.message);
+    }
+  }
+
+  // The target: the single shot needs it at the shot frame.
+  if (r.target.frames_in_view == 0) {
+    warn(true, "target", WhyNeverInView(f, "target", s.target.p_in_nav));
+  } else if (rendered && target_tag < 0) {
+    warn(true, "target",
+         "no world.tags item has role: target, so the rendered mode never detects the target; "
+         "mark it with a tag (role: target, at target's north_m, east_m, down_m)");
+  } else if (target_frames.empty()) {
+    warn(true, "target",
+         "the target is in view in " + std::to_string(r.target.frames_in_view) +
+             " frames, detected in 0: " + WhyUndetected(r.tags[target_tag]));
+  } else if (!r.target_at_shot) {
+    int nearest = target_frames.front();
+    for (const int k : target_frames) {
+      if (std::abs(k - r.shot_frame) < std::abs(nearest - r.shot_frame)) nearest = k;
+    }
+    warn(true, "target",
+         "target.shot_time_s " + Num(s.target.shot_time_s, 10) + " s snaps to the nearest frame, " +
+             std::to_string(r.shot_frame) + " (t = " + Num(r.shot_frame_time_s, 10) +
+             " s), where the target is " + (rendered ? "not detectable" : "not in view") +
+             "; it is " + (rendered ? "detectable" : "in view") + " in " +
+             std::to_string(target_frames.size()) +
+             " frames, from t = " + Num(scenes::FrameTime(s, target_frames.front()), 10) + " to " +
+             Num(scenes::FrameTime(s, target_frames.back()), 10) + " s; set target.shot_time_s: " +
+             Num(scenes::FrameTime(s, nearest), 10) + " (the nearest)");
+  }
+
+  // The GOI's and the target's tags under the guide size but over the
+  // floor: the detector may or may not find them (the bundled loiter's
+  // 1.5 m tags at 86 m are 21 px and are detected in every frame).
+  if (rendered) {
+    for (const int index : {goi_tag, target_tag}) {
+      if (index < 0) continue;
+      const ObjectFeasibility& t = r.tags[index];
+      if (t.frames_usable > 0 && !TagSizeNote(t).empty()) {
+        warn(false, t.name,
+             TagSizeNote(t) + "; detection may fail, set " + t.name + ".size_m to " +
+                 Num(SizeNeededM(t)) + " m to be sure");
+      }
+    }
+  }
+
+  // Clutter tags: too small changes nothing in the estimate, but is likely
+  // not what was meant.
+  if (rendered) {
+    for (size_t i = 0; i < r.tags.size(); ++i) {
+      const int index = static_cast<int>(i);
+      if (index == goi_tag || index == target_tag) continue;
+      const ObjectFeasibility& t = r.tags[i];
+      if (t.frames_in_view > 0 && !TagSizeNote(t).empty()) {
+        warn(false, t.name,
+             "clutter, in view in " + std::to_string(t.frames_in_view) +
+                 " frames: " + TagSizeNote(t) + "; detection may fail (no effect on the estimate)");
+      }
+    }
+  }
+  return r;
+}
+
+std::string FormatFeasibility(const FeasibilityReport& r) {
+  std::ostringstream out;
+  out << "frames: " << r.frame_count << " over " << Num(r.duration_s, 6)
+      << " s; single shot at frame " << r.shot_frame << " (t = " << Num(r.shot_frame_time_s, 6)
+      << " s: target.shot_time_s snaps to the nearest frame)\n";
+  out << "mode: "
+      << (r.rendered ? "rendered (the GOI and target are seen through their tags; a tag needs ~3 "
+                       "px per cell)"
+                     : "synthetic (the GOI and target are measured whenever in view)")
+      << "\n\n";
+  out << "object           in view  frames      closest             farthest            "
+         "detect >=  usable\n";
+  auto row = [&out](const ObjectFeasibility& o) {
+    std::ostringstream line;
+    line.setf(std::ios::left);
+    auto cell = [&line](const std::string& text, size_t width) {
+      line << text << std::string(text.size() < width ? width - text.size() : 1, ' ');
+    };
+    cell(o.name, 17);
+    cell(std::to_string(o.frames_in_view), 9);
+    cell(o.first_frame < 0 ? "-"
+                           : std::to_string(o.first_frame) + ".." + std::to_string(o.last_frame),
+         12);
+    auto at = [&o](int frame, double range_m, double size_px) {
+      if (frame < 0) return std::string("-");
+      std::string text = Fixed(range_m, 1) + " m";
+      if (o.is_tag) text += ", " + (std::isfinite(size_px) ? Fixed(size_px, 1) : "?") + " px";
+      return text;
+    };
+    cell(at(o.closest_frame, o.closest_range_m, o.closest_size_px), 20);
+    cell(at(o.farthest_frame, o.farthest_range_m, o.farthest_size_px), 20);
+    cell(o.is_tag ? Fixed(o.min_size_px, 0) + " px" : "-", 11);
+    line << (o.is_tag ? std::to_string(o.frames_usable) + " (" + o.family + " " +
+                            std::to_string(o.id) + ", " + Num(o.size_m) + " m)"
+                      : std::to_string(o.frames_usable));
+    out << line.str() << "\n";
+  };
+  row(r.goi);
+  row(r.target);
+  for (const ObjectFeasibility& t : r.tags) row(t);
+  out << "\nGOI bearings: " << r.goi_bearings
+      << "; stereo pairs over the baseline: " << r.stereo_pairs;
+  if (r.goi_bearings >= 2) out << " (threshold " << Num(r.baseline_threshold_m, 6) << " m)";
+  out << "\n";
+  out << "target at the shot frame: " << (r.target_at_shot ? "yes" : "no") << "\n";
+  if (r.warnings.empty()) {
+    out << "\nno warnings\n";
+  } else {
+    out << "\n";
+    for (const FeasibilityWarning& w : r.warnings) {
+      out << (w.fatal ? "error: " : "warning: ") << w.subject << ": " << w.message << "\n";
+    }
+  }
+  out << "\n"
+      << (r.Feasible() ? "feasible" : "NOT feasible: an error above says what to change") << "\n";
+  return out.str();
+}
+
+}  // namespace geoloc::harness
