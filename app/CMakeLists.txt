@@ -9,7 +9,7 @@
 #    Embree, OSMesa, OpenImageIO, AprilTag and OpenCV. It exports one
 #    symbol, geoloc_imaging_module_v1; the rest is hidden.
 add_executable(geoloc main.cpp montecarlo_command.cpp sweep_command.cpp budget_command.cpp
-               study_command.cpp)
+               study_command.cpp scenario_command.cpp)
 target_link_libraries(geoloc PRIVATE geoloc_harness CLI11::CLI11 ZLIB::ZLIB geoloc_warnings)
 target_compile_definitions(geoloc PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # geoloc/version.h: configure_file'd by the top-level CMakeLists.txt.

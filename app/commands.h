@@ -64,6 +64,9 @@ CommandRunner AddEstimateCommand(CLI::App& app);
 // `geoloc render`: a scenario's camera frames as PNGs with JSON sidecars.
 CommandRunner AddRenderCommand(CLI::App& app);
 
+// `geoloc scenario check | new`: a scenario's feasibility, and templates.
+CommandRunner AddScenarioCommand(CLI::App& app);
+
 // `geoloc check`: detections on rendered tags against the analytic pixels,
 // and with --backends the two image backends against each other.
 CommandRunner AddCheckCommand(CLI::App& app);

@@ -12,13 +12,14 @@ inline constexpr int kExitCheckFailed = 4;  // `geoloc check`: a bound failed
 inline constexpr int kExitOutput = 5;       // an output could not be written (disk, permissions)
 inline constexpr int kExitExpectation = 6;  // `run`/`estimate --expect`: an expectation failed
 inline constexpr int kExitMissingPart = 7;  // geoloc_imaging.so missing or not this build's
+inline constexpr int kExitInfeasible = 8;   // `scenario check`: the geometry cannot work
 inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM; resumable with --resume
 
 inline constexpr const char* kExitCodesHelp =
     "Exit codes: 0 success; 1 internal error (a bug: please report it); 2 bad input (a file, "
     "field or option; the message names it); 3 estimation failed; 4 a `check` bound failed; "
     "5 an output could not be written; 6 an --expect expectation failed; 7 a part of geoloc is "
-    "missing (the image module; the message names the path); 130 interrupted (resume with "
-    "--resume).";
+    "missing (the image module; the message names the path); 8 `scenario check`: the scenario "
+    "cannot work (a warning says what to change); 130 interrupted (resume with --resume).";
 
 }  // namespace geoloc::app

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   commands.push_back(image_command(&ImagingCommands::add_check, kCheckCommand));
   commands.push_back(AddSweepCommand(app));
   commands.push_back(AddBudgetCommand(app));
+  commands.push_back(AddScenarioCommand(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -35,6 +35,13 @@ add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_input)
 
+# `geoloc scenario check | new` (issue 16): the bundled scenes and templates
+# are feasible, the issue's three failures exit 8 saying what to change and
+# `geoloc run` fails on them in the same words.
+add_test(NAME geoloc_cli_scenario_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_check.sh $<TARGET_FILE:geoloc>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_scenario_check)
+
 # Start-up (issue 14): --help and a synthetic montecarlo load no image
 # library (the loader's trace), the image commands load geoloc_imaging.so,
 # and without it they exit 7 naming the path.

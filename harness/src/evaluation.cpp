@@ -1,6 +1,9 @@
 #include "geoloc/harness/evaluation.h"
 
 #include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
 
 #include "geoloc/estimator/consistency.h"
 #include "geoloc/estimator/joint_estimator.h"
@@ -9,6 +12,7 @@
 #include "geoloc/estimator/terrain_geolocation.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
+#include "geoloc/harness/feasibility.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -101,20 +105,81 @@ void ScoreFix(const scenes::Scenario& scenario, const estimator::TargetFix& fix,
   m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
 }
 
-bool NeedShot(const Observations& obs, MethodResult& m) {
+std::string Num(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// A run's failures in the words of `geoloc scenario check`
+// (feasibility.h): the analysis runs on the first failure that needs it,
+// and only where the truth camera pose is known (not for a recorded
+// dataset). It is judged for the rendered mode when a frame had the GOI or
+// the target in view but not detected (the synthetic mode measures every
+// point in view).
+class FailureWords {
+ public:
+  FailureWords(const scenes::Scenario& scenario, const Observations& obs)
+      : scenario_(scenario), obs_(obs) {}
+
+  // Why the GOI gave fewer than 2 bearings.
+  std::string GoiShortfall() {
+    int in_view = 0;
+    for (const FrameObservation& f : obs_.frames) in_view += f.goi.in_view ? 1 : 0;
+    const std::string detected = std::to_string(obs_.goi_bearings.size());
+    if (!obs_.truth_known.camera_pose) {
+      return "the GOI is detected in " + detected + " frames; the calibration needs at least 2";
+    }
+    if (const FeasibilityWarning* w = Warning("goi")) return w->message;
+    return "the GOI is in view in " + std::to_string(in_view) + " frames, detected in " + detected +
+           "; the calibration needs at least 2";
+  }
+
+  // Why the shot frame has no measurement of the target.
+  std::string MissingShot() {
+    const int shot = static_cast<int>(
+        std::lround(scenario_.target.shot_time_s * scenario_.camera.frame_rate_hz));
+    std::string m = "the target is not detected at the shot frame " + std::to_string(shot) +
+                    " (t = " + Num(obs_.target_shot_time_s) +
+                    " s; target.shot_time_s snaps to the nearest frame)";
+    const FeasibilityWarning* w = obs_.truth_known.camera_pose ? Warning("target") : nullptr;
+    return w ? w->message : m + "; move target.shot_time_s to a frame that sees it";
+  }
+
+ private:
+  const FeasibilityWarning* Warning(const std::string& subject) {
+    if (!report_) {
+      bool rendered = false;
+      for (const FrameObservation& f : obs_.frames) {
+        rendered = rendered || (f.goi.in_view && !f.goi.detected) ||
+                   (f.target.in_view && !f.target.detected);
+      }
+      report_ = AnalyzeFeasibility(scenario_, rendered && scenario_.has_world);
+    }
+    for (const FeasibilityWarning& w : report_->warnings) {
+      if (w.fatal && w.subject == subject) return &w;
+    }
+    return nullptr;
+  }
+
+  const scenes::Scenario& scenario_;
+  const Observations& obs_;
+  std::optional<FeasibilityReport> report_;
+};
+
+bool NeedShot(const Observations& obs, MethodResult& m, FailureWords& words) {
   if (obs.target_in_view) return true;
-  Fail(m, "target_not_in_view",
-       "the target is not in view at the shot frame (t = " +
-           std::to_string(obs.target_shot_time_s) + " s); move target.shot_time_s");
+  Fail(m, "target_not_in_view", words.MissingShot());
   return false;
 }
 
 // The usual approach: raw yaw, true target altitude (Table II).
 MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations& obs,
-                           const Eigen::Matrix3d& R_body_from_camera) {
+                           const Eigen::Matrix3d& R_body_from_camera, FailureWords& words) {
   MethodResult m;
   m.name = "usual";
-  if (!NeedShot(obs, m)) return m;
+  if (!NeedShot(obs, m, words)) return m;
   ScoreFix(scenario,
            estimator::LocateTargetUsualApproach(obs.target_bearing, R_body_from_camera,
                                                 scenario.target.p_in_nav.z()),
@@ -126,10 +191,10 @@ MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations&
 // the terrain model, here the flat ground through the target, with the
 // scenario's terrain height error.
 MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observations& obs,
-                             const Eigen::Matrix3d& R_body_from_camera) {
+                             const Eigen::Matrix3d& R_body_from_camera, FailureWords& words) {
   MethodResult m;
   m.name = "terrain";
-  if (!NeedShot(obs, m)) return m;
+  if (!NeedShot(obs, m, words)) return m;
   estimator::TerrainRayCastOptions o;
   o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
   ScoreFix(
@@ -143,14 +208,13 @@ MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observation
 // The paper's method: calibrate on the GOI (Sec. III), then eqs (17)-(18).
 MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& obs,
                          const Eigen::Matrix3d& R_body_from_camera,
-                         estimator::CalibrationResult* calibration) {
+                         estimator::CalibrationResult* calibration, FailureWords& words) {
   MethodResult m;
   m.name = "paper";
   m.calibrates = true;
   if (obs.goi_bearings.size() < 2) {
     Fail(m, obs.goi_bearings.empty() ? "goi_never_in_view" : "too_few_bearings",
-         "the GOI is in view in " + std::to_string(obs.goi_bearings.size()) +
-             " frames; the calibration needs at least 2");
+         words.GoiShortfall());
     return m;
   }
   const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
@@ -163,7 +227,7 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
     Fail(m, estimator::StatusName(calibration->status), calibration->message);
     return m;
   }
-  if (!NeedShot(obs, m)) return m;
+  if (!NeedShot(obs, m, words)) return m;
   const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
       obs.target_bearing, R_body_from_camera, calibration->calibration);
   if (fix.status != estimator::Status::kOk) {
@@ -180,7 +244,8 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
 void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
                   const Eigen::Matrix3d& R_body_from_camera,
                   const estimator::CalibrationResult& paper, const MethodResult& paper_result,
-                  const JointMethodOptions& options, std::vector<MethodResult>& out) {
+                  const JointMethodOptions& options, FailureWords& words,
+                  std::vector<MethodResult>& out) {
   MethodResult single, fused;
   single.name = "joint";
   fused.name = "joint_fused";
@@ -217,7 +282,7 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
       joint.calibration.yaw_bias_rad - geometry::DegToRad(scenario.sensors.yaw_bias_deg);
   const double calibration_nees = estimator::Nees(error, joint.covariance.topLeftCorner<4, 4>());
 
-  if (NeedShot(obs, single)) {
+  if (NeedShot(obs, single, words)) {
     const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
         obs.target_bearing, R_body_from_camera, joint.calibration);
     if (fix.status == estimator::Status::kOk) {
@@ -231,7 +296,9 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
   }
 
   if (obs.target_bearings.empty()) {
-    Fail(fused, "target_never_in_view", "the target is in view in no frame");
+    Fail(fused, "target_never_in_view",
+         "the target is detected in no frame" +
+             (obs.truth_known.camera_pose ? ": " + words.MissingShot() : std::string()));
   } else {
     Eigen::Matrix2d cal_cov;  // [delta psi, GOI down]
     cal_cov << joint.covariance(3, 3), joint.covariance(3, 2), joint.covariance(2, 3),
@@ -285,18 +352,19 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   // whenever either is asked for; only the selected methods are reported,
   // in the fixed order of EstimatorSpec::AllMethods().
   std::vector<MethodResult> all;
+  FailureWords words(scenario, obs);
   if (scenario.estimator.Runs("usual")) {
-    all.push_back(UsualApproach(scenario, obs, R_body_from_camera));
+    all.push_back(UsualApproach(scenario, obs, R_body_from_camera, words));
   }
   if (scenario.estimator.Runs("terrain")) {
-    all.push_back(TerrainApproach(scenario, obs, R_body_from_camera));
+    all.push_back(TerrainApproach(scenario, obs, R_body_from_camera, words));
   }
   const bool joint = scenario.estimator.Runs("joint") || scenario.estimator.Runs("joint_fused");
   if (scenario.estimator.Runs("paper") || joint) {
-    all.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration));
+    all.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration, words));
     if (joint) {
       JointMethods(scenario, obs, R_body_from_camera, r.calibration, all.back(), joint_options,
-                   all);
+                   words, all);
     }
   }
   for (MethodResult& m : all) {

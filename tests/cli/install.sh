@@ -24,7 +24,8 @@ data="$prefix/share/geoloc"
 for f in bin/geoloc lib/geoloc/geoloc_imaging.so share/geoloc/scenes/paper/overflight.yaml share/geoloc/scenes/tags/overflight_tags.yaml \
          share/geoloc/scenes/datasets/overflight-small/dataset.yaml share/geoloc/assets/ground_clutter.png \
          share/geoloc/assets/crate.gltf share/doc/geoloc/README.md share/doc/geoloc/dataset-format.md \
-         share/doc/geoloc/outputs.md; do
+         share/doc/geoloc/outputs.md share/geoloc/scenes/templates/overflight.yaml \
+         share/geoloc/scenes/templates/loiter.yaml; do
   [ -s "$prefix/$f" ] || fail "install: $prefix/$f missing"
 done
 geoloc="$prefix/bin/geoloc"
@@ -41,6 +42,8 @@ run paper_synthetic -- run "$data/scenes/paper/overflight.yaml" --out "$work/o_p
 run tags_rendered -- run "$data/scenes/tags/overflight_tags.yaml" --out "$work/o_tags" \
   --set camera.width_px=320 --set camera.height_px=240 --set render.spp=1
 run example_dataset -- estimate "$data/scenes/datasets/overflight-small" --out "$work/o_example"
+run template_new -- scenario new --template loiter --out "$work/loiter.yaml"
+run template_check -- scenario check "$work/loiter.yaml"
 "$geoloc" check --help >"$work/check_help.log" 2>&1
 grep -qF "$data/assets/ground_clutter.png" "$work/check_help.log" &&
   ok "installed check: its ground texture from $data" || fail "check's default ground is not the installed one"

@@ -24,7 +24,8 @@ loaded() {
 paper="$src/scenes/paper/overflight.yaml"
 loaded help -- --help
 loaded synthetic -- montecarlo "$paper" --runs 3 --set 'estimator.methods=[paper]'
-for name in help synthetic; do
+loaded scenario_check -- scenario check "$src/scenes/tags/overflight_tags.yaml"
+for name in help synthetic scenario_check; do
   if [ "$(cat "$work/$name.rc")" != 0 ]; then fail "$name exited $(cat "$work/$name.rc")"; continue; fi
   if grep -qE "$image_libs" "$work/$name.libs"; then
     fail "$name loaded image libraries: $(grep -E "$image_libs" "$work/$name.libs" | tr '\n' ' ')"
@@ -33,7 +34,7 @@ for name in help synthetic; do
   fi
 done
 # --help still lists every command, the image ones included.
-for c in montecarlo run estimate render check sweep budget; do
+for c in montecarlo run estimate render check sweep budget scenario; do
   grep -qE "^  $c " "$work/help.out" || fail "--help does not list $c"
 done
 loaded render_help -- render --help
