@@ -115,7 +115,16 @@ std::string PrintResolvedScenario(const Scenario& s) {
 
   const FlightSpec& f = s.flight;
   w.Open("flight");
-  w.Value("path", f.path == PathKind::kLine ? "line" : "arc");
+  // A switch without a default: a new path kind does not compile until it
+  // is printed here too (its keys, as docs/scenario-format.md lists them).
+  switch (f.path) {
+    case PathKind::kLine:
+      w.Value("path", "line");
+      break;
+    case PathKind::kArc:
+      w.Value("path", "arc");
+      break;
+  }
   w.Number("altitude_m", f.altitude_m, "m above the origin (down = -altitude_m)");
   w.Number("speed_mps", f.speed_mps, "m/s");
   if (f.path == PathKind::kLine) {
@@ -125,7 +134,7 @@ std::string PrintResolvedScenario(const Scenario& s) {
     w.Number("heading_deg", f.line.heading_deg, "deg clockwise from north");
     w.Number("length_m", f.line.length_m, "m");
     w.Close();
-  } else {
+  } else if (f.path == PathKind::kArc) {
     w.Open("arc");
     w.Number("center_north_m", f.arc.center_north_m, "m, NED");
     w.Number("center_east_m", f.arc.center_east_m, "m, NED");
