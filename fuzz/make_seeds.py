@@ -38,6 +38,8 @@ def scenario_seeds():
         "paper_loiter.yaml": "scenes/paper/loiter.yaml",
         "tags_overflight.yaml": "scenes/tags/overflight_tags.yaml",
         "tags_loiter.yaml": "scenes/tags/loiter_tags.yaml",
+        "tags_waypoints.yaml": "scenes/tags/waypoints_tags.yaml",
+        "tags_orbit.yaml": "scenes/tags/orbit_tags.yaml",
     }
     for name, src in bundled.items():
         with open(os.path.join(ROOT, src), "rb") as f:

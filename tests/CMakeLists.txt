@@ -18,7 +18,9 @@ endfunction()
 
 geoloc_module_tests(geometry geoloc_geometry)
 geoloc_module_tests(estimator geoloc_estimator geoloc_random)
-geoloc_module_tests(scenes geoloc_scenes geoloc_opencv)
+# scenes/flight_paths_loader_test.cpp checks latitude/longitude waypoints against
+# GeographicLib's geodesic distances.
+geoloc_module_tests(scenes geoloc_scenes geoloc_opencv geoloc_geographiclib)
 # renderer/radiometry_test.cpp: both backends against the SunSky model's
 # analytic grey level of a flat ground (through MakeFrameRenderer only).
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB

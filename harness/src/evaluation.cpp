@@ -68,6 +68,18 @@ const MethodResult* RunResult::Find(const std::string& name) const {
   return nullptr;
 }
 
+std::optional<double> LevelFlightTrueRelativeAltitudeM(const scenes::Scenario& scenario) {
+  const scenes::Trajectory trajectory(scenario.flight);
+  if (trajectory.path().Climbs()) return std::nullopt;
+  // The GOI below the (constant) flight altitude, paper sign.
+  return trajectory.At(0.0).p_in_nav.z() - scenario.goi.p_in_nav.z();
+}
+
+double TrueRelativeAltitudeM(const scenes::Scenario& scenario, double reference_down_m) {
+  return LevelFlightTrueRelativeAltitudeM(scenario).value_or(reference_down_m -
+                                                             scenario.goi.p_in_nav.z());
+}
+
 namespace {
 
 void Fail(MethodResult& m, const std::string& reason, const std::string& message) {
@@ -84,9 +96,7 @@ void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalib
   m.target_error_ned_m = target_in_nav - scenario.target.p_in_nav;
   m.h_m = cal.h_m;
   m.yaw_bias_deg = geometry::RadToDeg(cal.yaw_bias_rad);
-  // The truth of h: the GOI below the (constant) flight altitude, paper sign.
-  const double true_h = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
-  m.h_error_m = cal.h_m - true_h;
+  m.h_error_m = cal.h_m - TrueRelativeAltitudeM(scenario, cal.reference_down_m);
   m.yaw_bias_error_deg = m.yaw_bias_deg - scenario.sensors.yaw_bias_deg;
 }
 

@@ -96,11 +96,14 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   // Only what is known of the truth is written, and scored (a recorded
   // dataset may give none of it).
   const TruthKnown& known = obs.truth_known;
-  const double true_h_m = -scenario.flight.altitude_m - scenario.goi.p_in_nav.z();
+  // A climbing flight has no one true h (each method's is measured from its
+  // own reference altitude, evaluation.h); its h errors are still written.
+  const std::optional<double> level_h_m = LevelFlightTrueRelativeAltitudeM(scenario);
+  const double true_h_m = level_h_m.value_or(0.0);
   nlohmann::json truth = nlohmann::json::object();
   if (known.points) truth["target_in_nav_m"] = Vec(scenario.target.p_in_nav);
   if (known.yaw_bias) truth["yaw_bias_deg"] = scenario.sensors.yaw_bias_deg;
-  if (known.h) truth["h_m"] = true_h_m;
+  if (known.h && level_h_m) truth["h_m"] = true_h_m;
   if (!truth.empty()) j["truth"] = truth;
   j["frame"] = "NED metres from geodetic_origin; h = z_p - z_v (paper sign, < 0 below the UAV)";
   for (const MethodResult& m : result.methods) {
@@ -181,7 +184,7 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   std::ostringstream t;
   t << std::fixed << std::setprecision(2);
   if (known.yaw_bias) t << "δψ = " << scenario.sensors.yaw_bias_deg << " deg";
-  if (known.h) t << (known.yaw_bias ? ", " : "") << "h = " << true_h_m << " m";
+  if (known.h && level_h_m) t << (known.yaw_bias ? ", " : "") << "h = " << true_h_m << " m";
   md << "\n";
   if (!t.str().empty()) md << "Truth: " << t.str() << ".\n";
   if (!known.points) {

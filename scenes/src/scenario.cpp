@@ -4,11 +4,10 @@
 #include <sstream>
 
 #include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/flight_path.h"
 
 namespace geoloc::scenes {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string Num(double value) {
   std::ostringstream out;
@@ -57,35 +56,109 @@ std::string PositiveAtMost(const std::string& field, double value, double hi,
   return field + " must be in (0, " + Num(hi) + "] " + unit + " (got " + Num(value) + "); " + why;
 }
 
-std::string CheckFlight(const FlightSpec& f, double* duration_s) {
-  std::string p = FirstProblem({PositiveAtMost("flight.altitude_m", f.altitude_m, kMaxAltitudeM,
-                                               "m", "the UAV's height above the navigation origin"),
-                                PositiveAtMost("flight.speed_mps", f.speed_mps, kMaxSpeedMps, "m/s",
-                                               "a UAV's ground speed")});
-  if (!p.empty()) return p;
-  if (f.path == PathKind::kLine) {
-    p = FirstProblem({Finite("flight.line.start_north_m", f.line.start_north_m),
-                      Finite("flight.line.start_east_m", f.line.start_east_m),
-                      Finite("flight.line.heading_deg", f.line.heading_deg),
-                      PositiveAtMost("flight.line.length_m", f.line.length_m, kMaxPathLengthM, "m",
-                                     "one pass of a study flight")});
-    if (!p.empty()) return p;
-    *duration_s = f.line.length_m / f.speed_mps;
-  } else {
-    p = FirstProblem({Finite("flight.arc.center_north_m", f.arc.center_north_m),
-                      Finite("flight.arc.center_east_m", f.arc.center_east_m),
-                      PositiveAtMost("flight.arc.radius_m", f.arc.radius_m, kMaxPathLengthM, "m",
-                                     "a loiter radius"),
-                      Finite("flight.arc.start_angle_deg", f.arc.start_angle_deg)});
-    if (!p.empty()) return p;
-    if (!(f.arc.sweep_deg > 0.0 && f.arc.sweep_deg <= 4 * 360.0)) {
-      return "flight.arc.sweep_deg must be in (0, 1440] degrees (got " + Num(f.arc.sweep_deg) + ")";
+// The ranges of the keys of the path kind in use (each kind's builder then
+// checks what can be flown).
+std::string CheckPathFields(const FlightSpec& f) {
+  switch (f.path) {
+    case PathKind::kLine:
+      return FirstProblem({Finite("flight.line.start_north_m", f.line.start_north_m),
+                           Finite("flight.line.start_east_m", f.line.start_east_m),
+                           Finite("flight.line.heading_deg", f.line.heading_deg),
+                           PositiveAtMost("flight.line.length_m", f.line.length_m, kMaxPathLengthM,
+                                          "m", "one pass of a study flight")});
+    case PathKind::kArc: {
+      std::string p = FirstProblem({Finite("flight.arc.center_north_m", f.arc.center_north_m),
+                                    Finite("flight.arc.center_east_m", f.arc.center_east_m),
+                                    PositiveAtMost("flight.arc.radius_m", f.arc.radius_m,
+                                                   kMaxPathLengthM, "m", "a loiter radius"),
+                                    Finite("flight.arc.start_angle_deg", f.arc.start_angle_deg)});
+      if (!p.empty()) return p;
+      if (!(f.arc.sweep_deg > 0.0 && f.arc.sweep_deg <= 4 * 360.0)) {
+        return "flight.arc.sweep_deg must be in (0, 1440] degrees (got " + Num(f.arc.sweep_deg) +
+               ")";
+      }
+      return "";
     }
-    *duration_s = f.arc.radius_m * (f.arc.sweep_deg * kPi / 180.0) / f.speed_mps;
+    case PathKind::kOrbit: {
+      const OrbitPath& o = f.orbit;
+      std::string p = FirstProblem({Finite("flight.orbit.center_north_m", o.center_north_m),
+                                    Finite("flight.orbit.center_east_m", o.center_east_m),
+                                    PositiveAtMost("flight.orbit.radius_m", o.radius_m,
+                                                   kMaxPathLengthM, "m", "a loiter radius"),
+                                    Finite("flight.orbit.start_angle_deg", o.start_angle_deg)});
+      if (!p.empty()) return p;
+      const bool by_turns = o.turns != 0.0;
+      const bool by_time = o.duration_s != 0.0;
+      if (by_turns == by_time) {
+        return "flight.orbit needs exactly one of turns and duration_s (got " +
+               std::string(by_turns ? "both" : "neither") + ")";
+      }
+      if (by_turns) {
+        return PositiveAtMost("flight.orbit.turns", o.turns, 1000.0, "circles",
+                              "full circles flown");
+      }
+      return PositiveAtMost("flight.orbit.duration_s", o.duration_s, kMaxDurationS, "s",
+                            "the loiter's length");
+    }
+    case PathKind::kWaypoints: {
+      const WaypointPath& w = f.waypoints;
+      if (w.points.size() < 2 || w.points.size() > kMaxWaypoints) {
+        return "flight.waypoints.points must hold 2 to " + std::to_string(kMaxWaypoints) +
+               " points (got " + std::to_string(w.points.size()) + ")";
+      }
+      std::string p = FirstProblem(
+          {PositiveAtMost("flight.waypoints.max_climb_rate_mps", w.max_climb_rate_mps, kMaxSpeedMps,
+                          "m/s", "the vertical speed limit of a leg"),
+           PositiveAtMost("flight.waypoints.max_flight_path_angle_deg", w.max_flight_path_angle_deg,
+                          60.0, "degrees", "the climb or descent angle limit of a leg")});
+      if (!p.empty()) return p;
+      for (size_t i = 0; i < w.points.size(); ++i) {
+        const Waypoint& pt = w.points[i];
+        const std::string at = "flight.waypoints.points[" + std::to_string(i) + "]";
+        p = FirstProblem(
+            {Finite(at + ".north_m", pt.north_m), Finite(at + ".east_m", pt.east_m),
+             std::abs(pt.north_m) <= kMaxPathLengthM && std::abs(pt.east_m) <= kMaxPathLengthM
+                 ? std::string()
+                 : at + " must lie within " + Num(kMaxPathLengthM) +
+                       " m of the navigation origin on each axis (got " + Num(pt.north_m) + ", " +
+                       Num(pt.east_m) + ")",
+             pt.altitude_m ? PositiveAtMost(at + ".altitude_m", *pt.altitude_m, kMaxAltitudeM, "m",
+                                            "the height above the navigation origin")
+                           : std::string(),
+             pt.speed_mps ? PositiveAtMost(at + ".speed_mps", *pt.speed_mps, kMaxSpeedMps, "m/s",
+                                           "the ground speed of the leg from here")
+                          : std::string()});
+        if (!p.empty()) return p;
+      }
+      return "";
+    }
   }
+  return "";
+}
+
+std::string CheckFlight(const FlightSpec& f, double* duration_s, bool* climbs) {
+  std::string p = FirstProblem(
+      {PositiveAtMost("flight.altitude_m", f.altitude_m, kMaxAltitudeM, "m",
+                      "the UAV's height above the navigation origin"),
+       PositiveAtMost("flight.speed_mps", f.speed_mps, kMaxSpeedMps, "m/s", "a UAV's ground speed"),
+       PositiveAtMost("flight.bank_limit_deg", f.bank_limit_deg, kMaxBankLimitDeg, "degrees",
+                      "the steepest bank of a coordinated turn"),
+       Finite("flight.wind.north_mps", f.wind.north_mps),
+       Finite("flight.wind.east_mps", f.wind.east_mps),
+       InRange("flight.jitter.sigma_deg", f.jitter.sigma_deg, 0.0, 10.0),
+       PositiveAtMost("flight.jitter.bandwidth_hz", f.jitter.bandwidth_hz, kMaxRateHz, "Hz",
+                      "the highest jitter tone")});
+  if (!p.empty()) return p;
+  p = CheckPathFields(f);
+  if (!p.empty()) return p;
+  const FlightPathOrProblem built = BuildFlightPath(f);
+  if (!built.problem.empty()) return built.problem;
+  *duration_s = built.path.duration_s();
+  *climbs = built.path.Climbs();
   if (!(*duration_s <= kMaxDurationS)) {
     return "the flight lasts " + Num(*duration_s) + " s, over the limit of " + Num(kMaxDurationS) +
-           " s; shorten flight.line.length_m or flight.arc.sweep_deg, or fly faster";
+           " s; shorten flight.line.length_m, flight.arc.sweep_deg, flight.orbit or "
+           "flight.waypoints, or fly faster";
   }
   return "";
 }
@@ -254,8 +327,19 @@ std::string Scenario::Check() const {
   if (!p.empty()) return "camera." + p;
 
   double duration_s = 0.0;
-  p = CheckFlight(flight, &duration_s);
+  bool climbs = false;
+  p = CheckFlight(flight, &duration_s, &climbs);
   if (!p.empty()) return p;
+  // Eq (11) triangulates the GOI from the disparity between two views at one
+  // altitude along one straight track (Fig. 2); a change of altitude between
+  // the views is not in it. The loiter's eqs (13)-(14) triangulate in 3-D
+  // from the measured positions, so they take a climbing flight.
+  if (climbs && maneuver == Maneuver::kOverflight) {
+    return "maneuver: overflight needs a level flight: its relative altitude, eq (11), comes "
+           "from the disparity between views at one altitude, but flight.waypoints changes "
+           "altitude; give every waypoint the same altitude_m, or use maneuver: loiter, whose "
+           "eqs (13)-(14) triangulate in 3-D";
+  }
   // The counts the frame and GPS loops allocate, bounded before any int
   // conversion (the flight and rate bounds above keep them finite).
   if (duration_s * camera.frame_rate_hz > kMaxFrames) {
@@ -294,9 +378,21 @@ std::string Scenario::Check() const {
   });
   if (!p.empty()) return p;
   if (!(target.shot_time_s >= 0.0 && target.shot_time_s <= duration_s)) {
-    const std::string lasts = flight.path == PathKind::kLine
-                                  ? "flight.line.length_m / flight.speed_mps"
-                                  : "flight.arc.radius_m * sweep / flight.speed_mps";
+    const char* lasts = "";
+    switch (flight.path) {
+      case PathKind::kLine:
+        lasts = "flight.line.length_m / flight.speed_mps";
+        break;
+      case PathKind::kArc:
+        lasts = "flight.arc.radius_m * sweep / flight.speed_mps";
+        break;
+      case PathKind::kOrbit:
+        lasts = "flight.orbit.turns or duration_s";
+        break;
+      case PathKind::kWaypoints:
+        lasts = "the legs and turns of flight.waypoints";
+        break;
+    }
     return "target.shot_time_s must be within the flight, [0, " + Num(duration_s) + "] s (got " +
            Num(target.shot_time_s) + "); the flight lasts " + lasts;
   }

@@ -20,6 +20,13 @@ const std::vector<std::string>& DetectorKeys();
 void ReadEstimatorBlock(const checked_yaml::Block& block, EstimatorSpec* out);
 void ReadDetectorBlock(const checked_yaml::Block& block, DetectorSpec* out);
 
+// The keys of `flight:`, and its reader (flight_reader.cpp). `origin` is the
+// scenario's geodetic_origin, or null when the file gives none (then a
+// latitude/longitude is an error).
+const std::vector<std::string>& FlightKeys();
+void ReadFlightBlock(const checked_yaml::Block& block, const GeodeticOrigin* origin,
+                     FlightSpec* out);
+
 // north_m, east_m, down_m of a point block.
 void ReadNedPoint(const checked_yaml::Block& block, Eigen::Vector3d* p_in_nav);
 

@@ -101,45 +101,6 @@ void ReadCamera(const Block& cam, CameraSpec* camera) {
   }
 }
 
-void ReadFlight(const Block& fl, FlightSpec* flight) {
-  fl.Require("path");
-  fl.Enum<PathKind>("path", {{"line", PathKind::kLine}, {"arc", PathKind::kArc}}, &flight->path);
-  fl.Double("altitude_m", &flight->altitude_m);
-  fl.Double("speed_mps", &flight->speed_mps);
-  if (flight->path == PathKind::kLine) {
-    if (fl.Has("arc")) {
-      fl.Fail("arc",
-              "flight.arc is only allowed when flight.path is arc (it is line); remove it or set "
-              "flight.path: arc");
-    }
-    fl.Require("line", " (flight.path is line)");
-    const Block line =
-        fl.Child("line", {"start_north_m", "start_east_m", "heading_deg", "length_m"});
-    line.Double("start_north_m", &flight->line.start_north_m);
-    line.Double("start_east_m", &flight->line.start_east_m);
-    line.Double("heading_deg", &flight->line.heading_deg);
-    line.Double("length_m", &flight->line.length_m);
-  } else {
-    if (fl.Has("line")) {
-      fl.Fail("line",
-              "flight.line is only allowed when flight.path is line (it is arc); remove it or set "
-              "flight.path: line");
-    }
-    fl.Require("arc", " (flight.path is arc)");
-    const Block arc = fl.Child("arc", {"center_north_m", "center_east_m", "radius_m",
-                                       "start_angle_deg", "sweep_deg", "direction"});
-    arc.Double("center_north_m", &flight->arc.center_north_m);
-    arc.Double("center_east_m", &flight->arc.center_east_m);
-    arc.Double("radius_m", &flight->arc.radius_m);
-    arc.Double("start_angle_deg", &flight->arc.start_angle_deg);
-    arc.Double("sweep_deg", &flight->arc.sweep_deg);
-    arc.Enum<ArcDirection>("direction",
-                           {{"clockwise", ArcDirection::kClockwise},
-                            {"counterclockwise", ArcDirection::kCounterClockwise}},
-                           &flight->arc.direction);
-  }
-}
-
 void ReadPoint(const Block& b, Eigen::Vector3d* p) { ReadNedPoint(b, p); }
 
 void ReadWorld(const Block& w, WorldSpec* world) {
@@ -251,7 +212,8 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
              &s.camera);
 
   top.Require("flight");
-  ReadFlight(top.Child("flight", {"path", "altitude_m", "speed_mps", "line", "arc"}), &s.flight);
+  ReadFlightBlock(top.Child("flight", FlightKeys()),
+                  top.Has("geodetic_origin") ? &s.geodetic_origin : nullptr, &s.flight);
 
   if (top.Has("sensors")) {
     const Block b =

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,17 @@ struct JointMethodOptions {
 // that fails is a method's outcome (MethodResult::reason), never a throw.
 RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& observations,
                            std::uint64_t run_index, const JointMethodOptions& joint_options = {});
+
+// The truth of the relative altitude h = down_v - down_goi (paper sign) that
+// a calibration is scored against. On a level flight it is the flight's one
+// altitude above the GOI. A climbing flight (waypoints with altitude
+// changes, loiter only) has no one h: the estimator's h is measured from its
+// reference altitude `reference_down_m` (docs/conventions.md, "Calibration
+// reference altitude"), so the truth is the GOI below that reference, and
+// h's error is the GOI's down error.
+double TrueRelativeAltitudeM(const scenes::Scenario& scenario, double reference_down_m);
+// The level flight's h, or nothing for a climbing one.
+std::optional<double> LevelFlightTrueRelativeAltitudeM(const scenes::Scenario& scenario);
 
 // CollectObservations over a SyntheticObservationSource, then EstimateAndScore.
 RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,

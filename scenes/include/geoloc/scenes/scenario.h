@@ -6,6 +6,7 @@
 // whose origin is `geodetic_origin`, angles in degrees in the file.
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -24,10 +25,13 @@ inline constexpr double kMaxPathLengthM = 100000.0;  // line length and arc radi
 inline constexpr double kMaxDurationS = 36000.0;     // one flight, s (10 h)
 inline constexpr double kMaxFrames = 100000;         // camera frames in one flight
 inline constexpr double kMaxGpsSamples = 1000000;    // GPS samples in one flight
+inline constexpr size_t kMaxWaypoints = 1000;        // flight.waypoints.points
+inline constexpr double kMaxBankLimitDeg = 60.0;     // flight.bank_limit_deg, degrees
+inline constexpr double kGravityMps2 = 9.80665;      // standard gravity, m/s^2 (turn radius)
 
 enum class Maneuver { kOverflight, kLoiter };
 enum class CameraMountKind { kForward, kSide };  // side = starboard (right)
-enum class PathKind { kLine, kArc };
+enum class PathKind { kLine, kArc, kWaypoints, kOrbit };
 enum class ArcDirection { kClockwise, kCounterClockwise };  // seen from above
 enum class WlsLinearization { kPaperSingle, kIterated };
 enum class OverflightRectification { kMountOnly, kMeasuredAttitude };
@@ -61,12 +65,70 @@ struct ArcPath {
   ArcDirection direction = ArcDirection::kClockwise;
 };
 
+// One point of a waypoint flight (`flight.waypoints.points[i]`). Given in
+// the file as north_m/east_m or as latitude_deg/longitude_deg, which the
+// loader turns into NED metres (GeographicLib's LocalCartesian about
+// geodetic_origin), so the struct holds NED only.
+struct Waypoint {
+  double north_m = 0.0;  // NED metres
+  double east_m = 0.0;
+  std::optional<double> altitude_m;  // height above the NED origin, metres; unset = flight's
+  std::optional<double>
+      speed_mps;  // ground speed of the leg that starts here, m/s; unset = flight's
+};
+
+// Straight legs between waypoints, the turns at the interior waypoints flown
+// as fillet arcs of the coordinated-turn radius r = v^2 / (g tan(bank_limit))
+// (waypoint_path.cpp); the altitude changes along each leg's straight part.
+struct WaypointPath {
+  std::vector<Waypoint> points;             // at least 2, at most kMaxWaypoints
+  double max_climb_rate_mps = 2.0;          // |vertical speed| limit on a leg, metres/second
+  double max_flight_path_angle_deg = 10.0;  // |climb or descent angle| limit, degrees
+};
+
+// A loiter about a point at flight.altitude_m and flight.speed_mps
+// (orbit_path.cpp); it lasts duration_s or `turns` full circles.
+struct OrbitPath {
+  double center_north_m = 0.0;  // orbit centre, NED metres (or from latitude/longitude)
+  double center_east_m = 0.0;
+  double radius_m = 73.0;        // orbit radius, metres; >= the bank limit's turn radius
+  double start_angle_deg = 0.0;  // bearing of the UAV from the centre at t = 0, deg from north
+  ArcDirection direction = ArcDirection::kClockwise;
+  double turns = 0.0;       // full circles flown (> 0), or 0 when duration_s is given
+  double duration_s = 0.0;  // seconds flown (> 0), or 0 when turns is given
+};
+
+// A constant wind (`flight.wind`): the ground track stays the authored path
+// at the authored ground speed; the nose points along the air velocity
+// v_ground - wind, off the track by the crab angle.
+struct WindSpec {
+  double north_mps = 0.0;  // wind velocity (where the air goes), NED metres/second
+  double east_mps = 0.0;
+};
+
+// A small random perturbation of the true attitude (`flight.jitter`): on each
+// of yaw, pitch and roll a sum of kJitterTones sinusoids of random frequency
+// in (0, bandwidth_hz] and random phase, scaled to sigma_deg rms
+// (attitude_jitter.h). A function of time and seed only: deterministic,
+// continuous, zero mean.
+struct JitterSpec {
+  double sigma_deg = 0.0;     // rms per axis, degrees; 0 = no jitter
+  double bandwidth_hz = 2.0;  // highest tone frequency, Hz
+  std::uint64_t seed = 1;     // the tones' frequencies and phases draw from (seed, axis)
+};
+
 struct FlightSpec {
   PathKind path = PathKind::kLine;
   double altitude_m = 45.0;  // height above the NED origin (down = -altitude_m), metres
   double speed_mps = 3.44;   // ground speed, metres per second
   LinePath line;
   ArcPath arc;
+  WaypointPath waypoints;
+  OrbitPath orbit;
+  double bank_limit_deg = 30.0;  // phi_max of the coordinated turns (waypoints, orbit), degrees
+  bool bank = false;  // roll = atan(v^2 / (g r)) in turns (coordinated); false = wings level
+  WindSpec wind;
+  JitterSpec jitter;
 };
 
 struct SensorSpec {
