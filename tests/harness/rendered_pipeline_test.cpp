@@ -1,5 +1,5 @@
-// End to end in CI: a small rendered overflight and loiter (<= 60 frames of
-// 640 px images each) go through render -> AprilTag -> estimate, and must
+// End to end in CI: a small rendered overflight, loiter, waypoint flight
+// and orbit (<= 60 frames each) go through render -> AprilTag -> estimate, and must
 // locate the target within bounds derived from the synthetic mode at the
 // same settings (independent truth: the synthetic Monte Carlo's spread).
 #include <gtest/gtest.h>
@@ -82,7 +82,11 @@ TEST_P(RenderedPipeline, LocatesTheTargetWithinTheSyntheticSpread) {
 
 INSTANTIATE_TEST_SUITE_P(Tags, RenderedPipeline,
                          ::testing::Values(Case{"overflight", "overflight_tags.yaml", "1.75"},
-                                           Case{"loiter", "loiter_tags.yaml", "0.59"}),
+                                           Case{"loiter", "loiter_tags.yaml", "0.59"},
+                                           // Fillet turns with bank and a climb (55 frames).
+                                           Case{"waypoints", "waypoints_tags.yaml", "1.0"},
+                                           // Wind, bank and jitter (57 frames).
+                                           Case{"orbit", "orbit_tags.yaml", "0.9"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Without explicit options the source takes the scenario's detector block.

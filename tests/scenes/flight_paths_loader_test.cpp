@@ -6,6 +6,8 @@
 
 #include <GeographicLib/Geodesic.hpp>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "geoloc/scenes/scenario_loader.h"
@@ -183,6 +185,36 @@ TEST(FlightPathsLoader, OverflightRefusesAClimb) {
       ErrorOf(WithFlight(kWaypoints, "overflight"), {"flight.waypoints.points[0].altitude_m=45"}),
       "");
   EXPECT_EQ(ErrorOf(WithFlight(kWaypoints, "loiter")), "");
+}
+
+// Every `flight:` example of docs/scenario-format.md loads and flies.
+TEST(FlightPathsLoader, TheFormatDocsFlightExamplesLoad) {
+  std::ifstream in(std::string(GEOLOC_SOURCE_DIR) + "/docs/scenario-format.md");
+  ASSERT_TRUE(in.good());
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const std::string text = doc.str();
+  int examples = 0;
+  for (size_t at = text.find("```yaml\nflight"); at != std::string::npos;
+       at = text.find("```yaml\nflight", at + 1)) {
+    const size_t begin = at + 8;
+    const std::string block = text.substr(begin, text.find("```", begin) - begin);
+    const std::string scenario =
+        "maneuver: loiter\n"
+        "geodetic_origin: {latitude_deg: 1.2966, longitude_deg: 103.7764, height_m: 10}\n"
+        "camera: {mount: side, width_px: 640, height_px: 480, fov_deg: 60}\n"
+        "goi: {}\n"
+        "target: {shot_time_s: 0}\n" +
+        block;
+    try {
+      const Scenario s = LoadScenarioFromString(scenario, "docs/scenario-format.md");
+      EXPECT_GT(Trajectory(s.flight).duration_s(), 0.0) << block;
+    } catch (const ScenarioError& e) {
+      ADD_FAILURE() << e.what() << "\n" << block;
+    }
+    ++examples;
+  }
+  EXPECT_EQ(examples, 4);  // line, arc, waypoints, orbit
 }
 
 }  // namespace
