@@ -124,6 +124,12 @@ std::string PrintResolvedScenario(const Scenario& s) {
     case PathKind::kArc:
       w.Value("path", "arc");
       break;
+    case PathKind::kWaypoints:
+      w.Value("path", "waypoints");
+      break;
+    case PathKind::kOrbit:
+      w.Value("path", "orbit");
+      break;
   }
   w.Number("altitude_m", f.altitude_m, "m above the origin (down = -altitude_m)");
   w.Number("speed_mps", f.speed_mps, "m/s");
@@ -145,7 +151,50 @@ std::string PrintResolvedScenario(const Scenario& s) {
             f.arc.direction == ArcDirection::kClockwise ? "clockwise" : "counterclockwise",
             "seen from above");
     w.Close();
+  } else if (f.path == PathKind::kWaypoints) {
+    w.Open("waypoints", "latitude/longitude points shown as the NED metres they resolve to");
+    w.Open("points");
+    for (size_t i = 0; i < f.waypoints.points.size(); ++i) {
+      const Waypoint& p = f.waypoints.points[i];
+      w.Item();
+      w.Number("north_m", p.north_m, "m, NED");
+      w.Number("east_m", p.east_m, "m, NED");
+      w.Number("altitude_m", p.altitude_m.value_or(f.altitude_m), "m above the origin");
+      if (i + 1 < f.waypoints.points.size()) {
+        w.Number("speed_mps", p.speed_mps.value_or(f.speed_mps), "m/s, the leg from here");
+      }
+    }
+    w.Close();
+    w.Number("max_climb_rate_mps", f.waypoints.max_climb_rate_mps, "m/s");
+    w.Number("max_flight_path_angle_deg", f.waypoints.max_flight_path_angle_deg, "deg");
+    w.Close();
+  } else if (f.path == PathKind::kOrbit) {
+    w.Open("orbit");
+    w.Number("center_north_m", f.orbit.center_north_m, "m, NED");
+    w.Number("center_east_m", f.orbit.center_east_m, "m, NED");
+    w.Number("radius_m", f.orbit.radius_m, "m");
+    w.Number("start_angle_deg", f.orbit.start_angle_deg, "deg, bearing from the centre at t = 0");
+    w.Value("direction",
+            f.orbit.direction == ArcDirection::kClockwise ? "clockwise" : "counterclockwise",
+            "seen from above");
+    if (f.orbit.turns > 0.0) {
+      w.Number("turns", f.orbit.turns, "full circles");
+    } else {
+      w.Number("duration_s", f.orbit.duration_s, "s");
+    }
+    w.Close();
   }
+  w.Number("bank_limit_deg", f.bank_limit_deg, "deg, phi_max of a coordinated turn");
+  w.Bool("bank", f.bank);
+  w.Open("wind", "the air's velocity");
+  w.Number("north_mps", f.wind.north_mps, "m/s, NED");
+  w.Number("east_mps", f.wind.east_mps, "m/s, NED");
+  w.Close();
+  w.Open("jitter", "added to the true attitude");
+  w.Number("sigma_deg", f.jitter.sigma_deg, "deg rms per axis; 0 = none");
+  w.Number("bandwidth_hz", f.jitter.bandwidth_hz, "Hz");
+  w.Value("seed", std::to_string(f.jitter.seed));
+  w.Close();
   w.Close();
 
   const SensorSpec& n = s.sensors;

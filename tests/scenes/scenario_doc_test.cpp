@@ -124,6 +124,19 @@ std::vector<std::pair<int, std::string>> YamlExamples(const std::string& text) {
 
 std::string Name(const std::string& block) { return block.empty() ? "(top level)" : block; }
 
+// The doc's examples of each flight path are `flight:` blocks alone; they
+// are completed into a scenario as tests/scenes/flight_paths_loader_test.cpp
+// completes them.
+std::string Whole(const std::string& example) {
+  if (example.rfind("flight:", 0) != 0) return example;
+  return "maneuver: loiter\n"
+         "geodetic_origin: {latitude_deg: 1.2966, longitude_deg: 103.7764, height_m: 10}\n"
+         "camera: {mount: side, width_px: 640, height_px: 480, fov_deg: 60}\n"
+         "goi: {}\n"
+         "target: {shot_time_s: 0}\n" +
+         example;
+}
+
 TEST(ScenarioDoc, EveryKeyTheLoaderReadsIsDocumentedAndTheReverse) {
   const std::string root = GEOLOC_SOURCE_DIR;
   const std::string doc_text = ReadText(root + "/" + kDoc);
@@ -142,7 +155,7 @@ TEST(ScenarioDoc, EveryKeyTheLoaderReadsIsDocumentedAndTheReverse) {
   };
   const auto examples = YamlExamples(doc_text);
   ASSERT_GE(examples.size(), 3u);
-  for (const auto& [line, text] : examples) read(text, kDoc + ":" + std::to_string(line));
+  for (const auto& [line, text] : examples) read(Whole(text), kDoc + ":" + std::to_string(line));
   namespace fs = std::filesystem;
   for (const char* dir : {"scenes/paper", "scenes/tags", "scenes/templates"}) {
     for (const auto& entry : fs::directory_iterator(fs::path(root) / dir)) {
