@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/dataset.h"
+#include "geoloc/harness/evaluation.h"
 #include "geoloc/harness/geodetic.h"
 #include "geoloc/scenes/camera_pose.h"
 
@@ -165,8 +167,15 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
   os << "truth:                  # for scoring only; the estimators never see it\n"
      << "  goi: " << point(s.goi.p_in_nav) << "\n"
      << "  target: " << point(s.target.p_in_nav) << "\n"
-     << "  yaw_bias_deg: " << Exact(s.sensors.yaw_bias_deg) << "\n"
-     << "  h_m: " << Exact(-s.flight.altitude_m - s.goi.p_in_nav.z()) << "\n";
+     << "  yaw_bias_deg: " << Exact(s.sensors.yaw_bias_deg) << "\n";
+  // The flown altitude, which a waypoint flight's own altitudes set (not
+  // flight.altitude_m); a climbing flight has no one true h, so none is
+  // written and estimate scores no h error (docs/dataset-format.md).
+  if (const std::optional<double> h = LevelFlightTrueRelativeAltitudeM(s)) {
+    os << "  h_m: " << Exact(*h) << "\n";
+  } else {
+    os << "  # h_m: none, the flight climbs or descends\n";
+  }
   return os.str();
 }
 

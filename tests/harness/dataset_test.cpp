@@ -484,5 +484,41 @@ TEST(Dataset, WrittenFlightReadsBackTheSame) {
   fs::remove_all(dir);
 }
 
+// The truth h of a written flight is the flown one: a waypoint flight sets
+// its altitude by its points, not flight.altitude_m, and a climbing flight
+// has none (evaluation.h, LevelFlightTrueRelativeAltitudeM).
+TEST(Dataset, WrittenTruthHeightIsTheFlownOneAndNoneForAClimb) {
+  const std::string path = std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/waypoints_tags.yaml";
+  auto written_truth = [&path](const std::vector<std::string>& sets) {
+    std::vector<std::string> all = {"camera.width_px=64", "camera.height_px=48",
+                                    "camera.frame_rate_hz=0.5"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    const scenes::Scenario s = scenes::LoadScenario(path, all);
+    const NavTimeline nav = SimulateNavigation(scenes::Trajectory(s.flight), s.sensors, 3, 0);
+    const fs::path dir = fs::temp_directory_path() / "geoloc_dataset_test_truth_h";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    renderer::ImageU8 image;
+    image.width = 64;
+    image.height = 48;
+    image.pixels.assign(64 * 48, 7);
+    {
+      DatasetWriter w(dir.string());
+      for (int k = 0; k < scenes::FrameCount(s); ++k) w.AddFrame(k, scenes::FrameTime(s, k), image);
+      w.Finish(s, nav, "written by dataset_test");
+    }
+    const scenes::DatasetTruth truth = ReadDataset(dir.string()).manifest.truth;
+    fs::remove_all(dir);
+    return truth;
+  };
+  // As bundled: 5 m up along the north side.
+  EXPECT_FALSE(written_truth({}).has_h);
+  // Every point at 50 m, flight.altitude_m still 45: level at 50 m.
+  const scenes::DatasetTruth level = written_truth(
+      {"flight.waypoints.points[0].altitude_m=50", "flight.waypoints.points[1].altitude_m=50"});
+  ASSERT_TRUE(level.has_h);
+  EXPECT_DOUBLE_EQ(level.h_m, -50.0);  // the GOI at down 0, 50 m below
+}
+
 }  // namespace
 }  // namespace geoloc::harness
