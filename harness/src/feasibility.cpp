@@ -258,9 +258,12 @@ bool FeasibilityReport::Feasible() const {
 std::string TagSizeNote(const ObjectFeasibility& tag) {
   if (!tag.is_tag || tag.frames_in_view == 0 || !(tag.min_size_px > 0.0)) return "";
   if (tag.closest_size_px >= tag.min_size_px) return "";
-  return Num(tag.size_m) + " m tag is " + Fixed(tag.closest_size_px, 0) + " px, below ~" +
-         Fixed(tag.min_size_px, 0) + " px for " + tag.family + " (at its closest, frame " +
-         std::to_string(tag.closest_frame) + ")";
+  // One decimal when whole pixels would read as the threshold itself
+  // ("24 px, below ~24 px").
+  const bool near = std::lround(tag.closest_size_px) >= std::lround(tag.min_size_px);
+  return Num(tag.size_m) + " m tag is " + Fixed(tag.closest_size_px, near ? 1 : 0) +
+         " px, below ~" + Fixed(tag.min_size_px, 0) + " px for " + tag.family +
+         " (at its closest, frame " + std::to_string(tag.closest_frame) + ")";
 }
 
 FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
