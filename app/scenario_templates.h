@@ -14,6 +14,7 @@ inline const std::vector<std::pair<std::string, std::string>>& ScenarioTemplates
   static const std::vector<std::pair<std::string, std::string>> templates = {
       {"overflight", "scenes/templates/overflight.yaml"},
       {"loiter", "scenes/templates/loiter.yaml"},
+      {"waypoints", "scenes/templates/waypoints.yaml"},
   };
   return templates;
 }
