@@ -147,9 +147,17 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   const auto start = std::chrono::steady_clock::now();
 
   std::vector<std::optional<RunRecord>> records(options.runs);
+  const bool rendered = options.mode == "rendered";
   std::optional<RunJournal> journal;
   if (!options.journal_path.empty()) {
-    journal.emplace(options.journal_path, options.study, options.resume);
+    // A rendered study's runs depend on the region it traced (the default
+    // changed from full to tags): a journal of the other region is another
+    // study's, not one to resume.
+    nlohmann::json study = options.study;
+    if (rendered && study.is_object()) {
+      study["render_region"] = scenes::RenderRegionName(RenderedStudyRegion(scenario));
+    }
+    journal.emplace(options.journal_path, study, options.resume);
     out.journal_dropped = journal->dropped_records();
     for (const auto& [index, record] : journal->loaded()) {
       if (index < records.size()) {
@@ -158,7 +166,6 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       }
     }
   }
-  const bool rendered = options.mode == "rendered";
   if (rendered && !scenario.has_world) {
     throw scenes::InputError(
         (scenario.source_path.empty() ? std::string("scenario") : scenario.source_path) +

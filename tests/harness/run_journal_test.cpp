@@ -14,6 +14,8 @@
 #include <limits>
 
 #include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/imaging_module.h"
+#include "geoloc/harness/linked_imaging.h"
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/scenes/scenario_loader.h"
 
@@ -171,6 +173,35 @@ TEST(MonteCarloResume, StoppedAndResumedGivesTheSameBytesAndNoRunTwice) {
   EXPECT_GT(last.runs_resumed, 0);
   EXPECT_EQ(ToJson(last, s).dump(2), ToJson(whole, s).dump(2));
   EXPECT_EQ(RunsCsv(last), RunsCsv(whole));
+  fs::remove(o.journal_path);
+}
+
+// A rendered study's journal names the region it traced: the default
+// region of rendered studies changed from full frames to tag windows, and
+// a journal of one is not resumed by the other.
+TEST(MonteCarloResume, RenderedJournalOfAnotherRegionIsRefused) {
+  ProvideImagingModule(&LinkedImagingModule());  // the test links the image pipeline
+  const std::string path = std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml";
+  MonteCarloOptions o;
+  o.runs = 1;
+  o.mode = "rendered";
+  o.study = {{"test", "region"}};
+  o.journal_path = TempPath("mc_region_journal");
+  fs::remove(o.journal_path);
+  RunMonteCarlo(scenes::LoadScenario(path, {"render.region=tags", "render.spp=1"}), o);
+  o.resume = true;
+  const MonteCarloResult again =
+      RunMonteCarlo(scenes::LoadScenario(path, {"render.region=tags", "render.spp=1"}), o);
+  EXPECT_EQ(again.runs_resumed, 1);
+  try {
+    RunMonteCarlo(scenes::LoadScenario(path, {"render.region=full", "render.spp=1"}), o);
+    ADD_FAILURE() << "a tags journal was resumed with full frames";
+  } catch (const OutputPathError& e) {
+    EXPECT_NE(std::string(e.what()).find("belongs to another study"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"render_region\":\"tags\""), std::string::npos)
+        << e.what();
+  }
   fs::remove(o.journal_path);
 }
 
