@@ -21,6 +21,14 @@ geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 # scenes/flight_paths_loader_test.cpp checks latitude/longitude waypoints against
 # GeographicLib's geodesic distances.
 geoloc_module_tests(scenes geoloc_scenes geoloc_opencv geoloc_geographiclib)
+# GCC 12 under -fsanitize=address warns maybe-uninitialized inside
+# libstdc++'s <regex> (std::function's move in the NFA; GCC PR 105616, a
+# false positive), which -Werror makes an error; the doc test parses the doc
+# with std::regex.
+if(GEOLOC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/scenes/scenario_doc_test.cpp PROPERTIES
+                              COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # renderer/radiometry_test.cpp: both backends against the SunSky model's
 # analytic grey level of a flat ground (through MakeFrameRenderer only).
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
