@@ -182,7 +182,7 @@ grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$o
 # which run the same code in-process, keep leak detection.
 if(GEOLOC_SANITIZE)
   foreach(t geoloc_cli_bad_input geoloc_cli_exports geoloc_cli_dataset geoloc_cli_interrupt
-            geoloc_cli_sweep geoloc_cli_startup geoloc_check_tag_grid)
+            geoloc_cli_sweep geoloc_cli_startup geoloc_cli_scenario_check geoloc_check_tag_grid)
     if(TEST ${t})
       set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
     endif()

@@ -74,10 +74,17 @@ void FramePipeline::RenderLoop() {
       to_detect_.emplace_back(k, std::move(frame));
       ++rendered_next_;
     } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      error_ = std::current_exception();
+      Fail(k, std::current_exception());
     }
     changed_.notify_all();
+  }
+}
+
+void FramePipeline::Fail(int frame, std::exception_ptr error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!error_ || frame < error_frame_) {
+    error_ = std::move(error);
+    error_frame_ = frame;
   }
 }
 
@@ -87,7 +94,17 @@ void FramePipeline::DetectLoop(AprilTagDetector& detector) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] { return stop_ || error_ || !to_detect_.empty(); });
-      if (stop_ || error_) return;
+      if (stop_) return;
+      // After a failure, the frames before the failed one are still
+      // detected (they were rendered, in order, before it), so that Next()
+      // returns them and the error surfaces at its own frame.
+      while (error_ && !to_detect_.empty() && to_detect_.front().first >= error_frame_) {
+        to_detect_.pop_front();
+      }
+      if (to_detect_.empty()) {
+        if (error_) return;
+        continue;
+      }
       job = std::move(to_detect_.front());
       to_detect_.pop_front();
     }
@@ -101,8 +118,7 @@ void FramePipeline::DetectLoop(AprilTagDetector& detector) {
       std::lock_guard<std::mutex> lock(mutex_);
       done_.emplace(job.first, std::move(out));
     } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      error_ = std::current_exception();
+      Fail(job.first, std::current_exception());
     }
     changed_.notify_all();
   }
@@ -113,9 +129,10 @@ DetectedFrame FramePipeline::Next() {
   DetectedFrame out;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return error_ || done_.count(next_) != 0; });
-    // A frame already detected is returned even after another failed, so
-    // the error surfaces at the frame that caused it or later.
+    changed_.wait(lock,
+                  [&] { return done_.count(next_) != 0 || (error_ && next_ >= error_frame_); });
+    // Every frame before the failed one is detected (DetectLoop), so the
+    // error surfaces at the frame that caused it.
     const auto it = done_.find(next_);
     if (it == done_.end()) std::rethrow_exception(error_);
     out = std::move(it->second);

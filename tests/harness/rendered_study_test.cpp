@@ -23,9 +23,14 @@ namespace {
 
 TEST(RenderedStudy, SensorNoiseSweepMatchesSyntheticAtTheMeasuredDetectionSigma) {
 #ifdef GEOLOC_SANITIZE
-  const int runs = 4;  // rendering under the sanitizers is about 5x slower
+  // Rendering under the sanitizers is about 5x slower: 4 runs exercise the
+  // code, too few for the 1.1 bound (joint north drew 1.12 on them); the
+  // release suite checks the ratios on 20.
+  const int runs = 4;
+  const bool check_ratios = false;
 #else
   const int runs = 20;
+  const bool check_ratios = true;
 #endif
   const std::string path = std::string(GEOLOC_SOURCE_DIR) + "/scenes/studies/image_formation.yaml";
   const std::vector<std::string> sets = {"estimator.methods=[paper,joint]"};
@@ -70,6 +75,7 @@ TEST(RenderedStudy, SensorNoiseSweepMatchesSyntheticAtTheMeasuredDetectionSigma)
             "[ sensor noise ] electrons_at_white %6s: detection %.4f px; %-5s %-7s rms rendered "
             "%.3f, synthetic %.3f m: ratio %.3f\n",
             value.c_str(), sigma_px, method, name, q[name]["rms"].get<double>(), stats->rms, ratio);
+        if (!check_ratios) continue;
         EXPECT_GT(ratio, 1.0 / 1.1) << method << " " << name << " at " << value;
         EXPECT_LT(ratio, 1.1) << method << " " << name << " at " << value;
       }

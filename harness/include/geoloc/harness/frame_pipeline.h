@@ -46,13 +46,17 @@ class FramePipeline {
   FramePipeline& operator=(const FramePipeline&) = delete;
 
   // The next frame in order; waits for it. Rethrows what rendering or
-  // detection threw. Throws std::out_of_range past the last frame.
+  // detection of that frame threw (frames before a failed one are still
+  // returned, whatever the threads' timing). Throws std::out_of_range past
+  // the last frame.
   DetectedFrame Next();
   int next_index() const { return next_; }
 
  private:
   void RenderLoop();
   void DetectLoop(AprilTagDetector& detector);
+  // Keeps the failure of the earliest frame (called in a catch block).
+  void Fail(int frame, std::exception_ptr error);
 
   RenderFn render_;
   int end_;
@@ -64,7 +68,8 @@ class FramePipeline {
   std::condition_variable changed_;
   std::deque<std::pair<int, renderer::RenderedFrame>> to_detect_;
   std::map<int, DetectedFrame> done_;
-  std::exception_ptr error_;
+  std::exception_ptr error_;  // of the earliest frame that failed, error_frame_
+  int error_frame_ = 0;
   bool stop_ = false;
   std::vector<std::thread> threads_;
 };
