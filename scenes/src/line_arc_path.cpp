@@ -19,19 +19,27 @@ FlightPathOrProblem BuildLinePath(const FlightSpec& flight) {
   return out;
 }
 
-FlightPathOrProblem BuildArcPath(const FlightSpec& flight) {
-  const ArcPath& arc = flight.arc;
+PathSegment LevelArcSegment(const FlightSpec& flight, double center_north_m, double center_east_m,
+                            double radius_m, double start_angle_deg, ArcDirection direction,
+                            double duration_s) {
   PathSegment s;
   s.kind = PathSegment::Kind::kArc;
   s.speed_mps = flight.speed_mps;
   s.start_down_m = -flight.altitude_m;
-  s.center_ne = {arc.center_north_m, arc.center_east_m};
-  s.radius_m = arc.radius_m;
-  s.start_angle_rad = geometry::DegToRad(arc.start_angle_deg);
-  s.sense = arc.direction == ArcDirection::kClockwise ? 1.0 : -1.0;
-  s.duration_s = arc.radius_m * geometry::DegToRad(arc.sweep_deg) / flight.speed_mps;
+  s.center_ne = {center_north_m, center_east_m};
+  s.radius_m = radius_m;
+  s.start_angle_rad = geometry::DegToRad(start_angle_deg);
+  s.sense = direction == ArcDirection::kClockwise ? 1.0 : -1.0;
+  s.duration_s = duration_s;
+  return s;
+}
+
+FlightPathOrProblem BuildArcPath(const FlightSpec& flight) {
+  const ArcPath& arc = flight.arc;
   FlightPathOrProblem out;
-  out.path.segments.push_back(s);
+  out.path.segments.push_back(LevelArcSegment(
+      flight, arc.center_north_m, arc.center_east_m, arc.radius_m, arc.start_angle_deg,
+      arc.direction, arc.radius_m * geometry::DegToRad(arc.sweep_deg) / flight.speed_mps));
   return out;
 }
 

@@ -27,17 +27,11 @@ FlightPathOrProblem BuildOrbitPath(const FlightSpec& flight) {
     out.problem = m.str();
     return out;
   }
-  PathSegment s;
-  s.kind = PathSegment::Kind::kArc;
-  s.speed_mps = flight.speed_mps;
-  s.start_down_m = -flight.altitude_m;
-  s.center_ne = {orbit.center_north_m, orbit.center_east_m};
-  s.radius_m = orbit.radius_m;
-  s.start_angle_rad = geometry::DegToRad(orbit.start_angle_deg);
-  s.sense = orbit.direction == ArcDirection::kClockwise ? 1.0 : -1.0;
-  s.duration_s = orbit.turns > 0.0 ? orbit.radius_m * (2.0 * M_PI * orbit.turns) / flight.speed_mps
-                                   : orbit.duration_s;
-  out.path.segments.push_back(s);
+  out.path.segments.push_back(LevelArcSegment(
+      flight, orbit.center_north_m, orbit.center_east_m, orbit.radius_m, orbit.start_angle_deg,
+      orbit.direction,
+      orbit.turns > 0.0 ? orbit.radius_m * (2.0 * M_PI * orbit.turns) / flight.speed_mps
+                        : orbit.duration_s));
   return out;
 }
 

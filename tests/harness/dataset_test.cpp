@@ -418,23 +418,28 @@ TEST(Dataset, ManeuverFromTheTrack) {
 
 // ---- a simulated flight written and read back -----------------------------------
 
-TEST(Dataset, WrittenFlightReadsBackTheSame) {
-  scenes::Scenario s =
-      scenes::LoadScenario(std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml",
-                           {"camera.width_px=64", "camera.height_px=48", "estimator.l1=7"});
-  const NavTimeline nav = SimulateNavigation(scenes::Trajectory(s.flight), s.sensors, 3, 0);
-  const fs::path dir = fs::temp_directory_path() / "geoloc_dataset_test_written";
+// Writes the flight `s` (64 x 48 flat frames, the log `nav`) as a dataset
+// into a fresh temporary directory `name`.
+fs::path WriteFlight(const scenes::Scenario& s, const NavTimeline& nav, const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   renderer::ImageU8 image;
   image.width = 64;
   image.height = 48;
   image.pixels.assign(64 * 48, 7);
-  {
-    DatasetWriter w(dir.string());
-    for (int k = 0; k < scenes::FrameCount(s); ++k) w.AddFrame(k, scenes::FrameTime(s, k), image);
-    w.Finish(s, nav, "written by dataset_test");
-  }
+  DatasetWriter w(dir.string());
+  for (int k = 0; k < scenes::FrameCount(s); ++k) w.AddFrame(k, scenes::FrameTime(s, k), image);
+  w.Finish(s, nav, "written by dataset_test");
+  return dir;
+}
+
+TEST(Dataset, WrittenFlightReadsBackTheSame) {
+  scenes::Scenario s =
+      scenes::LoadScenario(std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml",
+                           {"camera.width_px=64", "camera.height_px=48", "estimator.l1=7"});
+  const NavTimeline nav = SimulateNavigation(scenes::Trajectory(s.flight), s.sensors, 3, 0);
+  const fs::path dir = WriteFlight(s, nav, "geoloc_dataset_test_written");
   const Dataset d = ReadDataset(dir.string());
   ASSERT_EQ(static_cast<int>(d.frames.size()), scenes::FrameCount(s));
   for (size_t k = 0; k < d.frames.size(); ++k) {
@@ -495,18 +500,7 @@ TEST(Dataset, WrittenTruthHeightIsTheFlownOneAndNoneForAClimb) {
     all.insert(all.end(), sets.begin(), sets.end());
     const scenes::Scenario s = scenes::LoadScenario(path, all);
     const NavTimeline nav = SimulateNavigation(scenes::Trajectory(s.flight), s.sensors, 3, 0);
-    const fs::path dir = fs::temp_directory_path() / "geoloc_dataset_test_truth_h";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    renderer::ImageU8 image;
-    image.width = 64;
-    image.height = 48;
-    image.pixels.assign(64 * 48, 7);
-    {
-      DatasetWriter w(dir.string());
-      for (int k = 0; k < scenes::FrameCount(s); ++k) w.AddFrame(k, scenes::FrameTime(s, k), image);
-      w.Finish(s, nav, "written by dataset_test");
-    }
+    const fs::path dir = WriteFlight(s, nav, "geoloc_dataset_test_truth_h");
     const scenes::DatasetTruth truth = ReadDataset(dir.string()).manifest.truth;
     fs::remove_all(dir);
     return truth;

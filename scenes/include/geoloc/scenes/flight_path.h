@@ -65,6 +65,12 @@ FlightPathOrProblem BuildFlightPath(const FlightSpec& flight);
 FlightPathOrProblem BuildLinePath(const FlightSpec& flight);
 FlightPathOrProblem BuildArcPath(const FlightSpec& flight);
 FlightPathOrProblem BuildOrbitPath(const FlightSpec& flight);
+// A level arc about (center_north_m, center_east_m) at flight.altitude_m and
+// flight.speed_mps, starting at the bearing start_angle_deg from the centre:
+// the one piece of `arc` and of `orbit`.
+PathSegment LevelArcSegment(const FlightSpec& flight, double center_north_m, double center_east_m,
+                            double radius_m, double start_angle_deg, ArcDirection direction,
+                            double duration_s);
 FlightPathOrProblem BuildWaypointPath(const FlightSpec& flight);
 
 // r = v^2 / (g tan(phi)): the radius of a level coordinated turn at ground
