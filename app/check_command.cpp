@@ -39,6 +39,7 @@ nlohmann::json ToJson(const harness::TagGridSummary& s, bool backends) {
                       {"failures", s.failures}};
   if (backends) {
     j["osmesa_detected"] = s.osmesa_detected;
+    j["osmesa_centre_rms_px"] = s.osmesa_centre_rms_px;
     j["osmesa_centre_max_px"] = s.osmesa_centre_max_px;
     j["between_rms_px"] = s.between_rms_px;
     j["between_max_px"] = s.between_max_px;
@@ -96,10 +97,10 @@ int Run(const CheckArgs& a) {
               s.corner_max_px);
   if (a.backends) {
     std::printf(
-        "osmesa: %d detected; centre %.3f px max vs analytic; vs embree %.3f px rms, %.3f max; "
-        "grey difference %.3f max\n",
-        s.osmesa_detected, s.osmesa_centre_max_px, s.between_rms_px, s.between_max_px,
-        s.grey_diff_max);
+        "osmesa: %d detected; centre %.3f px rms, %.3f max vs analytic; vs embree %.3f px rms, "
+        "%.3f max; grey difference %.3f max\n",
+        s.osmesa_detected, s.osmesa_centre_rms_px, s.osmesa_centre_max_px, s.between_rms_px,
+        s.between_max_px, s.grey_diff_max);
   }
   if (json_out) json_out->Commit(ToJson(s, a.backends).dump(2) + "\n");
   for (const std::string& f : s.failures) std::printf("FAILED: %s\n", f.c_str());

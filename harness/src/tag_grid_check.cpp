@@ -12,10 +12,17 @@
 namespace geoloc::harness {
 namespace {
 
+// Each backend against the analytic centre. The max sits just above the
+// detector's own worst error on exact drawings (0.294 px; docs/renderer.md,
+// "The detector's own floor"), which no image source can beat.
 constexpr double kCentreRmsBoundPx = 0.1;
 constexpr double kCentreMaxBoundPx = 0.3;
 constexpr double kCornerRmsBoundPx = 0.3;
-constexpr double kBackendBoundPx = 0.1;
+// The two backends against each other: twice as tight as either must be
+// against the truth. (A per-view 0.1 px bound against the analytic centre,
+// as before 2026-12-21, sat below that floor; three views missed it.)
+constexpr double kBetweenRmsBoundPx = kCentreRmsBoundPx / 2;
+constexpr double kBetweenMaxBoundPx = kCentreMaxBoundPx / 2;
 constexpr double kGreyDiffBound = 1.0;
 
 double MeanAbsDiff(const renderer::ImageU8& a, const renderer::ImageU8& b) {
@@ -121,7 +128,7 @@ TagCheckResult CheckTagView(const renderer::TagViewCase& view_case, const TagChe
 TagGridSummary SummariseTagGrid(const std::vector<TagCheckResult>& results, bool both_backends) {
   TagGridSummary s;
   s.cases = static_cast<int>(results.size());
-  double centre_sq = 0.0, corner_sq = 0.0, between_sq = 0.0;
+  double centre_sq = 0.0, corner_sq = 0.0, between_sq = 0.0, osmesa_sq = 0.0;
   int between_n = 0;
   for (const TagCheckResult& r : results) {
     if (r.embree_detected) {
@@ -135,6 +142,7 @@ TagGridSummary SummariseTagGrid(const std::vector<TagCheckResult>& results, bool
     s.grey_diff_max = std::max(s.grey_diff_max, r.grey_diff);
     if (r.osmesa_detected) {
       ++s.osmesa_detected;
+      osmesa_sq += r.osmesa_centre_px * r.osmesa_centre_px;
       s.osmesa_centre_max_px = std::max(s.osmesa_centre_max_px, r.osmesa_centre_px);
       if (r.embree_detected) {
         between_sq += r.between_px * r.between_px;
@@ -145,6 +153,7 @@ TagGridSummary SummariseTagGrid(const std::vector<TagCheckResult>& results, bool
   }
   s.centre_rms_px = std::sqrt(centre_sq / std::max(1, s.embree_detected));
   s.corner_rms_px = std::sqrt(corner_sq / std::max(1, 4 * s.embree_detected));
+  s.osmesa_centre_rms_px = std::sqrt(osmesa_sq / std::max(1, s.osmesa_detected));
   s.between_rms_px = std::sqrt(between_sq / std::max(1, between_n));
   const auto need = [&](bool ok, const std::string& line) {
     if (!ok) s.failures.push_back(line);
@@ -163,14 +172,16 @@ TagGridSummary SummariseTagGrid(const std::vector<TagCheckResult>& results, bool
          Fmt("osmesa: %.0f of %.0f views detected", s.osmesa_detected, s.cases));
     need(s.grey_diff_max < kGreyDiffBound,
          Fmt("grey difference %.3f max (bound %.1f)", s.grey_diff_max, kGreyDiffBound));
-    need(s.centre_max_px <= kBackendBoundPx,
-         Fmt("embree: centre %.3f px max (bound %.1f with both backends)", s.centre_max_px,
-             kBackendBoundPx));
-    need(s.osmesa_centre_max_px <= kBackendBoundPx,
-         Fmt("osmesa: centre %.3f px max (bound %.1f)", s.osmesa_centre_max_px, kBackendBoundPx));
-    need(s.between_max_px <= kBackendBoundPx,
-         Fmt("osmesa vs embree: centre %.3f px max (bound %.1f)", s.between_max_px,
-             kBackendBoundPx));
+    need(s.osmesa_centre_rms_px <= kCentreRmsBoundPx,
+         Fmt("osmesa: centre %.3f px rms (bound %.2f)", s.osmesa_centre_rms_px, kCentreRmsBoundPx));
+    need(s.osmesa_centre_max_px <= kCentreMaxBoundPx,
+         Fmt("osmesa: centre %.3f px max (bound %.2f)", s.osmesa_centre_max_px, kCentreMaxBoundPx));
+    need(s.between_rms_px <= kBetweenRmsBoundPx,
+         Fmt("osmesa vs embree: centre %.3f px rms (bound %.2f)", s.between_rms_px,
+             kBetweenRmsBoundPx));
+    need(s.between_max_px <= kBetweenMaxBoundPx,
+         Fmt("osmesa vs embree: centre %.3f px max (bound %.2f)", s.between_max_px,
+             kBetweenMaxBoundPx));
   }
   return s;
 }

@@ -48,7 +48,7 @@ struct TagGridSummary {
   double centre_rms_px = 0.0, centre_max_px = 0.0;  // Embree vs analytic
   double corner_rms_px = 0.0, corner_max_px = 0.0;
   int osmesa_detected = 0;  // both backends only, from here on
-  double osmesa_centre_max_px = 0.0;
+  double osmesa_centre_rms_px = 0.0, osmesa_centre_max_px = 0.0;  // OSMesa vs analytic
   double between_rms_px = 0.0, between_max_px = 0.0;
   double grey_diff_max = 0.0;
   // Empty when every bound holds, else one line per failed bound.
@@ -56,8 +56,10 @@ struct TagGridSummary {
 };
 
 // Bounds: every view detected; centre <= 0.1 px rms and 0.3 px max; corners
-// <= 0.3 px rms. With both backends, per view: grey difference < 1.0, and
-// each backend's centre within 0.1 px of the analytic one and of the other.
+// <= 0.3 px rms. With both backends: every view detected by OSMesa too, per
+// view a grey difference < 1.0, OSMesa's centre within the same 0.1 px rms
+// and 0.3 px max of the analytic one, and the two backends' centres within
+// 0.05 px rms and 0.15 px max of each other.
 TagGridSummary SummariseTagGrid(const std::vector<TagCheckResult>& results, bool both_backends);
 
 }  // namespace geoloc::harness
