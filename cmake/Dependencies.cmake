@@ -17,6 +17,7 @@ find_package(CLI11 REQUIRED)                                      # CLI11::CLI11
 find_package(Ceres REQUIRED)                                      # Ceres::ceres
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)                                       # ZLIB::ZLIB (crc32 of journal records)
+find_package(GDAL CONFIG REQUIRED)                                # GDAL::GDAL (heightmap terrain files)
 
 # GeographicLib ships a Find module but no config on Debian.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

@@ -9,7 +9,7 @@ endif()
 # so that the fuzzer sees the branches of the readers it drives, not just
 # those of the harness. Third-party libraries (yaml-cpp, tinygltf,
 # OpenImageIO) are Debian's and uninstrumented.
-foreach(lib geoloc_estimator geoloc_scenes geoloc_renderer geoloc_harness
+foreach(lib geoloc_estimator geoloc_scenes geoloc_heightmap_io geoloc_renderer geoloc_harness
             geoloc_harness_imaging)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()

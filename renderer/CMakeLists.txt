@@ -33,4 +33,5 @@ target_include_directories(geoloc_renderer PUBLIC include)
 target_link_libraries(geoloc_renderer
   PUBLIC geoloc_scenes geoloc_geometry Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE embree TBB::tbb PkgConfig::OSMESA OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF
+          geoloc_heightmap_io
           apriltag::apriltag apriltag::apriltag-utils geoloc_random geoloc_warnings)

@@ -16,6 +16,7 @@ add_library(geoloc_scenes
   src/scenario_loader.cpp
   src/scenario_path.cpp
   src/scenario_printer.cpp
+  src/terrain.cpp
   src/trajectory.cpp
   src/waypoint_path.cpp
 )
@@ -23,3 +24,10 @@ target_include_directories(geoloc_scenes PUBLIC include)
 target_link_libraries(geoloc_scenes
   PUBLIC geoloc_geometry Eigen3::Eigen
   PRIVATE geoloc_opencv yaml-cpp geoloc_random geoloc_geographiclib geoloc_warnings)
+
+# The heightmap terrain reader (GDAL: 16-bit PNG/TIFF, GeoTIFF), apart from
+# geoloc_scenes so that the commands that read no heightmap load no GDAL:
+# the image module links it (OpenImageIO pulls GDAL in there already).
+add_library(geoloc_heightmap_io src/heightmap_reader.cpp)
+target_include_directories(geoloc_heightmap_io PUBLIC include)
+target_link_libraries(geoloc_heightmap_io PUBLIC geoloc_scenes PRIVATE GDAL::GDAL geoloc_warnings)

@@ -13,6 +13,7 @@ PACKAGES=(
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev                              # crc32 of the study journal's records
+  libgdal-dev                             # heightmap terrains: 16-bit PNG/TIFF and GeoTIFF (GDAL)
   # scripts/fuzz.sh: clang++ 14 builds the libFuzzer targets (fuzz/); libFuzzer's
   # runtime (libclang_rt.fuzzer) is in libclang-rt-14-dev, which clang only recommends
   clang libclang-rt-14-dev

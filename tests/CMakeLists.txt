@@ -20,7 +20,10 @@ geoloc_module_tests(geometry geoloc_geometry)
 geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 # scenes/flight_paths_loader_test.cpp checks latitude/longitude waypoints against
 # GeographicLib's geodesic distances.
-geoloc_module_tests(scenes geoloc_scenes geoloc_opencv geoloc_geographiclib)
+# scenes/terrain_test.cpp writes heightmaps with GDAL's writers and reads them
+# with geoloc_heightmap_io.
+geoloc_module_tests(scenes geoloc_scenes geoloc_opencv geoloc_geographiclib geoloc_heightmap_io
+                    GDAL::GDAL)
 # GCC 12 under -fsanitize=address warns maybe-uninitialized inside
 # libstdc++'s <regex> (std::function's move in the NFA; GCC PR 105616, a
 # false positive), which -Werror makes an error; the doc test parses the doc
@@ -32,7 +35,7 @@ endif()
 # renderer/radiometry_test.cpp: both backends against the SunSky model's
 # analytic grey level of a flat ground (through MakeFrameRenderer only).
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
-                    TinyGLTF::TinyGLTF)
+                    TinyGLTF::TinyGLTF GDAL::GDAL)
 # The tests link the image pipeline directly (no module to load).
 geoloc_module_tests(harness geoloc_harness_imaging)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.

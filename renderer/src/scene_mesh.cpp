@@ -6,6 +6,7 @@
 
 #include "geoloc/renderer/apriltag_family.h"
 #include "geoloc/renderer/gltf_model.h"
+#include "geoloc/scenes/heightmap_reader.h"
 
 namespace geoloc::renderer {
 namespace {
@@ -86,8 +87,14 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
   mesh.grey = scenario.render.output == scenes::RenderOutput::kGrey;
 
   const scenes::WorldSpec& w = scenario.world;
-  // Ground.
-  if (w.ground.kind == scenes::GroundKind::kPlane) {
+  // Ground: every kind but glTF is the terrain function (scenes/terrain.h)
+  // on a grid; a heightmap's own grid, the planes a kGroundTiles^2 grid.
+  try {
+    mesh.terrain = scenes::LoadTerrain(scenario);
+  } catch (const std::exception& e) {
+    throw WorldError(e.what());
+  }
+  if (w.ground.kind != scenes::GroundKind::kGltf) {
     std::shared_ptr<const MipTexture> texture;
     if (!w.ground.texture.empty()) {
       try {
@@ -97,31 +104,48 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
         fail("world.ground.texture", e.what());
       }
     }
+    // Vertex (i, j) at north(i), east(j); i runs south on a heightmap (its
+    // rows), north on the planes.
+    const bool map = w.ground.kind == scenes::GroundKind::kHeightmap;
+    const scenes::HeightGrid& grid = mesh.terrain.grid();
+    const int rows = map ? grid.rows : kGroundTiles + 1;
+    const int cols = map ? grid.cols : kGroundTiles + 1;
+    const double step = 2.0 * kGroundPlaneHalfSizeM / kGroundTiles;
     // u along east, v along south: the texture reads upright on a north-up map.
     std::vector<Eigen::Vector3d> positions;
     std::vector<Eigen::Vector2f> uvs;
     std::vector<std::uint32_t> indices;
-    const double step = 2.0 * kGroundPlaneHalfSizeM / kGroundTiles;
+    positions.reserve(static_cast<size_t>(rows) * cols);
+    uvs.reserve(static_cast<size_t>(rows) * cols);
     const double size = w.ground.texture_size_m;
-    for (int i = 0; i <= kGroundTiles; ++i) {
-      for (int j = 0; j <= kGroundTiles; ++j) {
-        const double north = -kGroundPlaneHalfSizeM + i * step;
-        const double east = -kGroundPlaneHalfSizeM + j * step;
-        positions.emplace_back(north, east, w.ground.down_m);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const double north = map ? grid.NorthOf(i) : -kGroundPlaneHalfSizeM + i * step;
+        const double east = map ? grid.EastOf(j) : -kGroundPlaneHalfSizeM + j * step;
+        const double down = map ? grid.Down(i, j) : mesh.terrain.DownAt(north, east);
+        positions.emplace_back(north, east, down);
         uvs.emplace_back(static_cast<float>(east / size), static_cast<float>(-north / size));
       }
     }
-    for (int i = 0; i < kGroundTiles; ++i) {
-      for (int j = 0; j < kGroundTiles; ++j) {
-        const std::uint32_t a = i * (kGroundTiles + 1) + j;
+    indices.reserve(6 * static_cast<size_t>(rows - 1) * (cols - 1));
+    for (int i = 0; i + 1 < rows; ++i) {
+      for (int j = 0; j + 1 < cols; ++j) {
+        const std::uint32_t a = i * cols + j;
         const std::uint32_t b = a + 1;
-        const std::uint32_t c = a + kGroundTiles + 1;
+        const std::uint32_t c = a + cols;
         const std::uint32_t d = c + 1;
-        indices.insert(indices.end(), {a, b, d, a, d, c});
+        // Both split on the diagonal a-d (Terrain::DownAt's), wound face up.
+        if (map) {
+          indices.insert(indices.end(), {a, d, b, a, c, d});
+        } else {
+          indices.insert(indices.end(), {a, b, d, a, d, c});
+        }
       }
     }
+    // The flat plane cannot shadow anything above it; a tilted plane (a sun
+    // behind the slope) or a heightmap can.
     AddMesh(mesh, positions, uvs, indices, texture, Rgb(static_cast<float>(w.ground.albedo)), -1,
-            false);
+            w.ground.kind != scenes::GroundKind::kPlane);
   } else {
     GltfModel terrain;
     try {

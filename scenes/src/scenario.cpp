@@ -5,6 +5,7 @@
 
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/flight_path.h"
+#include "geoloc/scenes/terrain.h"
 
 namespace geoloc::scenes {
 namespace {
@@ -168,11 +169,28 @@ std::string Unit(const std::string& field, double value) {
   return field + " must be in [0, 1] (got " + Num(value) + ")";
 }
 
+// The terrain kinds' keys (scenes/terrain.h).
+std::string CheckTerrainKeys(const GroundSpec& g) {
+  std::string p = FirstProblem({Finite("world.ground.north_m", g.north_m),
+                                Finite("world.ground.east_m", g.east_m),
+                                InRange("world.ground.slope_deg", g.slope_deg, 0.0, 60.0),
+                                Finite("world.ground.aspect_deg", g.aspect_deg)});
+  if (!p.empty()) return p;
+  if (g.kind != GroundKind::kHeightmap) return "";
+  if (g.file.empty()) return "world.ground.file must name a heightmap file when kind is heightmap";
+  if (!(g.resolution_m >= 0.0 && g.resolution_m <= 1000.0)) {
+    return "world.ground.resolution_m must be in (0, 1000] metres between samples, or 0 to take "
+           "the GeoTIFF's pixel size (got " +
+           Num(g.resolution_m) + ")";
+  }
+  return FirstProblem({InRange("world.ground.height_scale_m", g.height_scale_m, 1e-9, 1000.0)});
+}
+
 std::string CheckWorld(const Scenario& s) {
   const WorldSpec& w = s.world;
   const GroundSpec& g = w.ground;
   std::string p;
-  if (g.kind == GroundKind::kPlane) {
+  if (g.kind != GroundKind::kGltf) {
     p = FirstProblem({Positive("world.ground.texture_size_m", g.texture_size_m),
                       Finite("world.ground.down_m", g.down_m),
                       Unit("world.ground.albedo", g.albedo)});
@@ -184,6 +202,8 @@ std::string CheckWorld(const Scenario& s) {
   } else if (g.gltf.empty()) {
     return "world.ground.gltf must name a glTF 2.0 file when world.ground.kind is gltf";
   }
+  p = CheckTerrainKeys(g);
+  if (!p.empty()) return p;
   for (size_t i = 0; i < w.tags.size(); ++i) {
     const TagSpec& t = w.tags[i];
     const std::string at = "world.tags[" + std::to_string(i) + "]";
@@ -206,6 +226,12 @@ std::string CheckWorld(const Scenario& s) {
                "); give both the same north_m, east_m, down_m";
       }
     }
+  }
+  // Tags on a tilted plane (no file to read): on it, and not buried. A
+  // heightmap's are checked where it is read (scenes/heightmap_reader.h).
+  if (g.kind == GroundKind::kTiltedPlane) {
+    p = CheckTagsOnTerrain(w.tags, Terrain::FromGround(g));
+    if (!p.empty()) return p;
   }
   for (size_t i = 0; i < w.models.size(); ++i) {
     const ModelSpec& m = w.models[i];

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 #include <string>
@@ -107,26 +108,61 @@ void ReadPoint(const Block& b, Eigen::Vector3d* p) { ReadNedPoint(b, p); }
 
 void ReadWorld(const Block& w, WorldSpec* world) {
   if (w.Has("ground")) {
-    const Block g =
-        w.Child("ground", {"kind", "texture", "texture_size_m", "down_m", "gltf", "albedo"});
+    const Block g = w.Child(
+        "ground", {"kind", "texture", "texture_size_m", "down_m", "gltf", "albedo", "north_m",
+                   "east_m", "slope_deg", "aspect_deg", "file", "resolution_m", "height_scale_m"});
     GroundSpec& out = world->ground;
-    g.Enum<GroundKind>("kind", {{"plane", GroundKind::kPlane}, {"gltf", GroundKind::kGltf}},
+    g.Enum<GroundKind>("kind",
+                       {{"plane", GroundKind::kPlane},
+                        {"tilted_plane", GroundKind::kTiltedPlane},
+                        {"heightmap", GroundKind::kHeightmap},
+                        {"gltf", GroundKind::kGltf}},
                        &out.kind);
     g.String("texture", &out.texture);
     g.Double("texture_size_m", &out.texture_size_m);
     g.Double("down_m", &out.down_m);
     g.String("gltf", &out.gltf);
     g.Double("albedo", &out.albedo);
-    if (out.kind == GroundKind::kGltf) {
-      for (const char* key : {"texture", "texture_size_m", "down_m", "albedo"}) {
-        if (g.Has(key)) {
-          g.Fail(key, std::string("world.ground.") + key +
-                          " is only used with kind: plane (a glTF terrain carries its own "
-                          "material); remove it");
+    g.Double("north_m", &out.north_m);
+    g.Double("east_m", &out.east_m);
+    g.Double("slope_deg", &out.slope_deg);
+    g.Double("aspect_deg", &out.aspect_deg);
+    g.String("file", &out.file);
+    g.Double("resolution_m", &out.resolution_m);
+    g.Double("height_scale_m", &out.height_scale_m);
+    // Each kind's keys (docs/scenario-format.md, "world.ground"); another
+    // kind's key is a mistake, not something to ignore.
+    struct KindKeys {
+      GroundKind kind;
+      const char* name;
+      std::vector<std::string> keys;
+    };
+    const std::vector<std::string> surface = {"texture", "texture_size_m", "albedo", "down_m"};
+    const KindKeys kinds[] = {
+        {GroundKind::kPlane, "plane", {}},
+        {GroundKind::kTiltedPlane,
+         "tilted_plane",
+         {"north_m", "east_m", "slope_deg", "aspect_deg"}},
+        {GroundKind::kHeightmap,
+         "heightmap",
+         {"north_m", "east_m", "file", "resolution_m", "height_scale_m"}},
+        {GroundKind::kGltf, "gltf", {"gltf"}},
+    };
+    for (const KindKeys& k : kinds) {
+      if (k.kind != out.kind) continue;
+      std::vector<std::string> used = k.keys;
+      if (k.kind != GroundKind::kGltf) used.insert(used.end(), surface.begin(), surface.end());
+      for (const char* key :
+           {"texture", "texture_size_m", "down_m", "gltf", "albedo", "north_m", "east_m",
+            "slope_deg", "aspect_deg", "file", "resolution_m", "height_scale_m"}) {
+        if (g.Has(key) && std::find(used.begin(), used.end(), key) == used.end()) {
+          g.Fail(key, std::string("world.ground.") + key + " is not used with kind: " + k.name +
+                          " (docs/scenario-format.md, \"world.ground\"); remove it");
         }
       }
-      g.Require("gltf", " (world.ground.kind is gltf)");
     }
+    if (out.kind == GroundKind::kGltf) g.Require("gltf", " (world.ground.kind is gltf)");
+    if (out.kind == GroundKind::kHeightmap) g.Require("file", " (world.ground.kind is heightmap)");
   }
   w.MaxItems("tags", kMaxTags);
   w.MaxItems("models", kMaxModels);

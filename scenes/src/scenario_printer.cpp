@@ -262,15 +262,34 @@ std::string PrintResolvedScenario(const Scenario& s) {
     const WorldSpec& world = s.world;
     w.Open("world");
     w.Open("ground");
-    if (world.ground.kind == GroundKind::kPlane) {
-      w.Value("kind", "plane");
-      w.Value("texture", Quoted(world.ground.texture), "relative to the scenario file");
-      w.Number("texture_size_m", world.ground.texture_size_m, "m per texture tile");
-      w.Number("down_m", world.ground.down_m, "m, NED");
-      w.Number("albedo", world.ground.albedo);
+    const GroundSpec& gr = world.ground;
+    if (gr.kind != GroundKind::kGltf) {
+      w.Value("kind", gr.kind == GroundKind::kPlane         ? "plane"
+                      : gr.kind == GroundKind::kTiltedPlane ? "tilted_plane"
+                                                            : "heightmap");
+      if (gr.kind == GroundKind::kHeightmap) {
+        w.Value("file", Quoted(gr.file), "relative to the scenario file");
+        w.Number("resolution_m", gr.resolution_m, "m between samples (0: the GeoTIFF's)");
+        w.Number("height_scale_m", gr.height_scale_m, "m per count, up");
+      }
+      w.Value("texture", Quoted(gr.texture), "relative to the scenario file");
+      w.Number("texture_size_m", gr.texture_size_m, "m per texture tile");
+      w.Number("down_m", gr.down_m,
+               gr.kind == GroundKind::kHeightmap ? "m, NED, of count 0" : "m, NED");
+      w.Number("albedo", gr.albedo);
+      if (gr.kind != GroundKind::kPlane) {
+        w.Number(
+            "north_m", gr.north_m,
+            gr.kind == GroundKind::kHeightmap ? "m, the map's centre" : "m, where down_m holds");
+        w.Number("east_m", gr.east_m, "m");
+      }
+      if (gr.kind == GroundKind::kTiltedPlane) {
+        w.Number("slope_deg", gr.slope_deg, "deg");
+        w.Number("aspect_deg", gr.aspect_deg, "deg clockwise from north, downhill");
+      }
     } else {
       w.Value("kind", "gltf");
-      w.Value("gltf", Quoted(world.ground.gltf), "relative to the scenario file");
+      w.Value("gltf", Quoted(gr.gltf), "relative to the scenario file");
     }
     w.Close();
     if (world.tags.empty()) w.Value("tags", "[]");

@@ -24,6 +24,7 @@
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
 #include "geoloc/scenes/scenario_path.h"
+#include "geoloc/scenes/terrain.h"
 
 namespace geoloc::renderer {
 
@@ -79,6 +80,9 @@ struct SceneMesh {
   // luminance of factor * texel, and every factor is 1 (or the luminance).
   bool grey = false;
   size_t triangle_count = 0;
+  // The ground's height function (scenes/terrain.h), tag pads pressed: what
+  // the ground surface draws (no heights for a glTF ground).
+  scenes::Terrain terrain;
 
   // What can cast a shadow: every surface but the plane ground and the tags
   // lying on it (flat, face up, within kTagLiftM of the ground: they can only

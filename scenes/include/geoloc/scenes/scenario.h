@@ -212,7 +212,7 @@ struct EstimatorSpec {
 // only) scenario of the paper. docs/scenario-format.md documents the keys;
 // docs/renderer.md what the renderer does with them.
 
-enum class GroundKind { kPlane, kGltf };
+enum class GroundKind { kPlane, kGltf, kTiltedPlane, kHeightmap };
 enum class TagRole { kGoi, kTarget, kClutter };
 enum class RenderOutput { kGrey, kRgb };
 enum class RendererBackend { kEmbree, kOsmesa };
@@ -242,6 +242,17 @@ struct GroundSpec {
   double down_m = 0.0;          // plane: height of the plane, NED down, metres
   std::string gltf;             // gltf: terrain mesh file (glTF 2.0), relative to the scenario file
   double albedo = 1.0;  // plane: multiplies the texture reflectance (or is it), unitless [0, 1]
+  // Terrain (scenes/terrain.h; docs/conventions.md, "Terrain"). tilted_plane:
+  // down_m at (north_m, east_m), falling by tan(slope_deg) per metre towards
+  // aspect_deg. heightmap: `file`, its centre at (north_m, east_m), sample
+  // value v at down_m - height_scale_m * v. texture and albedo as for plane.
+  double north_m = 0.0;         // tilted_plane: reference point; heightmap: map centre, NED m
+  double east_m = 0.0;          // (as north_m), NED metres
+  double slope_deg = 0.0;       // tilted_plane: steepest slope, degrees [0, 60]
+  double aspect_deg = 0.0;      // tilted_plane: downhill direction, degrees clockwise from north
+  std::string file;             // heightmap: 16-bit PNG/TIFF or GeoTIFF, relative to the scenario
+  double resolution_m = 0.0;    // heightmap: metres between samples (0 = from the GeoTIFF)
+  double height_scale_m = 1.0;  // heightmap: metres of height per sample count, > 0
 };
 
 struct TagSpec {

@@ -1,0 +1,162 @@
+// Heightmap terrain end to end (issue 16's acceptance): a 16-bit PNG
+// written with GDAL from an analytic surface, rendered by both backends
+// looking straight down at each tag; the point every pixel's depth
+// recovers lies on the terrain function (scenes/terrain.h) and, under each
+// tag, at the tag's stated height, to 1 cm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "geoloc/renderer/camera.h"
+#include "geoloc/renderer/embree_frame_renderer.h"
+#include "geoloc/renderer/osmesa_frame_renderer.h"
+#include "geoloc_test/heightmap_files.h"
+#include "renderer_test_support.h"
+
+namespace geoloc::renderer {
+namespace {
+
+constexpr int kSide = 61;          // samples a side
+constexpr double kResM = 0.5;      // between samples
+constexpr double kScaleM = 0.001;  // per count
+constexpr double kCountZeroDownM = 10.0;
+
+double UpM(double n, double e) {
+  return 0.08 * n + 0.05 * e + 1.5 * std::exp(-((n - 4) * (n - 4) + (e + 3) * (e + 3)) / 20.0);
+}
+long Count(double n, double e) { return std::lround((UpM(n, e) + kCountZeroDownM) / kScaleM); }
+// The stated down of a tag at a sample (the sample's own height).
+double DownAtSample(double n, double e) { return kCountZeroDownM - kScaleM * Count(n, e); }
+
+std::string Fixed(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+
+scenes::Scenario TerrainScenario(const std::string& dir) {
+  geoloc::test::HeightImage im;
+  im.rows = kSide;
+  im.cols = kSide;
+  for (int r = 0; r < kSide; ++r) {
+    for (int c = 0; c < kSide; ++c) {
+      const double n = (0.5 * (kSide - 1) - r) * kResM, e = (c - 0.5 * (kSide - 1)) * kResM;
+      im.values.push_back(static_cast<double>(Count(n, e)));
+    }
+  }
+  geoloc::test::WriteHeightImage(dir + "/terrain.png", im, "PNG");
+  const double goi_d = DownAtSample(-6, 0), target_d = DownAtSample(6, 4.5);
+  std::ofstream(dir + "/terrain.yaml")
+      << "maneuver: overflight\n"
+         "camera: {mount: forward, width_px: 64, height_px: 64, fov_deg: 40}\n"
+         "flight: {path: line, altitude_m: 30, line: {start_north_m: -20, length_m: 40}}\n"
+         "goi: {north_m: -6, east_m: 0, down_m: "
+      << Fixed(goi_d) << "}\ntarget: {north_m: 6, east_m: 4.5, down_m: " << Fixed(target_d)
+      << ", shot_time_s: 5}\n"
+         "world:\n"
+         "  ground: {kind: heightmap, file: terrain.png, resolution_m: 0.5, "
+         "height_scale_m: 0.001, down_m: 10}\n"
+         "  tags:\n"
+         "    - {id: 0, size_m: 1.0, north_m: -6, east_m: 0, down_m: "
+      << Fixed(goi_d)
+      << ", role: goi}\n    - {id: 1, size_m: 1.0, north_m: 6, east_m: 4.5, down_m: "
+      << Fixed(target_d) << ", yaw_deg: 30, role: target}\n"
+      << "    - {id: 2, size_m: 0.8, north_m: 3.5, east_m: -3, down_m: "
+      << Fixed(DownAtSample(3.5, -3)) << "}\n"
+      << "render: {spp: 1, region: full, shadows: true}\n";
+  return scenes::LoadScenario(dir + "/terrain.yaml");
+}
+
+struct Errors {
+  double terrain_max_m = 0.0;  // |recovered - Terrain::DownAt| off the tags
+  double pad_max_m = 0.0;      // |recovered - stated down| on the pad around a tag
+  double tag_max_m = 0.0;      // |recovered - (stated down - lift)| on the tag print
+  int terrain_px = 0, pad_px = 0, tag_px = 0;
+};
+
+// Looks straight down from 12 m above each tag and compares every pixel.
+Errors Measure(const FrameRenderer& r) {
+  Errors out;
+  const SceneMesh& mesh = r.mesh();
+  const TabulatedCamera camera(r.camera_model(), 1);
+  for (const TagInstance& tag : mesh.tags) {
+    geometry::Rigid3d pose;  // camera x east, y south, z down
+    pose.rotation.col(0) = Eigen::Vector3d(0, 1, 0);
+    pose.rotation.col(1) = Eigen::Vector3d(-1, 0, 0);
+    pose.rotation.col(2) = Eigen::Vector3d(0, 0, 1);
+    pose.translation = tag.spec.p_in_nav - Eigen::Vector3d(0, 0, 12.0);
+    const RenderedFrame f = r.RenderAt(pose, 0);
+    const Film& film = f.films.at(0);
+    const double half_pad = scenes::TagPadHalfWidthM(tag.spec);
+    for (int y = 0; y < film.height(); ++y) {
+      for (int x = 0; x < film.width(); ++x) {
+        const double depth = film.Depth(x, y);
+        if (!std::isfinite(depth)) continue;
+        const CameraRay& ray = camera.Ray(x, y, camera.central_sample());
+        const Eigen::Vector3d p = pose * (depth * Eigen::Vector3d(ray.x, ray.y, 1.0));
+        const int on = film.Tag(x, y);
+        if (on >= 0) {
+          out.tag_max_m = std::max(out.tag_max_m,
+                                   std::abs(p.z() - (mesh.tags[on].spec.p_in_nav.z() - kTagLiftM)));
+          ++out.tag_px;
+          continue;
+        }
+        out.terrain_max_m =
+            std::max(out.terrain_max_m, std::abs(p.z() - mesh.terrain.DownAt(p.x(), p.y())));
+        ++out.terrain_px;
+        const Eigen::Vector3d d = p - tag.spec.p_in_nav;
+        if (std::abs(d.x()) < half_pad && std::abs(d.y()) < half_pad) {
+          out.pad_max_m = std::max(out.pad_max_m, std::abs(p.z() - tag.spec.p_in_nav.z()));
+          ++out.pad_px;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+void ExpectOnTerrain(const Errors& e, const char* backend) {
+  SCOPED_TRACE(backend);
+  EXPECT_GT(e.tag_px, 100);
+  EXPECT_GT(e.pad_px, 100);
+  EXPECT_GT(e.terrain_px, 3000);
+  EXPECT_LE(e.tag_max_m, 0.01);
+  EXPECT_LE(e.pad_max_m, 0.01);
+  EXPECT_LE(e.terrain_max_m, 0.01);
+  std::printf("%s: max |error| tag %.2e m (%d px), pad %.2e m (%d px), terrain %.2e m (%d px)\n",
+              backend, e.tag_max_m, e.tag_px, e.pad_max_m, e.pad_px, e.terrain_max_m, e.terrain_px);
+}
+
+TEST(TerrainRender, HeightmapUnderEachTagMatchesItsStatedHeightEmbree) {
+  const scenes::Scenario s = TerrainScenario(test::TempDir("terrain_embree"));
+  const EmbreeFrameRenderer r(s, 2);
+  // The terrain function is the analytic surface at every sample.
+  const scenes::Terrain& t = r.mesh().terrain;
+  EXPECT_DOUBLE_EQ(t.DownAt(-12.5, 9.0), DownAtSample(-12.5, 9.0));
+  EXPECT_NEAR(t.DownAt(-12.5, 9.0), -UpM(-12.5, 9.0), 0.5 * kScaleM + 1e-12);
+  ExpectOnTerrain(Measure(r), "embree");
+}
+
+TEST(TerrainRender, HeightmapUnderEachTagMatchesItsStatedHeightOsmesa) {
+  const scenes::Scenario s = TerrainScenario(test::TempDir("terrain_osmesa"));
+  const OsmesaFrameRenderer r(s, 2);
+  ExpectOnTerrain(Measure(r), "osmesa");
+}
+
+TEST(TerrainRender, ATagOffTheHeightmapIsRefusedWithTheTerrainsHeight) {
+  const std::string dir = test::TempDir("terrain_off");
+  scenes::Scenario s = TerrainScenario(dir);
+  s.world.tags[2].p_in_nav.z() -= 0.05;
+  EXPECT_NE(test::WorldErrorOf(s).find("world.tags[2].down_m is"), std::string::npos)
+      << test::WorldErrorOf(s);
+  EXPECT_NE(test::WorldErrorOf(s).find("set down_m: " + Fixed(DownAtSample(3.5, -3)).substr(0, 5)),
+            std::string::npos)
+      << test::WorldErrorOf(s);
+}
+
+}  // namespace
+}  // namespace geoloc::renderer
