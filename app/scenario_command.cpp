@@ -11,6 +11,7 @@
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/feasibility.h"
+#include "geoloc/harness/terrain_model.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/scenario_printer.h"
@@ -38,6 +39,9 @@ int RunCheck(const CheckArgs& a) {
                              ": --mode rendered needs a world: block (tags to detect); use "
                              "--mode synthetic or add world.tags");
   }
+  // A heightmap is read (through the image module: GDAL) so that a bad file or
+  // a tag off the terrain is refused here as `geoloc run` would refuse it.
+  if (s.has_world) harness::ScenarioTerrain(s);
   const harness::FeasibilityReport report = harness::AnalyzeFeasibility(s, rendered);
   std::cout << "# " << a.scenario << "\n"
             << scenes::PrintResolvedScenario(s) << "\n# feasibility\n"

@@ -37,6 +37,7 @@ add_library(geoloc_harness
   src/study_text.cpp
   src/sweep_axes.cpp     # --vary and the grid
   src/synthetic_source.cpp
+  src/terrain_model.cpp  # the terrain baseline's model, the shared-plane error
   src/time_offset.cpp
   src/html_report.cpp
   src/top_view.cpp
@@ -65,7 +66,7 @@ target_include_directories(geoloc_harness_imaging PUBLIC include)
 target_link_libraries(geoloc_harness_imaging
   PUBLIC geoloc_harness geoloc_renderer
   PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings apriltag::apriltag
-          apriltag::apriltag-utils)
+          apriltag::apriltag-utils geoloc_heightmap_io)
 
 # The report's JavaScript (html_report.h), embedded from web/node_modules
 # (web/package.json, installed by scripts/install-deps.sh with npm ci).

@@ -14,6 +14,7 @@
 #include "geoloc/harness/estimator_config.h"
 #include "geoloc/harness/feasibility.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/terrain_model.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
@@ -198,8 +199,9 @@ MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations&
 }
 
 // The terrain-model baseline (OpenAthena-style): the raw-yaw ray cast onto
-// the terrain model, here the flat ground through the target, with the
-// scenario's terrain height error.
+// the terrain model, with the scenario's terrain height error: the world's
+// tilted_plane or heightmap, else the flat ground through the target
+// (harness/terrain_model.h).
 MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observations& obs,
                              const Eigen::Matrix3d& R_body_from_camera, FailureWords& words) {
   MethodResult m;
@@ -207,11 +209,10 @@ MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observation
   if (!NeedShot(obs, m, words)) return m;
   estimator::TerrainRayCastOptions o;
   o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
-  ScoreFix(
-      scenario,
-      estimator::LocateTargetOnTerrain(obs.target_bearing, R_body_from_camera,
-                                       estimator::FlatTerrain(scenario.target.p_in_nav.z()), o),
-      m);
+  ScoreFix(scenario,
+           estimator::LocateTargetOnTerrain(obs.target_bearing, R_body_from_camera,
+                                            TerrainModelFor(scenario), o),
+           m);
   return m;
 }
 

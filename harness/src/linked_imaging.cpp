@@ -2,6 +2,7 @@
 
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/source_config.h"
+#include "geoloc/scenes/heightmap_reader.h"
 
 namespace geoloc::harness {
 namespace {
@@ -19,6 +20,7 @@ const ImagingModule& LinkedImagingModule() {
   static const ImagingModule module = [] {
     ImagingModule m;
     m.make_rendered_source = MakeRenderedSource;
+    m.load_terrain = scenes::LoadTerrain;
     return m;
   }();
   return module;

@@ -21,10 +21,11 @@
 
 #include "geoloc/harness/observation.h"
 #include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/terrain.h"
 
 namespace geoloc::harness {
 
-inline constexpr int kImagingModuleAbi = 1;
+inline constexpr int kImagingModuleAbi = 2;
 inline constexpr const char* kImagingModuleFile = "geoloc_imaging.so";
 // extern "C" const ImagingModule* geoloc_imaging_module_v1(): the one
 // symbol the module exports.
@@ -40,6 +41,9 @@ struct ImagingModule {
                                                              std::uint64_t seed,
                                                              std::uint64_t run_index,
                                                              int render_threads) = nullptr;
+  // The scenario's terrain, a heightmap read with GDAL (scenes/heightmap_reader.h:
+  // LoadTerrain), tag pads pressed. Throws scenes::InputError.
+  scenes::Terrain (*load_terrain)(const scenes::Scenario& scenario) = nullptr;
   // The command line's image commands (app/imaging_commands.h); opaque to
   // the harness. Null in a module linked into a program other than geoloc.
   const void* app_commands = nullptr;

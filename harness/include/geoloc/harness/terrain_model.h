@@ -1,0 +1,34 @@
+#pragma once
+// The scenario's terrain as the estimators and the reports see it
+// (scenes/terrain.h is the truth; this picks the model each consumer gets).
+#include <Eigen/Core>
+#include <memory>
+
+#include "geoloc/estimator/terrain_geolocation.h"
+#include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/terrain.h"
+
+namespace geoloc::harness {
+
+// The terrain of a tilted_plane or heightmap world, tag pads pressed;
+// nullptr for a plane or glTF ground and for a scenario without a world. A
+// heightmap is read once per (file, placement, tags) through the image
+// module (harness/imaging_module.h: GDAL lives there) and shared. Throws
+// scenes::InputError for a bad file or a tag off the terrain.
+std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& scenario);
+
+// The terrain model of the `terrain` baseline: the scenario's terrain
+// (ScenarioTerrain) where it has one, else the flat ground through the
+// target (the baseline's model before terrains, exact for a flat world).
+estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario);
+
+// The paper method assumes the target lies on the GOI's ground plane (eqs
+// (17)-(18)). For a target `target_above_goi_m` above that plane (GOI down -
+// target down) seen from `uav_in_nav`, the ray through the target meets the
+// GOI's plane this far beyond the target, horizontally, metres:
+//   d * dh / (H - dh), d the horizontal range to the target, H the UAV's
+// height above the GOI's plane. NaN when the UAV is not above the target.
+double SharedPlaneErrorM(const Eigen::Vector3d& uav_in_nav, const Eigen::Vector3d& goi_in_nav,
+                         const Eigen::Vector3d& target_in_nav);
+
+}  // namespace geoloc::harness

@@ -1,0 +1,107 @@
+// The terrain baseline on a tilted-plane world (issue 16): the raw-yaw ray
+// cast onto the scenario's terrain, checked against the closed-form
+// meeting of the (biased) ray with the plane; and the shared-plane error
+// report.md states, against the ray's meeting with the GOI's plane.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/terrain_model.h"
+#include "geoloc/scenes/camera_pose.h"
+#include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/scenes/trajectory.h"
+
+namespace geoloc::harness {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSlopeDeg = 8.0, kAspectDeg = 100.0;
+
+std::string PaperText() {
+  std::ifstream in(std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/overflight.yaml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The paper's overflight over a plane through the target, noise free.
+scenes::Scenario OnTiltedPlane(double yaw_bias_deg) {
+  const std::string world =
+      "world:\n  ground: {kind: tilted_plane, down_m: 0, north_m: 58, east_m: 5, slope_deg: " +
+      std::to_string(kSlopeDeg) + ", aspect_deg: " + std::to_string(kAspectDeg) + "}\n";
+  return scenes::LoadScenarioFromString(
+      PaperText() + world, std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/overflight.yaml",
+      {"sensors.sigma_horizontal_m=0", "sensors.sigma_baro_m=0", "sensors.sigma_yaw_deg=0",
+       "sensors.sigma_pitch_deg=0", "sensors.sigma_roll_deg=0", "sensors.sigma_px=0",
+       "sensors.yaw_bias_deg=" + std::to_string(yaw_bias_deg), "estimator.methods=[terrain]"});
+}
+
+Eigen::Vector3d ShotCamera(const scenes::Scenario& s) {
+  const int shot = static_cast<int>(std::lround(s.target.shot_time_s * s.camera.frame_rate_hz));
+  return scenes::Trajectory(s.flight).At(scenes::FrameTime(s, shot)).p_in_nav;
+}
+
+// Where the ray from c along d meets down = d0 + gn (n - n0) + ge (e - e0).
+Eigen::Vector3d MeetPlane(const Eigen::Vector3d& c, const Eigen::Vector3d& d, double d0, double n0,
+                          double e0, double gn, double ge) {
+  const double s =
+      (d0 + gn * (c.x() - n0) + ge * (c.y() - e0) - c.z()) / (d.z() - gn * d.x() - ge * d.y());
+  return c + s * d;
+}
+
+TEST(TerrainBaseline, CastsOntoTheTiltedPlaneOfTheWorld) {
+  const double g = std::tan(kSlopeDeg * kPi / 180.0);
+  const double gn = g * std::cos(kAspectDeg * kPi / 180.0);
+  const double ge = g * std::sin(kAspectDeg * kPi / 180.0);
+  for (const double bias_deg : {0.0, 30.0}) {
+    const scenes::Scenario s = OnTiltedPlane(bias_deg);
+    const Eigen::Vector3d c = ShotCamera(s);
+    const Eigen::Vector3d& t = s.target.p_in_nav;
+    // The measured yaw is the true one plus the bias: the raw ray is the
+    // true one turned by the bias about down (clockwise seen from above).
+    const double b = bias_deg * kPi / 180.0;
+    Eigen::Matrix3d yaw;
+    yaw << std::cos(b), -std::sin(b), 0, std::sin(b), std::cos(b), 0, 0, 0, 1;
+    const Eigen::Vector3d d = yaw * (t - c);
+    const Eigen::Vector3d on_slope = MeetPlane(c, d, 0.0, 58.0, 5.0, gn, ge) - t;
+    const Eigen::Vector3d on_flat = MeetPlane(c, d, t.z(), 0, 0, 0, 0) - t;
+    MonteCarloOptions o;
+    o.runs = 1;
+    const MonteCarloResult r = RunMonteCarlo(s, o);
+    const MethodStats* m = r.Find("terrain");
+    ASSERT_TRUE(m && m->succeeded == 1) << bias_deg;
+    std::printf(
+        "[terrain] bias %.0f deg: error N %.4f E %.4f U %.4f m, plane-cast N %.4f E %.4f "
+        "U %.4f, flat-cast N %.4f E %.4f\n",
+        bias_deg, m->north_m.mean, m->east_m.mean, m->up_m.mean, on_slope.x(), on_slope.y(),
+        -on_slope.z(), on_flat.x(), on_flat.y());
+    EXPECT_NEAR(m->north_m.mean, on_slope.x(), 1e-6) << bias_deg;
+    EXPECT_NEAR(m->east_m.mean, on_slope.y(), 1e-6) << bias_deg;
+    EXPECT_NEAR(m->up_m.mean, -on_slope.z(), 1e-6) << bias_deg;
+    if (bias_deg == 0.0) {
+      EXPECT_LT(on_slope.norm(), 1e-9);  // noise free, unbiased: the target itself
+    } else {
+      EXPECT_GT((on_slope - on_flat).norm(), 1.0) << "the slope must matter to this test";
+    }
+  }
+}
+
+TEST(SharedPlaneError, IsTheRaysMeetingWithTheGoiPlane) {
+  const Eigen::Vector3d uav(-40, 3, -45), goi(0, 0, 0);
+  for (const double up : {5.0, -2.0, 0.5}) {
+    const Eigen::Vector3d target(58, 5, -up);
+    const Eigen::Vector3d on_goi_plane = MeetPlane(uav, target - uav, goi.z(), 0, 0, 0, 0);
+    const double beyond = std::hypot(on_goi_plane.x() - uav.x(), on_goi_plane.y() - uav.y()) -
+                          std::hypot(target.x() - uav.x(), target.y() - uav.y());
+    EXPECT_NEAR(SharedPlaneErrorM(uav, goi, target), beyond, 1e-9) << up;
+  }
+  EXPECT_TRUE(std::isnan(SharedPlaneErrorM(uav, goi, Eigen::Vector3d(58, 5, -50))));
+}
+
+}  // namespace
+}  // namespace geoloc::harness
