@@ -33,7 +33,12 @@ std::string Fail(const std::string& path, const std::string& what) {
 }  // namespace
 
 HeightSamples ReadHeightSamples(const std::string& path) {
-  CheckInputFile(path, kMaxImageFileBytes, "heightmap");
+  try {
+    CheckInputFile(path, kMaxImageFileBytes, "heightmap");
+  } catch (const InputError& e) {
+    throw InputError(std::string("world.ground.file: ") + e.what() +
+                     "; name a heightmap file, relative to the scenario file");
+  }
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
   const QuietGdal quiet;

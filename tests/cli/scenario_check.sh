@@ -86,6 +86,13 @@ expect bad_override $BAD_INPUT "unknown key 'sigma_pxx'" -- \
   scenario check "$src/scenes/paper/overflight.yaml" --set sensors.sigma_pxx=1
 expect rendered_without_world $BAD_INPUT "--mode rendered needs a world" -- \
   scenario check "$src/scenes/paper/overflight.yaml" --mode rendered
+# A heightmap is read by the check (issue 16): a tag off the terrain, a missing file.
+terrain="$src/scenes/tags/terrain_tags.yaml"
+expect terrain_tag_off $BAD_INPUT "world.tags[1].down_m is -3.5 m but the terrain under its centre" \
+  "set down_m: -3.24" -- scenario check "$terrain" --set 'world.tags[1].down_m=-3.5' \
+  --set target.down_m=-3.5
+expect terrain_missing_file $BAD_INPUT "no_such_map.png" -- \
+  scenario check "$terrain" --set world.ground.file=no_such_map.png
 expect unknown_template $BAD_INPUT "--template" -- scenario new --template spiral
 expect out_in_missing_dir $BAD_INPUT "--out" -- \
   scenario new --template overflight --out "$work/no/such/dir/x.yaml"

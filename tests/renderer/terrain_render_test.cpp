@@ -28,9 +28,18 @@ constexpr double kCountZeroDownM = 10.0;
 double UpM(double n, double e) {
   return 0.08 * n + 0.05 * e + 1.5 * std::exp(-((n - 4) * (n - 4) + (e + 3) * (e + 3)) / 20.0);
 }
-long Count(double n, double e) { return std::lround((UpM(n, e) + kCountZeroDownM) / kScaleM); }
+// The file: a 16-bit PNG of counts (1 mm each, count 0 at down 10 m), or
+// a float GeoTIFF of heights in metres with its 0.5 m pixel in UTM 48N.
+enum class Format { kPng16, kGeoTiff };
+double Value(Format f, double n, double e) {
+  if (f == Format::kGeoTiff) return static_cast<float>(UpM(n, e));
+  return static_cast<double>(std::lround((UpM(n, e) + kCountZeroDownM) / kScaleM));
+}
 // The stated down of a tag at a sample (the sample's own height).
-double DownAtSample(double n, double e) { return kCountZeroDownM - kScaleM * Count(n, e); }
+double DownAtSample(Format f, double n, double e) {
+  if (f == Format::kGeoTiff) return -Value(f, n, e);
+  return kCountZeroDownM - kScaleM * Value(f, n, e);
+}
 
 std::string Fixed(double v) {
   char buf[64];
@@ -38,18 +47,25 @@ std::string Fixed(double v) {
   return buf;
 }
 
-scenes::Scenario TerrainScenario(const std::string& dir) {
+scenes::Scenario TerrainScenario(const std::string& dir, Format format = Format::kPng16) {
   geoloc::test::HeightImage im;
   im.rows = kSide;
   im.cols = kSide;
   for (int r = 0; r < kSide; ++r) {
     for (int c = 0; c < kSide; ++c) {
       const double n = (0.5 * (kSide - 1) - r) * kResM, e = (c - 0.5 * (kSide - 1)) * kResM;
-      im.values.push_back(static_cast<double>(Count(n, e)));
+      im.values.push_back(Value(format, n, e));
     }
   }
-  geoloc::test::WriteHeightImage(dir + "/terrain.png", im, "PNG");
-  const double goi_d = DownAtSample(-6, 0), target_d = DownAtSample(6, 4.5);
+  const bool tif = format == Format::kGeoTiff;
+  if (tif) {
+    im.type = GDT_Float32;
+    im.pixel_m = kResM;
+    im.epsg = 32648;
+  }
+  geoloc::test::WriteHeightImage(dir + (tif ? "/terrain.tif" : "/terrain.png"), im,
+                                 tif ? "GTiff" : "PNG");
+  const double goi_d = DownAtSample(format, -6, 0), target_d = DownAtSample(format, 6, 4.5);
   std::ofstream(dir + "/terrain.yaml")
       << "maneuver: overflight\n"
          "camera: {mount: forward, width_px: 64, height_px: 64, fov_deg: 40}\n"
@@ -58,15 +74,16 @@ scenes::Scenario TerrainScenario(const std::string& dir) {
       << Fixed(goi_d) << "}\ntarget: {north_m: 6, east_m: 4.5, down_m: " << Fixed(target_d)
       << ", shot_time_s: 5}\n"
          "world:\n"
-         "  ground: {kind: heightmap, file: terrain.png, resolution_m: 0.5, "
-         "height_scale_m: 0.001, down_m: 10}\n"
-         "  tags:\n"
+      << (tif ? "  ground: {kind: heightmap, file: terrain.tif}\n"
+              : "  ground: {kind: heightmap, file: terrain.png, resolution_m: 0.5, "
+                "height_scale_m: 0.001, down_m: 10}\n")
+      << "  tags:\n"
          "    - {id: 0, size_m: 1.0, north_m: -6, east_m: 0, down_m: "
       << Fixed(goi_d)
       << ", role: goi}\n    - {id: 1, size_m: 1.0, north_m: 6, east_m: 4.5, down_m: "
       << Fixed(target_d) << ", yaw_deg: 30, role: target}\n"
       << "    - {id: 2, size_m: 0.8, north_m: 3.5, east_m: -3, down_m: "
-      << Fixed(DownAtSample(3.5, -3)) << "}\n"
+      << Fixed(DownAtSample(format, 3.5, -3)) << "}\n"
       << "render: {spp: 1, region: full, shadows: true}\n";
   return scenes::LoadScenario(dir + "/terrain.yaml");
 }
@@ -136,9 +153,18 @@ TEST(TerrainRender, HeightmapUnderEachTagMatchesItsStatedHeightEmbree) {
   const EmbreeFrameRenderer r(s, 2);
   // The terrain function is the analytic surface at every sample.
   const scenes::Terrain& t = r.mesh().terrain;
-  EXPECT_DOUBLE_EQ(t.DownAt(-12.5, 9.0), DownAtSample(-12.5, 9.0));
+  EXPECT_DOUBLE_EQ(t.DownAt(-12.5, 9.0), DownAtSample(Format::kPng16, -12.5, 9.0));
   EXPECT_NEAR(t.DownAt(-12.5, 9.0), -UpM(-12.5, 9.0), 0.5 * kScaleM + 1e-12);
   ExpectOnTerrain(Measure(r), "embree");
+}
+
+TEST(TerrainRender, GeoTiffUnderEachTagMatchesItsStatedHeightEmbree) {
+  const scenes::Scenario s = TerrainScenario(test::TempDir("terrain_geotiff"), Format::kGeoTiff);
+  const EmbreeFrameRenderer r(s, 2);
+  // Its pixel size came from the geotransform; the heights are the floats written.
+  EXPECT_DOUBLE_EQ(r.mesh().terrain.grid().resolution_m, kResM);
+  EXPECT_DOUBLE_EQ(r.mesh().terrain.DownAt(-12.5, 9.0), -Value(Format::kGeoTiff, -12.5, 9.0));
+  ExpectOnTerrain(Measure(r), "embree, GeoTIFF");
 }
 
 TEST(TerrainRender, HeightmapUnderEachTagMatchesItsStatedHeightOsmesa) {
@@ -153,7 +179,8 @@ TEST(TerrainRender, ATagOffTheHeightmapIsRefusedWithTheTerrainsHeight) {
   s.world.tags[2].p_in_nav.z() -= 0.05;
   EXPECT_NE(test::WorldErrorOf(s).find("world.tags[2].down_m is"), std::string::npos)
       << test::WorldErrorOf(s);
-  EXPECT_NE(test::WorldErrorOf(s).find("set down_m: " + Fixed(DownAtSample(3.5, -3)).substr(0, 5)),
+  EXPECT_NE(test::WorldErrorOf(s).find("set down_m: " +
+                                       Fixed(DownAtSample(Format::kPng16, 3.5, -3)).substr(0, 5)),
             std::string::npos)
       << test::WorldErrorOf(s);
 }
