@@ -10,6 +10,7 @@
 #include <string>
 
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc_test/scenario_text.h"
 
 namespace geoloc::scenes {
 namespace {
@@ -40,6 +41,16 @@ void ExpectSame(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.world.tags[i].role, b.world.tags[i].role);
   }
   EXPECT_EQ(a.world.models.size(), b.world.models.size());
+  const GroundSpec &ga = a.world.ground, &gb = b.world.ground;
+  EXPECT_EQ(ga.kind, gb.kind);
+  EXPECT_EQ(ga.down_m, gb.down_m);
+  EXPECT_EQ(ga.north_m, gb.north_m);
+  EXPECT_EQ(ga.east_m, gb.east_m);
+  EXPECT_EQ(ga.slope_deg, gb.slope_deg);
+  EXPECT_EQ(ga.aspect_deg, gb.aspect_deg);
+  EXPECT_EQ(ga.file, gb.file);
+  EXPECT_EQ(ga.resolution_m, gb.resolution_m);
+  EXPECT_EQ(ga.height_scale_m, gb.height_scale_m);
   EXPECT_EQ(a.render.noise.electrons_at_white, b.render.noise.electrons_at_white);
   EXPECT_EQ(a.render.region, b.render.region);
 }
@@ -59,6 +70,19 @@ TEST(ScenarioPrinter, ResolvedTextLoadsToTheSameScenario) {
     }
   }
   EXPECT_GE(printed, 6);
+}
+
+TEST(ScenarioPrinter, TiltedPlaneGroundLoadsBack) {
+  const Scenario s = LoadScenarioFromString(
+      std::string(test::kMinimal) +
+          "world:\n  ground: {kind: tilted_plane, down_m: -1.5, north_m: 3, east_m: -4, "
+          "slope_deg: 2.5, aspect_deg: 210}\n",
+      "x.yaml");
+  const std::string text = PrintResolvedScenario(s);
+  const Scenario back = LoadScenarioFromString(text, "x.yaml (resolved)");
+  ExpectSame(s, back);
+  EXPECT_EQ(PrintResolvedScenario(back), text);
+  EXPECT_NE(text.find("kind: tilted_plane"), std::string::npos) << text;
 }
 
 TEST(ScenarioPrinter, FillsEveryDefaultWithItsUnit) {
