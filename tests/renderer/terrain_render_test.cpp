@@ -5,6 +5,8 @@
 // tag, at the tag's stated height, to 1 cm.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +15,7 @@
 
 #include "geoloc/renderer/camera.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
+#include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/renderer/osmesa_frame_renderer.h"
 #include "geoloc_test/heightmap_files.h"
 #include "renderer_test_support.h"
@@ -183,6 +186,54 @@ TEST(TerrainRender, ATagOffTheHeightmapIsRefusedWithTheTerrainsHeight) {
                                        Fixed(DownAtSample(Format::kPng16, 3.5, -3)).substr(0, 5)),
             std::string::npos)
       << test::WorldErrorOf(s);
+}
+
+// A tilted plane of uniform albedo under the SunSky model (the derivation of
+// radiometry_test.cpp with the plane's normal): every pixel's film radiance
+// is L = rho (E_sun max(0, n . s) + E_sky), n = (gn, ge, -1) / |.| the upward
+// normal of down = gn north + ge east, s the direction to the sun.
+TEST(TerrainRender, TiltedPlaneIsTheSunSkyModelsRadianceOnBothBackends) {
+  constexpr double kRho = 0.6, kSun = 0.8, kSky = 0.35, kEl = 40.0, kAz = 135.0;
+  for (const char* backend : {"embree", "osmesa"}) {
+    for (const double aspect : {135.0, 315.0, 20.0}) {
+      const double slope = 20.0 * M_PI / 180.0, a = aspect * M_PI / 180.0;
+      const double gn = std::tan(slope) * std::cos(a), ge = std::tan(slope) * std::sin(a);
+      const Eigen::Vector3d n = Eigen::Vector3d(gn, ge, -1.0).normalized();
+      const double el = kEl * M_PI / 180.0, az = kAz * M_PI / 180.0;
+      const Eigen::Vector3d sun(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                -std::sin(el));
+      const double radiance = kRho * (kSun * std::max(0.0, n.dot(sun)) + kSky);
+      char yaml[1400];
+      std::snprintf(
+          yaml, sizeof yaml,
+          "maneuver: overflight\nrenderer: %s\n"
+          "camera: {mount: forward, depression_deg: 60, width_px: 48, height_px: 36, "
+          "fov_deg: 30}\n"
+          "flight: {path: line, altitude_m: 45, line: {start_north_m: -100, length_m: 115}}\n"
+          "goi: {}\ntarget: {north_m: 58, east_m: 5, shot_time_s: 31.98}\n"
+          "world: {ground: {kind: tilted_plane, slope_deg: 20, aspect_deg: %.17g, albedo: %.17g}}\n"
+          "render: {spp: 1, sun_azimuth_deg: %.17g, sun_elevation_deg: %.17g, "
+          "sun_irradiance: %.17g, sky_ambient: %.17g, shadows: true, output: grey}\n",
+          backend, aspect, kRho, kAz, kEl, kSun, kSky);
+      const scenes::Scenario s = scenes::LoadScenarioFromString(yaml, "tilted");
+      const std::unique_ptr<FrameRenderer> r = MakeFrameRenderer(s, 2);
+      double worst = 0.0;
+      int pixels = 0;
+      for (const int frame : {0, 60}) {
+        const RenderedFrame f = r->Render(frame);
+        const Film& film = f.films.at(0);
+        for (int y = 0; y < film.height(); ++y) {
+          for (int x = 0; x < film.width(); ++x) {
+            worst = std::max(worst, std::abs(film.Mean(x, y).r - radiance) / radiance);
+            ++pixels;
+          }
+        }
+      }
+      std::printf("%s aspect %g: L %.5f (n.s %.4f), max relative error %.1e over %d px\n", backend,
+                  aspect, radiance, n.dot(sun), worst, pixels);
+      EXPECT_LE(worst, 1e-5) << backend << " aspect " << aspect;
+    }
+  }
 }
 
 }  // namespace
