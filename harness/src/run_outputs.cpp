@@ -192,18 +192,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     md << "No target truth: the table gives the estimates (NED metres from the origin), "
           "unscored.\n";
   }
-  // The paper method's target lies on the GOI's ground plane (eqs (17)-(18)):
-  // a target off that plane (terrain, a raised target) has this error by
-  // construction, whatever the calibration.
-  const double above_goi_m = scenario.goi.p_in_nav.z() - scenario.target.p_in_nav.z();
-  if (known.points && obs.target_in_view && std::abs(above_goi_m) > 1e-3) {
-    const double e = SharedPlaneErrorM(obs.target_bearing.nav.p_in_nav, scenario.goi.p_in_nav,
-                                       scenario.target.p_in_nav);
-    md << "Shared ground plane (eqs (17)-(18)): the target stands " << above_goi_m
-       << " m above the GOI; the paper method puts it on the GOI's plane, " << e
-       << " m horizontally beyond the target as seen from the shot pose (the error this "
-          "assumption predicts; the terrain baseline casts onto the scenario's terrain).\n";
-  }
+  const std::string plane_note =
+      SharedPlaneNote(scenario, obs.target_bearing.nav.p_in_nav, obs.target_in_view, known.points);
+  if (!plane_note.empty()) md << plane_note << "\n";
   out.report_md = md.str();
   return out;
 }

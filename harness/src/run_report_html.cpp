@@ -7,6 +7,7 @@
 
 #include "geoloc/harness/detection_stats.h"
 #include "geoloc/harness/html_report.h"
+#include "geoloc/harness/terrain_model.h"
 #include "geoloc/harness/top_view.h"
 #include "report_tables.h"
 
@@ -178,6 +179,9 @@ std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& 
                  "; single shot at t = " + FixedText(obs.target_shot_time_s, 2) + " s.");
   page.Heading("Estimates");
   page.Table(MethodTableHeader(obs.truth_known), MethodTableRows(result, obs.truth_known));
+  const std::string plane_note = SharedPlaneNote(scenario, obs.target_bearing.nav.p_in_nav,
+                                                 obs.target_in_view, obs.truth_known.points);
+  if (!plane_note.empty()) page.Paragraph(plane_note);
 
   page.Heading("Top view");
   const TopViewFigures top = TopViewSpecs(scenario, obs, result);

@@ -1,6 +1,7 @@
 #include "geoloc/harness/terrain_model.h"
 
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -63,6 +64,23 @@ double SharedPlaneErrorM(const Eigen::Vector3d& uav, const Eigen::Vector3d& goi,
   const double d = std::hypot(target.x() - uav.x(), target.y() - uav.y());
   if (!(h - dh > 0.0)) return std::numeric_limits<double>::quiet_NaN();
   return d * dh / (h - dh);
+}
+
+std::string SharedPlaneNote(const scenes::Scenario& s, const Eigen::Vector3d& uav_at_shot,
+                            bool target_in_view, bool points_known) {
+  // The paper method's target lies on the GOI's ground plane (eqs (17)-(18)):
+  // a target off that plane (terrain, a raised target) has this error by
+  // construction, whatever the calibration.
+  const double above_goi_m = s.goi.p_in_nav.z() - s.target.p_in_nav.z();
+  if (!points_known || !target_in_view || !(std::abs(above_goi_m) > 1e-3)) return "";
+  const double e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, s.target.p_in_nav);
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(2)
+    << "Shared ground plane (eqs (17)-(18)): the target stands " << above_goi_m
+    << " m above the GOI; the paper method puts it on the GOI's plane, " << e
+    << " m horizontally beyond the target as seen from the shot pose (the error this assumption "
+       "predicts; the terrain baseline casts onto the scenario's terrain).";
+  return o.str();
 }
 
 }  // namespace geoloc::harness

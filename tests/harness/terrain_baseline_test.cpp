@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -101,6 +102,21 @@ TEST(SharedPlaneError, IsTheRaysMeetingWithTheGoiPlane) {
     EXPECT_NEAR(SharedPlaneErrorM(uav, goi, target), beyond, 1e-9) << up;
   }
   EXPECT_TRUE(std::isnan(SharedPlaneErrorM(uav, goi, Eigen::Vector3d(58, 5, -50))));
+}
+
+TEST(SharedPlaneError, ReportsSayItOnlyWhenTheTargetLeavesTheGoisPlane) {
+  scenes::Scenario s = OnTiltedPlane(0.0);
+  const Eigen::Vector3d uav(-40, 3, -45);
+  EXPECT_EQ(SharedPlaneNote(s, uav, true, true), "");  // both at down 0
+  s.target.p_in_nav.z() = -5.0;
+  const std::string note = SharedPlaneNote(s, uav, true, true);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "%.2f m horizontally beyond",
+                SharedPlaneErrorM(uav, s.goi.p_in_nav, s.target.p_in_nav));
+  EXPECT_NE(note.find("the target stands 5.00 m above the GOI"), std::string::npos) << note;
+  EXPECT_NE(note.find(expected), std::string::npos) << note;
+  EXPECT_EQ(SharedPlaneNote(s, uav, false, true), "");  // not in view at the shot
+  EXPECT_EQ(SharedPlaneNote(s, uav, true, false), "");  // no truth
 }
 
 }  // namespace

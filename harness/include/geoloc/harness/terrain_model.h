@@ -3,6 +3,7 @@
 // (scenes/terrain.h is the truth; this picks the model each consumer gets).
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 
 #include "geoloc/estimator/terrain_geolocation.h"
 #include "geoloc/scenes/scenario.h"
@@ -30,5 +31,11 @@ estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario)
 // height above the GOI's plane. NaN when the UAV is not above the target.
 double SharedPlaneErrorM(const Eigen::Vector3d& uav_in_nav, const Eigen::Vector3d& goi_in_nav,
                          const Eigen::Vector3d& target_in_nav);
+
+// report.md's and report.html's sentence on it: "" when the target shares
+// the GOI's plane (within 1 mm), was not in view at the shot, or the truth
+// is unknown (`points_known` false); `uav_at_shot` is the shot's pose.
+std::string SharedPlaneNote(const scenes::Scenario& scenario, const Eigen::Vector3d& uav_at_shot,
+                            bool target_in_view, bool points_known);
 
 }  // namespace geoloc::harness
