@@ -192,8 +192,7 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     md << "No target truth: the table gives the estimates (NED metres from the origin), "
           "unscored.\n";
   }
-  const std::string plane_note =
-      SharedPlaneNote(scenario, obs.target_bearing.nav.p_in_nav, obs.target_in_view, known.points);
+  const std::string plane_note = SharedPlaneNote(scenario, obs);
   if (!plane_note.empty()) md << plane_note << "\n";
   out.report_md = md.str();
   return out;

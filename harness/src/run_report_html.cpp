@@ -179,8 +179,7 @@ std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& 
                  "; single shot at t = " + FixedText(obs.target_shot_time_s, 2) + " s.");
   page.Heading("Estimates");
   page.Table(MethodTableHeader(obs.truth_known), MethodTableRows(result, obs.truth_known));
-  const std::string plane_note = SharedPlaneNote(scenario, obs.target_bearing.nav.p_in_nav,
-                                                 obs.target_in_view, obs.truth_known.points);
+  const std::string plane_note = SharedPlaneNote(scenario, obs);
   if (!plane_note.empty()) page.Paragraph(plane_note);
 
   page.Heading("Top view");

@@ -66,13 +66,24 @@ double SharedPlaneErrorM(const Eigen::Vector3d& uav, const Eigen::Vector3d& goi,
   return d * dh / (h - dh);
 }
 
-std::string SharedPlaneNote(const scenes::Scenario& s, const Eigen::Vector3d& uav_at_shot,
-                            bool target_in_view, bool points_known) {
+std::string SharedPlaneNote(const scenes::Scenario& s, const Observations& obs) {
   // The paper method's target lies on the GOI's ground plane (eqs (17)-(18)):
   // a target off that plane (terrain, a raised target) has this error by
   // construction, whatever the calibration.
+  Eigen::Vector3d uav_at_shot = obs.target_bearing.nav.p_in_nav;
+  if (obs.truth_known.camera_pose) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const FrameObservation& f : obs.frames) {
+      if (std::abs(f.time_s - obs.target_shot_time_s) < best) {
+        best = std::abs(f.time_s - obs.target_shot_time_s);
+        uav_at_shot = f.truth.p_in_nav;
+      }
+    }
+  }
   const double above_goi_m = s.goi.p_in_nav.z() - s.target.p_in_nav.z();
-  if (!points_known || !target_in_view || !(std::abs(above_goi_m) > 1e-3)) return "";
+  if (!obs.truth_known.points || !obs.target_in_view || !(std::abs(above_goi_m) > 1e-3)) {
+    return "";
+  }
   const double e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, s.target.p_in_nav);
   std::ostringstream o;
   o << std::fixed << std::setprecision(2)

@@ -104,19 +104,51 @@ TEST(SharedPlaneError, IsTheRaysMeetingWithTheGoiPlane) {
   EXPECT_TRUE(std::isnan(SharedPlaneErrorM(uav, goi, Eigen::Vector3d(58, 5, -50))));
 }
 
+// The formula against the estimator: noise free, the paper method's
+// horizontal error for a target 3 m above the GOI is the predicted one.
+TEST(SharedPlaneError, IsThePaperMethodsNoiseFreeHorizontalError) {
+  const scenes::Scenario s = scenes::LoadScenarioFromString(
+      PaperText(), std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/overflight.yaml",
+      {"sensors.sigma_horizontal_m=0", "sensors.sigma_baro_m=0", "sensors.sigma_yaw_deg=0",
+       "sensors.sigma_pitch_deg=0", "sensors.sigma_roll_deg=0", "sensors.sigma_px=0",
+       "target.down_m=-3", "estimator.methods=[paper]", "estimator.linearization=iterated"});
+  MonteCarloOptions o;
+  o.runs = 1;
+  const MonteCarloResult r = RunMonteCarlo(s, o);
+  const MethodStats* m = r.Find("paper");
+  ASSERT_TRUE(m && m->succeeded == 1);
+  const double predicted = SharedPlaneErrorM(ShotCamera(s), s.goi.p_in_nav, s.target.p_in_nav);
+  std::printf("[shared plane] paper horizontal error %.6f m, predicted %.6f m\n",
+              std::hypot(m->north_m.mean, m->east_m.mean), predicted);
+  EXPECT_NEAR(std::hypot(m->north_m.mean, m->east_m.mean), predicted, 1e-4);
+}
+
 TEST(SharedPlaneError, ReportsSayItOnlyWhenTheTargetLeavesTheGoisPlane) {
   scenes::Scenario s = OnTiltedPlane(0.0);
   const Eigen::Vector3d uav(-40, 3, -45);
-  EXPECT_EQ(SharedPlaneNote(s, uav, true, true), "");  // both at down 0
+  Observations obs;
+  obs.target_in_view = true;
+  obs.target_shot_time_s = 32.0;
+  for (const double t : {31.75, 32.0, 32.25}) {
+    FrameObservation f;
+    f.time_s = t;
+    f.truth.p_in_nav = uav + Eigen::Vector3d(t - 32.0, 0, 0);
+    obs.frames.push_back(f);
+  }
+  obs.target_bearing.nav.p_in_nav = uav + Eigen::Vector3d(3, -2, 1);  // measured: noisy
+  EXPECT_EQ(SharedPlaneNote(s, obs), "");                             // both at down 0
   s.target.p_in_nav.z() = -5.0;
-  const std::string note = SharedPlaneNote(s, uav, true, true);
-  char expected[64];
+  const std::string note = SharedPlaneNote(s, obs);
+  char expected[64];  // from the true position at the shot frame
   std::snprintf(expected, sizeof expected, "%.2f m horizontally beyond",
                 SharedPlaneErrorM(uav, s.goi.p_in_nav, s.target.p_in_nav));
   EXPECT_NE(note.find("the target stands 5.00 m above the GOI"), std::string::npos) << note;
-  EXPECT_NE(note.find(expected), std::string::npos) << note;
-  EXPECT_EQ(SharedPlaneNote(s, uav, false, true), "");  // not in view at the shot
-  EXPECT_EQ(SharedPlaneNote(s, uav, true, false), "");  // no truth
+  EXPECT_NE(note.find(expected), std::string::npos) << note << " / " << expected;
+  obs.target_in_view = false;
+  EXPECT_EQ(SharedPlaneNote(s, obs), "");  // not in view at the shot
+  obs.target_in_view = true;
+  obs.truth_known.points = false;
+  EXPECT_EQ(SharedPlaneNote(s, obs), "");  // no truth
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "geoloc/estimator/terrain_geolocation.h"
+#include "geoloc/harness/evaluation.h"
 #include "geoloc/scenes/scenario.h"
 #include "geoloc/scenes/terrain.h"
 
@@ -34,8 +35,8 @@ double SharedPlaneErrorM(const Eigen::Vector3d& uav_in_nav, const Eigen::Vector3
 
 // report.md's and report.html's sentence on it: "" when the target shares
 // the GOI's plane (within 1 mm), was not in view at the shot, or the truth
-// is unknown (`points_known` false); `uav_at_shot` is the shot's pose.
-std::string SharedPlaneNote(const scenes::Scenario& scenario, const Eigen::Vector3d& uav_at_shot,
-                            bool target_in_view, bool points_known);
+// is unknown. Seen from the true UAV position at the shot frame (the
+// measured one when the run knows no camera pose).
+std::string SharedPlaneNote(const scenes::Scenario& scenario, const Observations& obs);
 
 }  // namespace geoloc::harness
