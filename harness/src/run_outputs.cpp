@@ -12,6 +12,7 @@
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/geodetic.h"
+#include "geoloc/harness/terrain_model.h"
 
 namespace geoloc::harness {
 namespace {
@@ -191,6 +192,8 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     md << "No target truth: the table gives the estimates (NED metres from the origin), "
           "unscored.\n";
   }
+  const std::string plane_note = SharedPlaneNote(scenario, obs);
+  if (!plane_note.empty()) md << plane_note << "\n";
   out.report_md = md.str();
   return out;
 }
