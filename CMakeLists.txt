@@ -14,6 +14,7 @@ option(GEOLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(GEOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GEOLOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GEOLOC_FUZZ "Build the libFuzzer targets in fuzz/ (clang++; the fuzz preset)" OFF)
+option(GEOLOC_MPI "Build the MPI studies (geoloc_distributed) when MPI is found" ON)
 
 # Position-independent code throughout: our static libraries are linked
 # into the geoloc_imaging module as well as into the executable (app/). No
@@ -60,6 +61,9 @@ add_subdirectory(estimator)
 add_subdirectory(scenes)
 add_subdirectory(renderer)
 add_subdirectory(harness)
+if(GEOLOC_HAVE_MPI)
+  add_subdirectory(distributed)
+endif()
 add_subdirectory(app)
 include(cmake/Install.cmake)
 

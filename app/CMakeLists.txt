@@ -9,8 +9,15 @@
 #    Embree, OSMesa, OpenImageIO, AprilTag and OpenCV. It exports one
 #    symbol, geoloc_imaging_module_v1; the rest is hidden.
 add_executable(geoloc main.cpp montecarlo_command.cpp sweep_command.cpp budget_command.cpp
-               study_command.cpp scenario_command.cpp)
+               study_command.cpp study_session.cpp scenario_command.cpp)
 target_link_libraries(geoloc PRIVATE geoloc_harness CLI11::CLI11 ZLIB::ZLIB geoloc_warnings)
+# The studies over MPI ranks (docs/distributed.md), when CMake found MPI.
+if(TARGET geoloc_distributed)
+  target_link_libraries(geoloc PRIVATE geoloc_distributed)
+  target_compile_definitions(geoloc PRIVATE GEOLOC_HAVE_MPI=1)
+else()
+  target_compile_definitions(geoloc PRIVATE GEOLOC_HAVE_MPI=0)
+endif()
 target_compile_definitions(geoloc PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # geoloc/version.h: configure_file'd by the top-level CMakeLists.txt.
 target_include_directories(geoloc PRIVATE ${PROJECT_BINARY_DIR}/generated)

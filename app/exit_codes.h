@@ -13,6 +13,7 @@ inline constexpr int kExitOutput = 5;       // an output could not be written (d
 inline constexpr int kExitExpectation = 6;  // `run`/`estimate --expect`: an expectation failed
 inline constexpr int kExitMissingPart = 7;  // geoloc_imaging.so missing or not this build's
 inline constexpr int kExitInfeasible = 8;   // `scenario check`: the geometry cannot work
+inline constexpr int kExitRankFailed = 9;  // a rank of an MPI study failed; resumable with --resume
 inline constexpr int kExitInterrupted = 130;  // stopped by SIGINT/SIGTERM; resumable with --resume
 
 inline constexpr const char* kExitCodesHelp =
@@ -20,6 +21,7 @@ inline constexpr const char* kExitCodesHelp =
     "field or option; the message names it); 3 estimation failed; 4 a `check` bound failed; "
     "5 an output could not be written; 6 an --expect expectation failed; 7 a part of geoloc is "
     "missing (the image module; the message names the path); 8 `scenario check`: the scenario "
-    "cannot work (a warning says what to change); 130 interrupted (resume with --resume).";
+    "cannot work (a warning says what to change); 9 a rank of an MPI study failed (the message "
+    "names it and its runs; resume with --resume); 130 interrupted (resume with --resume).";
 
 }  // namespace geoloc::app

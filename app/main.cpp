@@ -10,9 +10,11 @@
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/imaging_module.h"
+#include "geoloc/harness/run_distributor.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/version.h"
 #include "imaging_commands.h"
+#include "study_session.h"
 
 namespace {
 
@@ -92,6 +94,12 @@ int main(int argc, char** argv) {
   } catch (const geoloc::harness::ImagingModuleError& e) {  // a rendered montecarlo, sweep, budget
     std::cerr << "geoloc: " << e.what() << "\n";
     return kExitMissingPart;
+  } catch (const MissingMpiError& e) {  // started by mpirun or srun, built without MPI
+    std::cerr << e.what() << "\n";
+    return kExitMissingPart;
+  } catch (const geoloc::harness::DistributedError& e) {
+    std::cerr << "geoloc: " << e.what() << "\n";
+    return kExitRankFailed;
   } catch (const geoloc::harness::OutputPathError& e) {
     std::cerr << "geoloc: " << e.what() << "\n";
     return kExitBadInput;

@@ -11,11 +11,13 @@
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
 #include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/monte_carlo_run.h"
 #include "geoloc/harness/report.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "input_paths.h"
 #include "interrupt.h"
 #include "progress.h"
+#include "study_session.h"
 
 namespace geoloc::app {
 namespace {
@@ -57,7 +59,27 @@ std::string ResumeCommand(const MonteCarloArgs& a) {
   return CommandLine() + (a.resume ? "" : " --resume");
 }
 
+// A rank other than 0 of an MPI job: computes the runs rank 0 hands out,
+// from the same scenario and options; writes nothing.
+int ServeRuns(const MonteCarloArgs& a, StudySession& session) {
+  return session.Serve(
+      [&a] {
+        const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
+        if (const std::string bad = a.options.Check(); !bad.empty()) {
+          throw scenes::InputError(bad);
+        }
+        const auto run = std::make_shared<const harness::MonteCarloRun>(scenario, a.options);
+        RankPlan plan;
+        plan.compute = [run](int, int i) { return (*run)(i); };
+        plan.slots = run->rendered() ? 1 : ResolvedThreads(a.options.threads);
+        return plan;
+      },
+      InstallInterruptHandler());
+}
+
 int Run(const MonteCarloArgs& a) {
+  StudySession session("geoloc montecarlo");
+  if (!session.coordinator()) return ServeRuns(a, session);
   const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
   if (const std::string bad = a.options.Check(); !bad.empty()) {
     std::cerr << "geoloc montecarlo: " << bad << "\n";
@@ -88,6 +110,7 @@ int Run(const MonteCarloArgs& a) {
   options.study = StudyKey(a);
   options.resume = a.resume;
   options.stop = InstallInterruptHandler();
+  options.distributor = session.distributor();
   if (!options.journal_path.empty()) {  // from here on, Ctrl-C loses nothing
     std::cerr << "geoloc montecarlo: journal " << options.journal_path
               << (a.resume ? " (resuming)" : "") << "\n";
@@ -95,7 +118,19 @@ int Run(const MonteCarloArgs& a) {
 
   Progress progress(options.runs, "runs");
   options.on_run = [&progress](int done) { progress.Update(done); };
-  const harness::MonteCarloResult result = harness::RunMonteCarlo(scenario, options);
+  harness::MonteCarloResult result;
+  try {
+    result = harness::RunMonteCarlo(scenario, options);
+  } catch (const harness::DistributedError& e) {
+    std::cerr << "geoloc montecarlo: " << e.what() << "; ";
+    if (options.journal_path.empty()) {
+      std::cerr << "no journal was kept, so nothing can be resumed\n";
+    } else {
+      std::cerr << "every finished run is in " << options.journal_path
+                << "; resume with: " << ResumeCommand(a) << "\n";
+    }
+    return kExitRankFailed;
+  }
   if (result.journal_dropped > 0) {
     std::cerr << "geoloc montecarlo: " << result.journal_dropped
               << " damaged journal record(s) dropped and recomputed\n";

@@ -1,16 +1,21 @@
 #include "study_command.h"
 
 #include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 
 #include "exit_codes.h"
 #include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/monte_carlo_run.h"
 #include "geoloc/harness/study_report.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
 #include "input_paths.h"
 #include "interrupt.h"
 #include "study_progress.h"
+#include "study_session.h"
 
 namespace geoloc::app {
 
@@ -57,8 +62,61 @@ std::string StudyReport(const harness::StudyResult& r, const nlohmann::json& stu
   return harness::StudyReportHtml(study, run);
 }
 
+namespace {
+
+// A rank other than 0 of an MPI job: computes the runs of the points rank 0
+// hands out (task i: point i), from the same scenario, points and options.
+int ServeRuns(const StudyArgs& a, const StudyCommand& c, StudySession& session) {
+  return session.Serve(
+      [&a, &c] {
+        const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
+        harness::StudyOptions options = a.options;
+        options.command = c.name;
+        if (const std::string bad = options.Check(); !bad.empty()) {
+          throw scenes::InputError(bad);
+        }
+        const std::vector<harness::StudyPoint> points = c.points(scenario);
+        const auto scenarios = std::make_shared<const std::vector<scenes::Scenario>>(
+            harness::LoadStudyPoints(a.scenario_path, a.overrides.All(), c.axes, points));
+        // Each point's run maker, made when its first run comes (a rendered
+        // one loads the image module).
+        struct Points {
+          std::mutex mutex;
+          std::map<int, std::shared_ptr<const harness::MonteCarloRun>> made;
+        };
+        const auto made = std::make_shared<Points>();
+        bool rendered = false;
+        for (const harness::StudyPoint& p : points) rendered = rendered || p.mode == "rendered";
+        RankPlan plan;
+        plan.compute = [made, scenarios, points, options](int task, int run) {
+          if (task < 0 || static_cast<size_t>(task) >= points.size()) {
+            throw std::runtime_error("rank 0 handed out point " + std::to_string(task) + " of " +
+                                     std::to_string(points.size()));
+          }
+          std::shared_ptr<const harness::MonteCarloRun> maker;
+          {
+            const std::lock_guard<std::mutex> lock(made->mutex);
+            std::shared_ptr<const harness::MonteCarloRun>& m = made->made[task];
+            if (!m) {
+              m = std::make_shared<const harness::MonteCarloRun>(
+                  (*scenarios)[task], harness::StudyPointOptions(options, points[task]));
+            }
+            maker = m;
+          }
+          return (*maker)(run);
+        };
+        plan.slots = rendered ? 1 : ResolvedThreads(options.threads);
+        return plan;
+      },
+      InstallInterruptHandler());
+}
+
+}  // namespace
+
 int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
   const std::string who = "geoloc " + c.name;
+  StudySession session(who);
+  if (!session.coordinator()) return ServeRuns(a, c, session);
   const scenes::Scenario scenario = scenes::LoadScenario(a.scenario_path, a.overrides.All());
   harness::StudyOptions options = a.options;
   options.command = c.name;
@@ -105,14 +163,26 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
   harness::StagedDirectory staged(a.out_dir, c.marker, "--out");
   options.resume = a.resume;
   options.stop = InstallInterruptHandler();
+  options.distributor = session.distributor();
   if (!options.journal_dir.empty()) {  // from here on, Ctrl-C loses nothing
     std::cerr << who << ": journal " << options.journal_dir << (a.resume ? " (resuming)" : "")
               << "\n";
   }
   StudyProgress progress;
   options.on_progress = [&progress](const harness::StudyProgress& p) { progress.Update(p); };
-  const harness::StudyResult result =
-      harness::RunStudy(a.scenario_path, a.overrides.All(), c.axes, points, options);
+  harness::StudyResult result;
+  try {
+    result = harness::RunStudy(a.scenario_path, a.overrides.All(), c.axes, points, options);
+  } catch (const harness::DistributedError& e) {
+    std::cerr << who << ": " << e.what() << "; ";
+    if (options.journal_dir.empty()) {
+      std::cerr << "no journal was kept, so nothing can be resumed\n";
+    } else {
+      std::cerr << "every finished point and run is in " << options.journal_dir
+                << "; resume with: " << CommandLine() << (a.resume ? "" : " --resume") << "\n";
+    }
+    return kExitRankFailed;
+  }
   if (result.journal_dropped > 0) {
     std::cerr << who << ": " << result.journal_dropped
               << " damaged journal record(s) dropped and recomputed\n";

@@ -18,6 +18,21 @@ find_package(Ceres REQUIRED)                                      # Ceres::ceres
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)                                       # ZLIB::ZLIB (crc32 of journal records)
 
+# MPI (optional): studies over the ranks of an MPI job (distributed/,
+# docs/distributed.md). OpenMPI from Debian: openmpi-bin libopenmpi-dev.
+set(GEOLOC_HAVE_MPI OFF)
+if(GEOLOC_MPI)
+  find_package(MPI COMPONENTS CXX)                                # MPI::MPI_CXX
+  if(MPI_CXX_FOUND)
+    set(GEOLOC_HAVE_MPI ON)
+    message(STATUS "MPI found: studies run over mpirun (MPI ${MPI_CXX_VERSION})")
+  else()
+    message(STATUS "MPI not found: studies run in one process (install openmpi-bin "
+                   "libopenmpi-dev and configure again for mpirun)")
+  endif()
+endif()
+find_program(GEOLOC_MPIEXEC NAMES mpirun mpiexec)
+
 # GeographicLib ships a Find module but no config on Debian.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)                              # ${GeographicLib_LIBRARIES}

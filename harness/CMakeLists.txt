@@ -25,6 +25,7 @@ add_library(geoloc_harness
   src/imaging_module.cpp
   src/journal_checksum.cpp
   src/monte_carlo.cpp
+  src/monte_carlo_run.cpp  # one run, as every process of a distributed study computes it
   src/report.cpp
   src/run_journal.cpp
   src/run_outputs.cpp

@@ -112,6 +112,23 @@ add_test(NAME geoloc_cli_sweep
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep ${sweep_scenario})
 set_tests_properties(geoloc_cli_sweep PROPERTIES TIMEOUT 600)
 
+# Studies over MPI ranks (issue 15): mpirun -n 2 against one process (a
+# synthetic and a rendered Monte Carlo, a sweep) byte for byte, SIGKILL of
+# a rank then --resume, a rank that throws (about 40 s in a release build).
+# A build without MPI checks instead that mpirun gets a clear refusal.
+if(GEOLOC_MPIEXEC)
+  if(TARGET geoloc_distributed)
+    set(mpi_test_mode distributed)
+  else()
+    set(mpi_test_mode refused)
+  endif()
+  add_test(NAME geoloc_cli_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:geoloc>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi ${GEOLOC_MPIEXEC}
+                   ${mpi_test_mode})
+  set_tests_properties(geoloc_cli_mpi PROPERTIES TIMEOUT 600)
+endif()
+
 # report.html in headless Chromium (web/check_report.mjs): no console
 # error, nothing loaded off the file, every figure drawn with the marks the
 # other outputs' data points call for (about 90 s in a release build).

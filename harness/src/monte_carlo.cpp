@@ -13,7 +13,8 @@
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
-#include "geoloc/harness/imaging_module.h"
+#include "geoloc/harness/monte_carlo_run.h"
+#include "geoloc/harness/run_distributor.h"
 #include "geoloc/harness/run_journal.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -166,74 +167,69 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       }
     }
   }
-  if (rendered && !scenario.has_world) {
-    throw scenes::InputError(
-        (scenario.source_path.empty() ? std::string("scenario") : scenario.source_path) +
-        ": --mode rendered needs a `world:` block with the GOI's and the target's tags "
-        "(docs/scenario-format.md); use --mode synthetic for analytic projection");
-  }
-  // The image module, loaded before the first run: a missing module is the
-  // command's error (ImagingModuleError), not a failure of every run.
-  const ImagingModule* imaging = rendered ? &Imaging() : nullptr;
-  scenes::Scenario rendered_scenario = scenario;  // with the study's region resolved
-  rendered_scenario.render.region = RenderedStudyRegion(scenario);
-  if (rendered) out.render_region = rendered_scenario.render.region;
-  // One run, whatever it throws: a run's failure is a counted outcome, and
-  // an exception must never escape a worker thread (std::terminate).
-  auto compute = [&](int i) {
-    RunRecord r;
-    r.run_index = static_cast<std::uint64_t>(i);
-    try {
-      if (rendered) {
-        const std::unique_ptr<ObservationSource> source = imaging->make_rendered_source(
-            rendered_scenario, options.seed, r.run_index, options.threads);
-        const Observations obs = CollectObservations(scenario, *source);
-        r.detection = SummarizeDetections(obs);
-        r.result = EstimateAndScore(scenario, obs, r.run_index, options.joint_methods);
-      } else {
-        r.result = RunSynthetic(scenario, options.seed, r.run_index, options.joint_methods);
-      }
-      return r;
-    } catch (const scenes::InputError& e) {
-      r.failure_cause = "bad_input";
-      r.failure_message = e.what();
-    } catch (const std::bad_alloc&) {
-      r.failure_cause = "out_of_memory";
-      r.failure_message = "out of memory";
-    } catch (const std::exception& e) {
-      r.failure_cause = "internal_error";
-      r.failure_message = e.what();
-    } catch (...) {
-      r.failure_cause = "internal_error";
-      r.failure_message = "unknown exception";
-    }
-    r.failed = true;
-    r.result = RunResult{};
-    return r;
-  };
+  const MonteCarloRun compute(scenario, options);
+  if (rendered) out.render_region = RenderedStudyRegion(scenario);
   std::atomic<int> finished{out.runs_resumed};
   std::atomic<int> computed{0};
   if (options.on_run && out.runs_resumed > 0) options.on_run(out.runs_resumed);
-  auto stopped = [&] { return options.stop && options.stop->load(); };
+  std::atomic<bool> halted{false};  // another process failed: claim no more
+  auto stopped = [&] { return (options.stop && options.stop->load()) || halted.load(); };
   std::atomic<int> next{0};
+  // The next run to compute, skipping those from the journal; -1 when none
+  // is left or the study is stopping. The local threads and the distributor
+  // (the other processes) take runs from here alike.
+  auto claim = [&]() -> int {
+    for (int i = next++; i < options.runs; i = next++) {
+      if (stopped()) return -1;
+      if (!records[i]) return i;
+    }
+    return -1;
+  };
   std::mutex journal_error_mutex;
   std::exception_ptr journal_error;
-  auto worker = [&] {
-    for (int i = next++; i < options.runs && !stopped(); i = next++) {
-      if (records[i]) continue;  // from the journal
-      RunRecord r = compute(i);
-      try {
-        if (journal) journal->Append(r);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(journal_error_mutex);
-        if (!journal_error) journal_error = std::current_exception();
-      }
-      records[i] = std::move(r);
-      ++computed;
-      const int done = ++finished;
-      if (options.on_run) options.on_run(done);
+  // A finished run, from this process or another: journaled as it arrives
+  // (a kill loses only the runs in flight), kept by its index.
+  auto finish = [&](RunRecord r) {
+    try {
+      if (journal) journal->Append(r);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(journal_error_mutex);
+      if (!journal_error) journal_error = std::current_exception();
     }
+    const size_t i = r.run_index;
+    records[i] = std::move(r);
+    ++computed;
+    const int done = ++finished;
+    if (options.on_run) options.on_run(done);
   };
+  auto worker = [&] {
+    for (int i = claim(); i >= 0; i = claim()) finish(compute(i));
+  };
+  // The other processes, served from a thread of their own while this
+  // process's threads compute.
+  std::exception_ptr remote_error;
+  std::thread serving;
+  if (options.distributor) {
+    RunQueue queue;
+    queue.claim = claim;
+    queue.exhausted = [&] { return stopped() || next.load() >= options.runs; };
+    queue.deliver = [&](RunRecord r) {
+      if (r.run_index >= records.size() || records[r.run_index]) {
+        throw DistributedError("a process returned run " + std::to_string(r.run_index) +
+                               ", which was not handed out");
+      }
+      finish(std::move(r));
+    };
+    queue.halt = [&] { halted = true; };
+    serving = std::thread([&, queue] {
+      try {
+        options.distributor->Serve(options.task, queue);
+      } catch (...) {
+        remote_error = std::current_exception();
+        halted = true;
+      }
+    });
+  }
   // Rendered runs go one after another (the renderer's threads work inside
   // a frame); synthetic runs in parallel.
   const int threads =
@@ -246,7 +242,12 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (serving.joinable()) serving.join();
   if (journal_error) std::rethrow_exception(journal_error);
+  if (remote_error) {  // every run that came back is journaled: sync it, then report
+    if (journal) journal->Sync();
+    std::rethrow_exception(remote_error);
+  }
   if (journal) journal->Sync();
   out.runs_computed = computed;
   out.runs_finished = finished;

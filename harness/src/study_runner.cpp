@@ -101,6 +101,16 @@ std::vector<scenes::Scenario> LoadStudyPoints(const std::string& scenario_path,
   return LoadPoints(ReadScenarioText(scenario_path), scenario_path, overrides, axes, points);
 }
 
+MonteCarloOptions StudyPointOptions(const StudyOptions& options, const StudyPoint& point) {
+  MonteCarloOptions mc;
+  mc.runs = options.runs;
+  mc.seed = options.seed;  // the same run seeds at every point
+  mc.threads = options.threads;
+  mc.mode = point.mode;
+  mc.joint_methods = options.joint_methods;
+  return mc;
+}
+
 std::string StudyOptions::Check() const {
   if (command != "sweep" && command != "budget") {
     return "StudyOptions.command must be sweep or budget (got '" + command + "')";
@@ -189,13 +199,10 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
     const auto point_start = std::chrono::steady_clock::now();
     std::vector<std::string> sets = overrides;
     sets.insert(sets.end(), p.overrides.begin(), p.overrides.end());
-    MonteCarloOptions mc;
-    mc.runs = options.runs;
-    mc.seed = options.seed;  // the same run seeds at every point
-    mc.threads = options.threads;
-    mc.mode = p.mode;
+    MonteCarloOptions mc = StudyPointOptions(options, p);
     mc.stop = options.stop;
-    mc.joint_methods = options.joint_methods;
+    mc.distributor = options.distributor;
+    mc.task = static_cast<int>(i);
     if (!dir.empty()) {
       mc.journal_path = study::PointFile(dir, i, "journal");
       mc.study = {{"command", options.command + "_point"},

@@ -18,6 +18,8 @@
 
 namespace geoloc::harness {
 
+class RunDistributor;
+
 struct MonteCarloOptions {
   int runs = 100;          // Monte Carlo runs (the paper: 100)
   std::uint64_t seed = 1;  // base seed; run i draws from (seed, i)
@@ -43,6 +45,12 @@ struct MonteCarloOptions {
   // defaults. Not part of `study`: a caller that changes them must not
   // resume a journal written with others.
   JointMethodOptions joint_methods;
+  // Other processes to share the runs with (run_distributor.h; the MPI ranks
+  // of a distributed study), or null: this process alone. Not part of
+  // `study`: the results are the same bytes either way. `task` names this
+  // Monte Carlo to them (a study's point index).
+  RunDistributor* distributor = nullptr;
+  int task = 0;
   std::string Check() const;  // empty when valid; names the fields, not CLI flags
 };
 

@@ -81,6 +81,9 @@ struct StudyOptions {
   // When set and true (a signal handler sets it), no new run starts; the
   // runs in flight finish and are journaled, and the result is interrupted.
   const std::atomic<bool>* stop = nullptr;
+  // Other processes to share every point's runs with (run_distributor.h),
+  // or null; point i is their task i. The outputs are the same bytes.
+  RunDistributor* distributor = nullptr;
   // Called after each run and point (from worker threads: the callee
   // serialises).
   std::function<void(const StudyProgress&)> on_progress;
@@ -113,6 +116,11 @@ struct StudyResult {
   int points_reused = 0;             // finished points read back from the journal directory
   int journal_dropped = 0;           // damaged records dropped (and recomputed)
 };
+
+// The Monte Carlo options of a point (no journal, progress or stop): its
+// mode and the study's runs, seed, threads and solver settings. RunStudy
+// runs each point with these, and so does every process it shares runs with.
+MonteCarloOptions StudyPointOptions(const StudyOptions& options, const StudyPoint& point);
 
 // Loads and checks every point's scenario, as RunStudy does before its first
 // run: throws scenes::InputError naming the point and its overrides (and for
