@@ -13,6 +13,9 @@ PACKAGES=(
   libgeographiclib-dev libyaml-cpp-dev libcli11-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev                              # crc32 of the study journal's records
+  # studies over MPI ranks (geoloc_distributed, docs/distributed.md): mpirun and the
+  # headers/libraries CMake's find_package(MPI) finds; without them geoloc runs studies in one process
+  openmpi-bin libopenmpi-dev
   # scripts/fuzz.sh: clang++ 14 builds the libFuzzer targets (fuzz/); libFuzzer's
   # runtime (libclang_rt.fuzzer) is in libclang-rt-14-dev, which clang only recommends
   clang libclang-rt-14-dev
