@@ -37,7 +37,7 @@ namespace {
 using namespace geoloc;
 namespace fs = std::filesystem;
 
-constexpr int kRenderedRuns = 16;
+constexpr int kRenderedRuns = 32;
 const char* const kLight[] = {"render.spp=1", "camera.frame_rate_hz=2"};
 
 std::string Tags() { return std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml"; }

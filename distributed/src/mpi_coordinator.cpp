@@ -77,6 +77,7 @@ void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
   std::map<Slot, int> in_flight;  // the run each busy slot computes
   std::string failure;
   bool exhausted = false;
+  protocol::Backoff backoff;
   for (;;) {
     while (!exhausted && !waiting_.empty()) {
       const int run = queue.claim();
@@ -94,9 +95,10 @@ void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
     if (exhausted && in_flight.empty()) break;
     Message m;
     if (!Poll(&m)) {
-      protocol::Pause();
+      backoff.Pause();
       continue;
     }
+    backoff.Reset();
     const Slot s{m.rank, m.slot};
     if (m.tag == protocol::kTagRequest) {
       if (failed_ranks_.count(m.rank)) {
@@ -155,6 +157,7 @@ void MpiJob::Coordinator::Finish() {
     }
     return true;
   };
+  protocol::Backoff backoff;
   for (;;) {
     while (!waiting_.empty()) {
       Quit(waiting_.front());
@@ -163,9 +166,10 @@ void MpiJob::Coordinator::Finish() {
     if (all_done()) return;
     Message m;
     if (!Poll(&m)) {
-      protocol::Pause();
+      backoff.Pause();
       continue;
     }
+    backoff.Reset();
     if (m.tag == protocol::kTagRequest) {
       waiting_.push_back({m.rank, m.slot});
     } else if (m.tag == protocol::kTagResult) {

@@ -1,5 +1,6 @@
 #include "mpi_protocol.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -14,7 +15,10 @@ void Check(int result, const char* what) {
   throw std::runtime_error(std::string(what) + " failed: " + std::string(text, length));
 }
 
-void Pause() { std::this_thread::sleep_for(std::chrono::microseconds(kPollMicroseconds)); }
+void Backoff::Pause() {
+  std::this_thread::sleep_for(std::chrono::microseconds(us_));
+  us_ = std::min(2 * us_, kPollMaxMicroseconds);
+}
 
 void Send(const std::string& text, int rank, int tag) {
   if (text.size() > static_cast<size_t>(kMaxMessageBytes)) {
@@ -25,10 +29,11 @@ void Send(const std::string& text, int rank, int tag) {
   Check(MPI_Isend(text.data(), static_cast<int>(text.size()), MPI_CHAR, rank, tag, MPI_COMM_WORLD,
                   &request),
         "MPI_Isend");
+  Backoff backoff;
   for (int done = 0;;) {
     Check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), "MPI_Test");
     if (done) return;
-    Pause();
+    backoff.Pause();
   }
 }
 

@@ -8,7 +8,7 @@
 //   worker -> 0, kTagError:   "SLOT\n" + message: the rank stops (SLOT -1:
 //                             before it served); the slot's run is lost.
 //   0 -> worker, kTagWork + SLOT: "TASK RUN": compute it; RUN -1: stop.
-// Waiting polls (MPI_Iprobe, then a short sleep) rather than blocking in
+// Waiting polls (MPI_Iprobe, then a sleep that backs off) rather than blocking in
 // MPI: a blocked OpenMPI receive spins on a core the runs need.
 #include <mpi.h>
 
@@ -23,7 +23,12 @@ inline constexpr int kTagWork = 16;  // + slot
 inline constexpr int kMaxSlots = 1024;
 // A message longer than this is refused (a run's record is a few kB).
 inline constexpr int kMaxMessageBytes = 64 << 20;
-inline constexpr int kPollMicroseconds = 200;
+// Polls back off from kPollMinMicroseconds to kPollMaxMicroseconds while
+// nothing comes: a rendered run takes ~0.4 s, so 5 ms of latency costs ~1%,
+// and a thread that wakes every 0.2 ms takes a loaded core's time from the
+// runs (measured: docs/distributed.md).
+inline constexpr int kPollMinMicroseconds = 50;
+inline constexpr int kPollMaxMicroseconds = 5000;
 
 // Throws std::runtime_error naming `what` when an MPI call fails.
 void Check(int mpi_result, const char* what);
@@ -32,6 +37,15 @@ void Send(const std::string& text, int rank, int tag);
 // The next message from `source` (MPI_ANY_SOURCE) with `tag` (MPI_ANY_TAG),
 // if one is there; its source and tag in *source_out and *tag_out.
 bool TryReceive(int source, int tag, std::string* text, int* source_out, int* tag_out);
-void Pause();  // between polls
+// The wait between polls: doubles from the minimum to the maximum, and
+// starts again from the minimum after Reset() (something came).
+class Backoff {
+ public:
+  void Pause();
+  void Reset() { us_ = kPollMinMicroseconds; }
+
+ private:
+  int us_ = kPollMinMicroseconds;
+};
 
 }  // namespace geoloc::distributed::protocol

@@ -54,9 +54,10 @@ long MpiJob::Serve(const std::function<WorkerPlan()>& setup, const std::atomic<b
       link.Send(std::to_string(slot) + " " + std::to_string(plan.slots), protocol::kTagRequest);
       for (;;) {
         std::string work;
+        protocol::Backoff backoff;
         while (!link.TryReceive(protocol::kTagWork + slot, &work)) {
           if (failing) return;  // another slot failed: the rank is going
-          protocol::Pause();
+          backoff.Pause();
         }
         std::istringstream in(work);
         int task = 0, run = -1;
