@@ -37,7 +37,7 @@ namespace {
 using namespace geoloc;
 namespace fs = std::filesystem;
 
-constexpr int kRenderedRuns = 32;
+constexpr int kRenderedRuns = 96;
 const char* const kLight[] = {"render.spp=1", "camera.frame_rate_hz=2"};
 
 std::string Tags() { return std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml"; }
@@ -93,7 +93,7 @@ BENCHMARK(BM_Mpirun)
     ->ArgName("ranks")
     ->Arg(1)
     ->Arg(2)
-    ->Iterations(2)
+    ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
@@ -148,7 +148,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     const auto name = [](int ranks) {
-      return "BM_Mpirun/ranks:" + std::to_string(ranks) + "/iterations:2/real_time";
+      return "BM_Mpirun/ranks:" + std::to_string(ranks) + "/iterations:1/real_time";
     };
     for (const char* c : {"runs_per_s", "study_runs_per_s"}) {
       const std::string one = name(1) + c, two = name(2) + c;

@@ -1,5 +1,6 @@
 #include "mpi_coordinator.h"
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -74,10 +75,11 @@ std::string MpiJob::Coordinator::Fail(const Message& m, const std::map<Slot, int
 }
 
 void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
-  std::map<Slot, int> in_flight;  // the run each busy slot computes
+  std::map<Slot, int> in_flight;                                 // the run each busy slot computes
+  std::map<Slot, std::chrono::steady_clock::time_point> handed;  // when
   std::string failure;
   bool exhausted = false;
-  protocol::Backoff backoff;
+  protocol::Backoff backoff(protocol::PollCapMicroseconds(mean_run_s_));
   for (;;) {
     while (!exhausted && !waiting_.empty()) {
       const int run = queue.claim();
@@ -90,6 +92,7 @@ void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
       protocol::Send(std::to_string(task) + " " + std::to_string(run), s.rank,
                      protocol::kTagWork + s.slot);
       in_flight[s] = run;
+      handed[s] = std::chrono::steady_clock::now();
     }
     if (!exhausted && queue.exhausted()) exhausted = true;
     if (exhausted && in_flight.empty()) break;
@@ -127,6 +130,12 @@ void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
                                         std::to_string(it->second));
       }
       in_flight.erase(it);
+      // The runs' mean duration (hand-out to record) sets how long polls wait.
+      const double run_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - handed[s]).count();
+      mean_run_s_ = (mean_run_s_ * runs_timed_ + run_s) / (runs_timed_ + 1);
+      ++runs_timed_;
+      backoff.SetCap(protocol::PollCapMicroseconds(mean_run_s_));
       queue.deliver(std::move(record));
       if (!m.more) {
         ++slots_done_[m.rank];  // stopping (SIGTERM): it asks for nothing more

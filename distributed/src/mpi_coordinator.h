@@ -43,6 +43,8 @@ class MpiJob::Coordinator : public harness::RunDistributor {
   std::map<int, int> slots_of_rank_;  // from each rank's first request
   std::map<int, int> slots_done_;     // slots told to stop or retired, by rank
   std::set<int> failed_ranks_;
+  double mean_run_s_ = 0.0;  // of the runs other ranks returned, for the polls
+  long runs_timed_ = 0;
 };
 
 }  // namespace geoloc::distributed

@@ -15,9 +15,17 @@ void Check(int result, const char* what) {
   throw std::runtime_error(std::string(what) + " failed: " + std::string(text, length));
 }
 
+int PollCapMicroseconds(double run_seconds) {
+  const double us = run_seconds * 1e6 / 100.0;
+  return static_cast<int>(
+      std::clamp(us, double{kPollMinMicroseconds}, double{kPollMaxMicroseconds}));
+}
+
 void Backoff::Pause() {
   std::this_thread::sleep_for(std::chrono::microseconds(us_));
-  us_ = std::min(2 * us_, kPollMaxMicroseconds);
+  waited_us_ += us_;
+  const int cap = waited_us_ > 100L * cap_us_ ? kPollMaxMicroseconds : cap_us_;
+  us_ = std::min(2 * us_, cap);
 }
 
 void Send(const std::string& text, int rank, int tag) {

@@ -1,4 +1,5 @@
 // The ranks other than 0: compute the runs rank 0 hands out (mpi_protocol.h).
+#include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -50,11 +51,12 @@ long MpiJob::Serve(const std::function<WorkerPlan()>& setup, const std::atomic<b
   std::string error;
   auto stopping = [&] { return failing.load() || (stop && stop->load()); };
   auto slot_loop = [&](int slot) {
+    double last_run_s = 0.0;  // sets how long the polls for the next run wait
     try {
       link.Send(std::to_string(slot) + " " + std::to_string(plan.slots), protocol::kTagRequest);
       for (;;) {
         std::string work;
-        protocol::Backoff backoff;
+        protocol::Backoff backoff(protocol::PollCapMicroseconds(last_run_s));
         while (!link.TryReceive(protocol::kTagWork + slot, &work)) {
           if (failing) return;  // another slot failed: the rank is going
           backoff.Pause();
@@ -63,7 +65,9 @@ long MpiJob::Serve(const std::function<WorkerPlan()>& setup, const std::atomic<b
         int task = 0, run = -1;
         if (!(in >> task >> run)) throw std::runtime_error("rank 0 sent unreadable work");
         if (run < 0) return;  // stop
+        const auto t0 = std::chrono::steady_clock::now();
         const harness::RunRecord record = plan.compute(task, run);
+        last_run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         ++computed;
         const bool more = !stopping();
         link.Send(std::to_string(slot) + (more ? " 1\n" : " 0\n") +
