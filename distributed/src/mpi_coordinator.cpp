@@ -133,6 +133,7 @@ void MpiJob::Coordinator::Serve(int task, const harness::RunQueue& queue) {
       // The runs' mean duration (hand-out to record) sets how long polls wait.
       const double run_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - handed[s]).count();
+      handed.erase(s);
       mean_run_s_ = (mean_run_s_ * runs_timed_ + run_s) / (runs_timed_ + 1);
       ++runs_timed_;
       backoff.SetCap(protocol::PollCapMicroseconds(mean_run_s_));
