@@ -122,10 +122,16 @@ if(GEOLOC_MPIEXEC)
   else()
     set(mpi_test_mode refused)
   endif()
+  # The sanitizer build, where rendering is slow, uses a synthetic study.
+  if(GEOLOC_SANITIZE)
+    set(mpi_test_study synthetic)
+  else()
+    set(mpi_test_study rendered)
+  endif()
   add_test(NAME geoloc_cli_mpi
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:geoloc>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi ${GEOLOC_MPIEXEC}
-                   ${mpi_test_mode})
+                   ${mpi_test_mode} ${mpi_test_study})
   set_tests_properties(geoloc_cli_mpi PROPERTIES TIMEOUT 600)
 endif()
 
@@ -199,7 +205,8 @@ grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$o
 # which run the same code in-process, keep leak detection.
 if(GEOLOC_SANITIZE)
   foreach(t geoloc_cli_bad_input geoloc_cli_exports geoloc_cli_dataset geoloc_cli_interrupt
-            geoloc_cli_sweep geoloc_cli_startup geoloc_cli_scenario_check geoloc_check_tag_grid)
+            geoloc_cli_sweep geoloc_cli_startup geoloc_cli_scenario_check geoloc_check_tag_grid
+            geoloc_cli_mpi)
     if(TEST ${t})
       set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
     endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Studies over MPI ranks (issue 15, docs/distributed.md): the same bytes at
 # any scale.
-#   mpi.sh GEOLOC SOURCE_DIR WORK_DIR MPIRUN [refused]
+#   mpi.sh GEOLOC SOURCE_DIR WORK_DIR MPIRUN [distributed|refused] [rendered|synthetic]
 # 1. `mpirun -n 2 geoloc ...` against `geoloc ...` (one process): a synthetic
 #    Monte Carlo (ranks 1 and 2 x threads 1 and 2), a short rendered one and
 #    a 3-point sweep; their outputs compared with cmp (sweep.json without its
@@ -12,10 +12,12 @@
 # 3. A rank that throws (here: given a scenario that is not there, through
 #    mpirun's MPMD syntax) stops the study with exit 9 naming the rank.
 # With `refused` (a build without MPI): under mpirun the command exits 7
-# saying how to get the MPI build, and writes nothing.
+# saying how to get the MPI build, and writes nothing. With `synthetic` (the
+# sanitizer build, where rendering is slow) a synthetic loiter of 300 runs
+# stands in for the rendered study in 1b, 2 and 3.
 # As root, OpenMPI needs its run-as-root switches (set below).
 set -u
-geoloc="$1"; src="$2"; work="$3"; mpirun="$4"; what="${5:-distributed}"
+geoloc="$1"; src="$2"; work="$3"; mpirun="$4"; what="${5:-distributed}"; kind="${6:-rendered}"
 rm -rf "$work"; mkdir -p "$work"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # Two ranks on a machine of any size; no network interface is needed.
@@ -34,6 +36,12 @@ finish() {
 paper="$src/scenes/paper/overflight.yaml"
 tags="$src/scenes/tags/overflight_tags.yaml"
 light=(--set render.spp=1 --set camera.frame_rate_hz=2)
+# The study of 1b, 2 and 3: short rendered runs, or many synthetic ones.
+if [ "$kind" = rendered ]; then
+  runs=8; study=("$tags" --mode rendered --runs $runs --threads 1 "${light[@]}")
+else
+  runs=300; study=("$src/scenes/paper/loiter.yaml" --runs $runs --threads 1)
+fi
 
 if [ "$what" = refused ]; then
   "$mpirun" -n 2 "$geoloc" montecarlo "$paper" --runs 5 --json "$work/r.json" \
@@ -72,18 +80,17 @@ check "rank 1 took part" $? "$(grep rank "$work/s2t1.log")"
 [ ! -e "$work/s2t1.json.journal" ]
 check "rank 0 removed the journal once the outputs were written" $? "still there"
 
-# 1b. Rendered (8 short runs): one process, then 2 ranks of 1 thread.
-mc_rendered() { "$geoloc" montecarlo "$tags" --mode rendered --runs 8 --threads 1 "${light[@]}" "$@"; }
-mc_rendered --json "$work/r1.json" --csv "$work/r1.csv" >/dev/null 2>"$work/r1.log"
-check "rendered, one process" $? "$(tail -2 "$work/r1.log")"
-"$mpirun" -n 2 "$geoloc" montecarlo "$tags" --mode rendered --runs 8 --threads 1 "${light[@]}" \
-  --json "$work/r2.json" --csv "$work/r2.csv" >/dev/null 2>"$work/r2.log"
-check "rendered, mpirun -n 2" $? "$(tail -3 "$work/r2.log")"
-same "rendered, 2 ranks: JSON byte-identical" "$work/r1.json" "$work/r2.json"
-same "rendered, 2 ranks: CSV byte-identical" "$work/r1.csv" "$work/r2.csv"
+# 1b. The rendered study (8 short runs): one process, then 2 ranks of 1 thread.
+"$geoloc" montecarlo "${study[@]}" --json "$work/r1.json" --csv "$work/r1.csv" >/dev/null 2>"$work/r1.log"
+check "$kind, one process" $? "$(tail -2 "$work/r1.log")"
+"$mpirun" -n 2 "$geoloc" montecarlo "${study[@]}" --json "$work/r2.json" --csv "$work/r2.csv" \
+  >/dev/null 2>"$work/r2.log"
+check "$kind, mpirun -n 2" $? "$(tail -3 "$work/r2.log")"
+same "$kind, 2 ranks: JSON byte-identical" "$work/r1.json" "$work/r2.json"
+same "$kind, 2 ranks: CSV byte-identical" "$work/r1.csv" "$work/r2.csv"
 n=$(sed -n 's/.*rank 1 computed \([0-9]*\) run(s).*/\1/p' "$work/r2.log")
-[ "${n:-0}" -ge 1 ] && [ "${n:-0}" -lt 8 ]
-check "rendered: the runs were shared (rank 1 computed ${n:-none} of 8)" $? "$(grep rank "$work/r2.log")"
+[ "${n:-0}" -ge 1 ] && [ "${n:-0}" -lt $runs ]
+check "$kind: the runs were shared (rank 1 computed ${n:-none} of $runs)" $? "$(grep rank "$work/r2.log")"
 
 # 1c. A 3-point sweep: one process, then 2 ranks of 2 threads.
 sweep() {
@@ -107,12 +114,12 @@ PY
 check "sweep, 2 ranks: sweep.json the same but for execution" $? "they differ"
 
 # 2. SIGKILL of one rank mid-study, then --resume.
-# killed NAME RANK: starts the rendered study under mpirun, kills RANK once
+# killed NAME RANK: starts the study under mpirun, kills RANK once
 # two runs are journaled; the journal must hold them and mpirun must fail.
 killed() {
   local name="$1" rank="$2" out="$work/$1"
-  ("$mpirun" -n 2 "$geoloc" montecarlo "$tags" --mode rendered --runs 8 --threads 1 "${light[@]}" \
-    --json "$out.json" --csv "$out.csv" >"$out.out" 2>"$out.log") &
+  ("$mpirun" -n 2 "$geoloc" montecarlo "${study[@]}" --json "$out.json" --csv "$out.csv" \
+    >"$out.out" 2>"$out.log") &
   local job=$! waited=0
   until [ -f "$out.json.journal" ] && [ "$(wc -l <"$out.json.journal")" -ge 3 ] || [ $waited -ge 1200 ]; do
     sleep 0.05; waited=$((waited + 1))
@@ -125,19 +132,19 @@ killed() {
   echo "  $name: killed rank $rank (pid ${pid:-?}) with $held run(s) journaled; mpirun exit $rc"
   [ -n "$pid" ] && [ "$rc" -ne 0 ] && [ ! -e "$out.json" ]
   check "$name: SIGKILL of rank $rank ends the study, no output written" $? "pid ${pid:-none}, exit $rc"
-  [ "$held" -ge 2 ] && [ "$held" -lt 8 ]
+  [ "$held" -ge 2 ] && [ "$held" -lt $runs ]
   check "$name: the journal holds the finished runs ($held)" $? "$held records"
 }
 resumed() {  # resumed NAME LAUNCH...: the study resumed by LAUNCH, compared with the whole one
   local name="$1" out="$work/$1"; shift
-  "$@" "$geoloc" montecarlo "$tags" --mode rendered --runs 8 --threads 1 "${light[@]}" \
-    --json "$out.json" --csv "$out.csv" --resume >"$out.2.out" 2>"$out.2.log"
+  "$@" "$geoloc" montecarlo "${study[@]}" --json "$out.json" --csv "$out.csv" --resume \
+    >"$out.2.out" 2>"$out.2.log"
   check "$name: --resume finishes" $? "$(tail -3 "$out.2.log")"
   local line; line=$(grep "computed .* run(s), reused" "$out.2.log")
   local c r
   c=$(sed -n 's/.*computed \([0-9]*\) run(s).*/\1/p' <<<"$line")
   r=$(sed -n 's/.*reused \([0-9]*\) from.*/\1/p' <<<"$line")
-  [ "${r:-0}" -ge 2 ] && [ $(( ${c:-0} + ${r:-0} )) -eq 8 ]
+  [ "${r:-0}" -ge 2 ] && [ $(( ${c:-0} + ${r:-0} )) -eq $runs ]
   check "$name: the journaled runs are reused (reused ${r:-?}, computed ${c:-?})" $? "$line"
   same "$name: JSON byte-identical to the uninterrupted study" "$work/r1.json" "$out.json"
   same "$name: CSV byte-identical to the uninterrupted study" "$work/r1.csv" "$out.csv"
@@ -148,10 +155,10 @@ killed kill_rank0 0
 resumed kill_rank0  # on one process: a new allocation of any size
 
 # 3. A rank that throws: rank 1 is given a scenario that is not there.
-# (Rendered runs: rank 0 is still serving when rank 1's error comes.)
-"$mpirun" -n 1 "$geoloc" montecarlo "$tags" --mode rendered --runs 8 --threads 1 "${light[@]}" \
-  --json "$work/t.json" : -n 1 "$geoloc" montecarlo "$work/missing.yaml" --mode rendered \
-  --runs 8 --threads 1 --json "$work/t.json" >"$work/throws.out" 2>"$work/throws.log"
+# (A long study: rank 0 is still serving when rank 1's error comes.)
+"$mpirun" -n 1 "$geoloc" montecarlo "${study[@]}" --json "$work/t.json" \
+  : -n 1 "$geoloc" montecarlo "$work/missing.yaml" "${study[@]:1}" --json "$work/t.json" \
+  >"$work/throws.out" 2>"$work/throws.log"
 rc=$?
 grep -q "rank 1 failed: .*missing.yaml" "$work/throws.log" && grep -q "resume with:" "$work/throws.log"
 check "a rank that throws is reported by rank 0 with how to resume" $? "$(grep -v '^ ' "$work/throws.log" | head -6)"
