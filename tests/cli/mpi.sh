@@ -8,7 +8,8 @@
 #    `execution` block, which records the machine and timing).
 # 2. SIGKILL of rank 1 mid-study (a rendered Monte Carlo, once runs are
 #    journaled), then `mpirun -n 2 ... --resume`; SIGKILL of rank 0, then a
-#    single process with --resume: both give the uninterrupted bytes.
+#    single process with --resume; SIGTERM (a scheduler's time limit), then
+#    --resume: each gives the uninterrupted bytes.
 # 3. A rank that throws (here: given a scenario that is not there, through
 #    mpirun's MPMD syntax) stops the study with exit 9 naming the rank.
 # With `refused` (a build without MPI): under mpirun the command exits 7
@@ -153,6 +154,23 @@ killed kill_rank1 1
 resumed kill_rank1 "$mpirun" -n 2
 killed kill_rank0 0
 resumed kill_rank0  # on one process: a new allocation of any size
+
+# 2b. SIGTERM, as a scheduler's time limit sends it (mpirun passes it to
+# the ranks): the runs in flight finish and are journaled, rank 0 says how
+# to resume, and --resume gives the same bytes.
+(exec "$mpirun" -n 2 "$geoloc" montecarlo "${study[@]}" --json "$work/term.json" \
+  --csv "$work/term.csv" >"$work/term.out" 2>"$work/term.log") &
+job=$!; waited=0
+until [ -f "$work/term.json.journal" ] && [ "$(wc -l <"$work/term.json.journal")" -ge 3 ] ||
+  [ $waited -ge 1200 ]; do
+  sleep 0.05; waited=$((waited + 1))
+done
+kill -TERM "$job" 2>/dev/null  # mpirun (exec'd)
+wait "$job"; rc=$?
+grep -q "interrupted after .* resume with:" "$work/term.log" && [ ! -e "$work/term.json" ]
+check "SIGTERM: rank 0 stops cleanly, says how to resume, writes no output (exit $rc)" $? \
+  "$(grep -v '^ ' "$work/term.log" | head -8)"
+resumed term "$mpirun" -n 2
 
 # 3. A rank that throws: rank 1 is given a scenario that is not there.
 # (A long study: rank 0 is still serving when rank 1's error comes.)
