@@ -3,9 +3,9 @@
 # any scale.
 #   mpi.sh GEOLOC SOURCE_DIR WORK_DIR MPIRUN [distributed|refused] [rendered|synthetic]
 # 1. `mpirun -n 2 geoloc ...` against `geoloc ...` (one process): a synthetic
-#    Monte Carlo (ranks 1 and 2 x threads 1 and 2), a short rendered one and
-#    a 3-point sweep; their outputs compared with cmp (sweep.json without its
-#    `execution` block, which records the machine and timing).
+#    Monte Carlo (ranks 1 and 2 x threads 1 and 2), a short rendered one, a
+#    3-point sweep and a budget; their outputs compared with cmp (sweep.json
+#    without its `execution` block, which records the machine and timing).
 # 2. SIGKILL of rank 1 mid-study (a rendered Monte Carlo, once runs are
 #    journaled), then `mpirun -n 2 ... --resume`; SIGKILL of rank 0, then a
 #    single process with --resume; SIGTERM (a scheduler's time limit), then
@@ -113,6 +113,13 @@ for j in (a, b):
 sys.exit(0 if a == b else 1)
 PY
 check "sweep, 2 ranks: sweep.json the same but for execution" $? "they differ"
+"$geoloc" budget "$paper" --runs 10 --threads 1 --out "$work/b1" >/dev/null 2>"$work/b1.log"
+check "budget, one process" $? "$(tail -2 "$work/b1.log")"
+"$mpirun" -n 2 "$geoloc" budget "$paper" --runs 10 --threads 1 --out "$work/b2" >/dev/null 2>"$work/b2.log"
+check "budget, mpirun -n 2" $? "$(tail -3 "$work/b2.log")"
+for f in budget.csv budget.txt report.html; do
+  same "budget, 2 ranks: $f byte-identical" "$work/b1/$f" "$work/b2/$f"
+done
 
 # 2. SIGKILL of one rank mid-study, then --resume.
 # killed NAME RANK: starts the study under mpirun, kills RANK once
