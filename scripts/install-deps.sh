@@ -14,6 +14,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev                              # crc32 of the study journal's records
   libgdal-dev                             # heightmap terrains: 16-bit PNG/TIFF and GeoTIFF (GDAL)
+  # studies over MPI ranks (geoloc_distributed, docs/distributed.md): mpirun and the
+  # headers/libraries CMake's find_package(MPI) finds; without them geoloc runs studies in one process
+  openmpi-bin libopenmpi-dev
   # scripts/fuzz.sh: clang++ 14 builds the libFuzzer targets (fuzz/); libFuzzer's
   # runtime (libclang_rt.fuzzer) is in libclang-rt-14-dev, which clang only recommends
   clang libclang-rt-14-dev

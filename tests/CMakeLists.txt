@@ -115,6 +115,29 @@ add_test(NAME geoloc_cli_sweep
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_sweep ${sweep_scenario})
 set_tests_properties(geoloc_cli_sweep PROPERTIES TIMEOUT 600)
 
+# Studies over MPI ranks (issue 15): mpirun -n 2 against one process (a
+# synthetic and a rendered Monte Carlo, a sweep) byte for byte, SIGKILL of
+# a rank then --resume, a rank that throws (about 40 s in a release build).
+# A build without MPI checks instead that mpirun gets a clear refusal.
+if(GEOLOC_MPIEXEC)
+  if(TARGET geoloc_distributed)
+    set(mpi_test_mode distributed)
+  else()
+    set(mpi_test_mode refused)
+  endif()
+  # The sanitizer build, where rendering is slow, uses a synthetic study.
+  if(GEOLOC_SANITIZE)
+    set(mpi_test_study synthetic)
+  else()
+    set(mpi_test_study rendered)
+  endif()
+  add_test(NAME geoloc_cli_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh $<TARGET_FILE:geoloc>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_mpi ${GEOLOC_MPIEXEC}
+                   ${mpi_test_mode} ${mpi_test_study})
+  set_tests_properties(geoloc_cli_mpi PROPERTIES TIMEOUT 600)
+endif()
+
 # report.html in headless Chromium (web/check_report.mjs): no console
 # error, nothing loaded off the file, every figure drawn with the marks the
 # other outputs' data points call for (about 90 s in a release build).
@@ -185,7 +208,8 @@ grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$o
 # which run the same code in-process, keep leak detection.
 if(GEOLOC_SANITIZE)
   foreach(t geoloc_cli_bad_input geoloc_cli_exports geoloc_cli_dataset geoloc_cli_interrupt
-            geoloc_cli_sweep geoloc_cli_startup geoloc_cli_scenario_check geoloc_check_tag_grid)
+            geoloc_cli_sweep geoloc_cli_startup geoloc_cli_scenario_check geoloc_check_tag_grid
+            geoloc_cli_mpi)
     if(TEST ${t})
       set_tests_properties(${t} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
     endif()
