@@ -136,6 +136,17 @@ int Run(const RunArgs& a) {
           << "geoloc run: --export-dataset needs the rendered mode (a dataset holds frames)\n";
       return kExitBadInput;
     }
+    if (scenario.camera.mount != scenes::CameraMountKind::kForward &&
+        scenario.camera.mount != scenes::CameraMountKind::kSide) {
+      // The manifest's camera block holds mount forward | side and one
+      // depression (docs/dataset-format.md); a fixed mount of another
+      // azimuth or roll, or a gimbal's per-frame angles, has no place there yet.
+      std::cerr << "geoloc run: --export-dataset writes camera.mount forward or side only; "
+                   "this scenario's mount is "
+                << (scenario.camera.mount == scenes::CameraMountKind::kFixed ? "fixed" : "gimbal")
+                << ": export a forward or side scenario\n";
+      return kExitBadInput;
+    }
     harness::RefuseDirectoryHoldingInputs(a.export_dir, inputs, "--export-dataset");
     if (harness::PathWithin(a.export_dir, a.out_dir) ||
         harness::PathWithin(a.out_dir, a.export_dir)) {

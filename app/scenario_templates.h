@@ -15,6 +15,7 @@ inline const std::vector<std::pair<std::string, std::string>>& ScenarioTemplates
       {"overflight", "scenes/templates/overflight.yaml"},
       {"loiter", "scenes/templates/loiter.yaml"},
       {"waypoints", "scenes/templates/waypoints.yaml"},
+      {"gimbal", "scenes/templates/gimbal.yaml"},
   };
   return templates;
 }

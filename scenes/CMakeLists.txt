@@ -4,6 +4,8 @@ add_library(geoloc_scenes
   src/attitude_jitter.cpp
   src/camera_calibration_io.cpp
   src/camera_model.cpp
+  src/camera_mount.cpp
+  src/camera_mount_reader.cpp
   src/camera_pose.cpp
   src/checked_yaml.cpp
   src/dataset_manifest.cpp

@@ -53,7 +53,7 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
     M[j](2, (j > 0 && points[j].down_tied_to_goi) ? 2 : out.point_offset[j] + 2) = 1.0;
   }
 
-  const Eigen::Matrix3d R_camera_from_body = R_body_from_camera.transpose();
+  const Eigen::Matrix3d R_fixed_camera_from_body = R_body_from_camera.transpose();
   std::vector<internal::FrameLinearization> lin;
   std::vector<Eigen::MatrixXd> E;  // h's nuisance weights
   std::vector<int> goi_frames;
@@ -61,6 +61,9 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
     const CrlbFrame& f = frames[k];
     if (f.points_seen.empty()) continue;
     const internal::Pose6 pose = internal::PoseOf(f.true_nav, 0.0);
+    const Eigen::Matrix3d R_camera_from_body =
+        f.R_body_from_camera ? Eigen::Matrix3d(f.R_body_from_camera->transpose())
+                             : R_fixed_camera_from_body;
     const int m = static_cast<int>(f.points_seen.size());
     internal::FrameLinearization fl;
     fl.d_theta = Eigen::MatrixXd::Zero(2 * m, P);
@@ -129,6 +132,18 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
   return out;
 }
 
+CramerRaoBound ComputeGoiCramerRaoBound(const std::vector<CrlbFrame>& goi_frames,
+                                        const Eigen::Vector3d& goi_in_nav,
+                                        const Eigen::Matrix3d& R_body_from_camera,
+                                        const MeasurementNoise& noise,
+                                        const CramerRaoOptions& options) {
+  std::vector<CrlbFrame> frames = goi_frames;
+  for (CrlbFrame& f : frames) f.points_seen = {0};
+  CrlbPoint goi;
+  goi.p_in_nav = goi_in_nav;
+  return ComputeCramerRaoBound(frames, {goi}, R_body_from_camera, noise, options);
+}
+
 CramerRaoBound ComputeGoiCramerRaoBound(const std::vector<NavMeasurement>& true_poses,
                                         const Eigen::Vector3d& goi_in_nav,
                                         const Eigen::Matrix3d& R_body_from_camera,
@@ -136,7 +151,7 @@ CramerRaoBound ComputeGoiCramerRaoBound(const std::vector<NavMeasurement>& true_
                                         const CramerRaoOptions& options) {
   std::vector<CrlbFrame> frames;
   frames.reserve(true_poses.size());
-  for (const NavMeasurement& nav : true_poses) frames.push_back({nav, {0}});
+  for (const NavMeasurement& nav : true_poses) frames.push_back({nav, {0}, std::nullopt});
   CrlbPoint goi;
   goi.p_in_nav = goi_in_nav;
   return ComputeCramerRaoBound(frames, {goi}, R_body_from_camera, noise, options);

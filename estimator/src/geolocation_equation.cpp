@@ -37,11 +37,11 @@ Eigen::Vector3d RayInNav(const Bearing& bearing, const Eigen::Matrix3d& R_body_f
   geometry::Attitude a = bearing.nav.attitude;
   a.yaw_rad -= yaw_bias_rad;
   const Eigen::Vector3d ray_in_camera(bearing.xy_image.x(), bearing.xy_image.y(), 1.0);
-  return geometry::RotationNavFromBody(a) * (R_body_from_camera * ray_in_camera);
+  return geometry::RotationNavFromBody(a) * (MountOf(bearing, R_body_from_camera) * ray_in_camera);
 }
 
 GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
-                                              const Eigen::Matrix3d& R_body_from_camera,
+                                              const Eigen::Matrix3d& R_fixed_body_from_camera,
                                               double goi_down_m, double yaw_bias_rad,
                                               const GeolocationEquationOptions& options) {
   GeolocationLinearization out;
@@ -53,6 +53,7 @@ GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
     out.message = bad;
     return out;
   }
+  const Eigen::Matrix3d& R_body_from_camera = MountOf(bearing, R_fixed_body_from_camera);
   geometry::Attitude a = bearing.nav.attitude;
   a.yaw_rad -= yaw_bias_rad;
   const geometry::RotationNavFromBodyDerivatives R =

@@ -74,7 +74,6 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       !initial.goi_ne_m.allFinite()) {
     return Fail(out, Status::kInvalidInput, "the initial calibration must be finite");
   }
-  const Eigen::Matrix3d R_camera_from_body = R_body_from_camera.transpose();
   // A zero sigma would make D_k singular in the h covariance; floor it.
   const internal::Pose6 pose_var =
       internal::PoseVariances(noise).cwiseMax(internal::Pose6::Constant(1e-20));
@@ -94,6 +93,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     const internal::Pose6 pose = internal::PoseOf(b.nav, 0.0);
     internal::Pose6 corrected = pose;
     corrected(internal::kYawIndex) -= yaw_bias;
+    const Eigen::Matrix3d R_camera_from_body = MountOf(b, R_body_from_camera).transpose();
     if (!b.xy_image.allFinite() || !pose.allFinite() ||
         !internal::LinearizeProjection(Eigen::Vector3d(g[0], g[1], g[2]), corrected,
                                        R_camera_from_body, options.min_depth_m)
@@ -139,7 +139,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       internal::Pose6 q = f->pose;
       q(internal::kYawIndex) -= yaw_bias;
       const internal::ProjectionJacobian jac =
-          internal::LinearizeProjection(gv, q, R_camera_from_body, 1e-6);
+          internal::LinearizeProjection(gv, q, f->R_camera_from_body, 1e-6);
       if (jac.ok) {
         f->W = internal::SqrtInformation(
             internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
@@ -199,14 +199,14 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       internal::Pose6 q = f->pose;
       q(internal::kYawIndex) -= yaw_bias;
       const internal::ProjectionJacobian jac =
-          internal::LinearizeProjection(g0, q, R_camera_from_body, 1e-9);
+          internal::LinearizeProjection(g0, q, f->R_camera_from_body, 1e-9);
       if (!jac.ok) continue;
       const Eigen::Matrix2d S =
           internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
       const internal::Pose6 truth =
           q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(f->z - jac.xy));
       const internal::ProjectionJacobian at_truth =
-          internal::LinearizeProjection(g0, truth, R_camera_from_body, 1e-9);
+          internal::LinearizeProjection(g0, truth, f->R_camera_from_body, 1e-9);
       if (!at_truth.ok) continue;
       for (int i = 0; i < 6; ++i) {
         if (!(raw_pose_var(i) > 0.0)) continue;
@@ -214,7 +214,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
           internal::Pose6 measured = truth;
           measured(i) += sign * std::sqrt(raw_pose_var(i));
           const internal::ProjectionJacobian j =
-              internal::LinearizeProjection(g0, measured, R_camera_from_body, 1e-9);
+              internal::LinearizeProjection(g0, measured, f->R_camera_from_body, 1e-9);
           if (!j.ok) continue;
           Eigen::Matrix<double, 2, 4> H;
           H << j.d_point, -j.d_pose.col(internal::kYawIndex);
@@ -241,7 +241,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     internal::Pose6 q = f->pose;
     q(internal::kYawIndex) -= yaw_bias;
     const internal::ProjectionJacobian jac =
-        internal::LinearizeProjection(gv, q, R_camera_from_body, 1e-9);
+        internal::LinearizeProjection(gv, q, f->R_camera_from_body, 1e-9);
     if (!jac.ok) {
       return Fail(out, Status::kNoConvergence,
                   "the GOI estimate ended behind a camera; check the initialisation");

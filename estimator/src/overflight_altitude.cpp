@@ -47,7 +47,8 @@ RelativeAltitudeResult EstimateOverflightAltitude(const std::vector<Bearing>& be
   std::vector<bool> ok(n, false);
   for (int i = 0; i < n; ++i) {
     const Bearing& b = bearings[i];
-    Eigen::Vector3d r = R_body_from_camera * Eigen::Vector3d(b.xy_image.x(), b.xy_image.y(), 1.0);
+    Eigen::Vector3d r =
+        MountOf(b, R_body_from_camera) * Eigen::Vector3d(b.xy_image.x(), b.xy_image.y(), 1.0);
     if (options.rectification == OverflightRectification::kMeasuredAttitude) {
       geometry::Attitude level = b.nav.attitude;
       level.yaw_rad = 0.0;  // heading-aligned view: only pitch and roll rotate it

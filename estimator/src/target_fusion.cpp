@@ -105,7 +105,6 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     return fail(Status::kInvalidInput, "the calibration and its covariance must be finite");
   }
   const bool free_down = options.altitude == TargetAltitudeMode::kFree;
-  const Eigen::Matrix3d R_camera_from_body = R_body_from_camera.transpose();
   const internal::Pose6 pose_var = internal::PoseVariances(noise);
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
 
@@ -133,6 +132,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   for (size_t i = 0; i < target_bearings.size(); ++i) {
     const Bearing& b = target_bearings[i];
     const internal::Pose6 pose = internal::PoseOf(b.nav, calibration.yaw_bias_rad);
+    const Eigen::Matrix3d R_camera_from_body = MountOf(b, R_body_from_camera).transpose();
     if (!shot_ok[i] || !pose.allFinite() ||
         !internal::LinearizeProjection(out.initial_in_nav, pose, R_camera_from_body,
                                        options.min_depth_m)
@@ -167,7 +167,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     const Eigen::Vector3d tv(t[0], t[1], t[2]);
     for (TargetReprojection* f : functors) {
       const internal::ProjectionJacobian jac =
-          internal::LinearizeProjection(tv, f->pose, R_camera_from_body, 1e-6);
+          internal::LinearizeProjection(tv, f->pose, f->R_camera_from_body, 1e-6);
       if (jac.ok) {
         f->W = internal::SqrtInformation(
             internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
@@ -194,7 +194,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   Eigen::Matrix<double, 3, 2> cross = Eigen::Matrix<double, 3, 2>::Zero();  // sum w H^T S^-1 C
   for (const TargetReprojection* f : functors) {
     const internal::ProjectionJacobian jac =
-        internal::LinearizeProjection(tv, f->pose, R_camera_from_body, 1e-9);
+        internal::LinearizeProjection(tv, f->pose, f->R_camera_from_body, 1e-9);
     if (!jac.ok) return fail(Status::kNoConvergence, "the target ended behind a camera");
     const Eigen::Matrix2d S =
         internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);

@@ -43,6 +43,7 @@ Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int
     auto bearing = [&](const PointSighting& s, std::vector<Eigen::Vector2d>& pixels) {
       estimator::Bearing b;
       b.nav = f.nav;
+      if (f.gimbal_reported) b.R_body_from_camera = scenes::BodyFromGimbal(*f.gimbal_reported);
       pixels.push_back(s.measured_px);
       return b;
     };
@@ -338,6 +339,29 @@ std::string JointMethodOptions::Check() const {
   return fusion.Check();
 }
 
+namespace {
+
+// The fixed mount every estimator takes; for a gimbal, whose bearings each
+// carry the mount of their reported angles, a placeholder no bearing uses
+// (checked: a bearing without its mount would otherwise take it).
+Eigen::Matrix3d FixedMountOrChecked(const scenes::Scenario& scenario, const Observations& obs) {
+  if (scenario.camera.mount != scenes::CameraMountKind::kGimbal) {
+    return scenes::BodyFromCamera(scenario.camera);
+  }
+  for (const auto* list : {&obs.goi_bearings, &obs.target_bearings}) {
+    for (const estimator::Bearing& b : *list) {
+      if (!b.R_body_from_camera) {
+        throw scenes::InputError(
+            "camera.mount is gimbal but a bearing at t = " + Num(b.nav.time_s) +
+            " s has no reported gimbal angles; the source must report them every frame");
+      }
+    }
+  }
+  return Eigen::Matrix3d::Identity();
+}
+
+}  // namespace
+
 RunResult RunSynthetic(const scenes::Scenario& scenario, std::uint64_t seed,
                        std::uint64_t run_index, const JointMethodOptions& joint_options) {
   // Checked before the flight is simulated, not after.
@@ -356,7 +380,7 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   r.truth_known = obs.truth_known;
   r.goi_bearings = static_cast<int>(obs.goi_bearings.size());
   r.target_bearings = static_cast<int>(obs.target_bearings.size());
-  const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);
+  const Eigen::Matrix3d R_body_from_camera = FixedMountOrChecked(scenario, obs);
 
   // The paper's calibration also starts the joint estimator, so it runs
   // whenever either is asked for; only the selected methods are reported,

@@ -38,18 +38,31 @@ std::string Fixed(double value, int decimals) {
 struct Flight {
   const scenes::Scenario& scenario;
   scenes::CameraModel camera;
+  // The fixed mount; for a gimbal a placeholder, the mount is per frame.
   Eigen::Matrix3d R_body_from_camera;
   std::vector<scenes::TruthPose> poses;
   std::vector<geometry::Rigid3d> nav_from_camera;
+  std::vector<Eigen::Matrix3d> gimbal_body_from_camera;  // per frame, gimbal only (true angles)
 };
 
 Flight FlyTruth(const scenes::Scenario& s) {
-  Flight f{s, scenes::CameraModel(s.camera.intrinsics), scenes::BodyFromCamera(s.camera), {}, {}};
+  const bool gimbal = s.camera.mount == scenes::CameraMountKind::kGimbal;
+  Flight f{s,
+           scenes::CameraModel(s.camera.intrinsics),
+           gimbal ? Eigen::Matrix3d::Identity() : scenes::BodyFromCamera(s.camera),
+           {},
+           {},
+           {}};
   const scenes::Trajectory trajectory(s.flight);
   const int n = scenes::FrameCount(s);
   for (int k = 0; k < n; ++k) {
     f.poses.push_back(trajectory.At(scenes::FrameTime(s, k)));
-    f.nav_from_camera.push_back(scenes::NavFromCamera(f.poses.back(), f.R_body_from_camera));
+    Eigen::Matrix3d R_body_from_camera = f.R_body_from_camera;
+    if (gimbal) {
+      R_body_from_camera = scenes::TrueBodyFromCamera(s, f.poses.back());
+      f.gimbal_body_from_camera.push_back(R_body_from_camera);
+    }
+    f.nav_from_camera.push_back(scenes::NavFromCamera(f.poses.back(), R_body_from_camera));
   }
   return f;
 }
@@ -128,7 +141,10 @@ ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen:
 // outside the field of view; with what to change.
 std::string WhyNeverInView(const Flight& f, const std::string& what, const Eigen::Vector3d& p) {
   const scenes::Scenario& s = f.scenario;
+  // The presets' own advice; a fixed mount of any azimuth or a gimbal gets
+  // the general one below.
   const bool side = s.camera.mount == scenes::CameraMountKind::kSide;
+  const bool forward = s.camera.mount == scenes::CameraMountKind::kForward;
   bool ever_right = false;  // starboard of the track in some frame
   bool ever_ahead = false;
   int nearest = -1;
@@ -167,14 +183,17 @@ std::string WhyNeverInView(const Flight& f, const std::string& what, const Eigen
            what + " is left of the track in every frame; fly the other way (the " + what +
            " on the right) or move the " + what;
   }
-  if (!side && !ever_ahead) {
+  if (forward && !ever_ahead) {
     return never + "camera.mount is forward, which looks ahead along the track, but the " + what +
            " is behind the UAV in every frame; start the flight before the " + what +
            " or reverse its direction";
   }
+  const bool gimbal = s.camera.mount == scenes::CameraMountKind::kGimbal;
+  const std::string aim =
+      gimbal ? "camera.gimbal (its mode and angle limits)" : "camera.depression_deg";
   if (nearest < 0) {
     return never + "it is behind the camera in every frame; move the " + what +
-           " in front of the camera's view or change camera.depression_deg";
+           " in front of the camera's view or change " + aim;
   }
   const scenes::TruthPose& pose = f.poses[nearest];
   const Eigen::Vector3d d = p - pose.p_in_nav;
@@ -185,9 +204,10 @@ std::string WhyNeverInView(const Flight& f, const std::string& what, const Eigen
          ", " + Fixed(nearest_px.y(), 0) + "), outside the " + std::to_string(in.width_px) + " x " +
          std::to_string(in.height_px) + " image, " + Fixed(d.norm(), 1) + " m away and " +
          Fixed(below_deg, 1) + " deg below the horizon; the camera looks " +
-         Num(s.camera.depression_deg) + " deg down and sees +-" + Fixed(half_v_deg, 1) +
-         " deg about that; move the " + what +
-         " nearer the track, or change camera.depression_deg or camera.fov_deg";
+         (gimbal ? std::string("where camera.gimbal points it")
+                 : Num(s.camera.depression_deg) + " deg down") +
+         " and sees +-" + Fixed(half_v_deg, 1) + " deg about that; move the " + what +
+         " nearer the track, or change " + aim + " or camera.fov_deg";
 }
 
 // The smallest tag edge that the detector would resolve at the tag's
@@ -342,6 +362,7 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
       b.nav.p_in_nav = f.poses[k].p_in_nav;
       b.nav.attitude = scenes::AttitudeOf(f.poses[k]);
       b.xy_image = p_in_camera.head<2>() / p_in_camera.z();
+      if (!f.gimbal_body_from_camera.empty()) b.R_body_from_camera = f.gimbal_body_from_camera[k];
       bearings.push_back(b);
     }
     const estimator::RelativeAltitudeResult altitude =

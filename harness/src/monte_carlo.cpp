@@ -50,15 +50,20 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   SyntheticObservationSource source(scenario, 0, 0);
   std::vector<estimator::CrlbFrame> frames;
   std::vector<estimator::NavMeasurement> goi_poses;
+  std::vector<estimator::CrlbFrame> goi_frames;
   for (int k = 0; k < source.frame_count(); ++k) {
     const FrameObservation f = source.Observe(k);
     estimator::CrlbFrame c;
     c.true_nav.time_s = f.time_s;
     c.true_nav.p_in_nav = f.truth.p_in_nav;
     c.true_nav.attitude = scenes::AttitudeOf(f.truth);
+    // A gimbal's true mount of the frame; the bound takes its reported
+    // angles as exact (docs/estimators.md: the gimbal's noise is not modelled).
+    if (f.gimbal_truth) c.R_body_from_camera = scenes::BodyFromGimbal(*f.gimbal_truth);
     if (f.goi.in_view) {
       c.points_seen.push_back(0);
       goi_poses.push_back(c.true_nav);
+      goi_frames.push_back(c);
     }
     if (f.target.in_view) c.points_seen.push_back(1);
     if (!c.points_seen.empty()) frames.push_back(c);
@@ -67,12 +72,18 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   points[0].p_in_nav = scenario.goi.p_in_nav;
   points[1].p_in_nav = scenario.target.p_in_nav;
   points[1].down_tied_to_goi = true;
-  const Eigen::Matrix3d R_body_from_camera = scenes::BodyFromCamera(scenario.camera);
+  const bool gimbal = scenario.camera.mount == scenes::CameraMountKind::kGimbal;
+  // A gimbal's frames carry their mounts; the fixed argument is then unused.
+  const Eigen::Matrix3d R_body_from_camera =
+      gimbal ? Eigen::Matrix3d::Identity() : scenes::BodyFromCamera(scenario.camera);
   const estimator::MeasurementNoise noise = TrueNoiseModelFor(scenario);
   // Calibration (Table IV): the GOI's bearings alone, as every calibrating
   // method uses them.
-  const estimator::CramerRaoBound goi = estimator::ComputeGoiCramerRaoBound(
-      goi_poses, scenario.goi.p_in_nav, R_body_from_camera, noise);
+  const estimator::CramerRaoBound goi =
+      gimbal ? estimator::ComputeGoiCramerRaoBound(goi_frames, scenario.goi.p_in_nav,
+                                                   R_body_from_camera, noise)
+             : estimator::ComputeGoiCramerRaoBound(goi_poses, scenario.goi.p_in_nav,
+                                                   R_body_from_camera, noise);
   // Target: every frame that sees the GOI or the target, the target on the
   // GOI's plane.
   const estimator::CramerRaoBound all =

@@ -52,6 +52,8 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
       options_(options),
       nav_(SimulateNavigation(scenes::Trajectory(scenario.flight), scenario.sensors, seed,
                               run_index)),
+      seed_(seed),
+      run_index_(run_index),
       frame_count_(scenes::FrameCount(scenario)) {
   const std::string where = scenario.source_path.empty() ? "scenario" : scenario.source_path;
   if (!scenario.has_world) {
@@ -132,6 +134,12 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   f.time_s = scenes::FrameTime(scenario_, k);
   f.truth = scenes::Trajectory(scenario_.flight).At(f.time_s);
   f.nav = nav_.At(f.time_s);
+  if (scenario_.camera.mount == scenes::CameraMountKind::kGimbal) {
+    // The renderer's pose is TruthNavFromCamera, through these true angles.
+    f.gimbal_truth = scenes::TrueGimbalAngles(scenario_, f.truth);
+    f.gimbal_reported =
+        ReportedGimbalAngles(scenario_.camera.gimbal.report, *f.gimbal_truth, seed_, run_index_, k);
+  }
 
   const auto t0 = Clock::now();
   std::vector<AprilTagDetection> detections;

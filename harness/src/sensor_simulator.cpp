@@ -79,6 +79,20 @@ NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
   return NavTimeline(std::move(samples));
 }
 
+scenes::GimbalAngles ReportedGimbalAngles(const scenes::GimbalReportSpec& report,
+                                          const scenes::GimbalAngles& truth, std::uint64_t seed,
+                                          std::uint64_t run_index, int frame) {
+  Random rng(
+      seed, run_index,
+      static_cast<std::uint64_t>(NoiseStream::kGimbalFrame0) + static_cast<std::uint64_t>(frame));
+  const double pan_noise = rng.Gaussian();
+  const double tilt_noise = rng.Gaussian();
+  scenes::GimbalAngles r = truth;
+  r.pan_rad += geometry::DegToRad(report.bias_pan_deg + report.sigma_pan_deg * pan_noise);
+  r.tilt_rad += geometry::DegToRad(report.bias_tilt_deg + report.sigma_tilt_deg * tilt_noise);
+  return r;
+}
+
 PixelNoise::PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index)
     : sigma_px_(sigma_px), rng_(RunRandom(seed, run_index, NoiseStream::kPixel)) {}
 

@@ -26,7 +26,8 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
     : scenario_(scenario),
       trajectory_(scenario.flight),
       camera_(scenario.camera.intrinsics),
-      R_body_from_camera_(scenes::BodyFromCamera(scenario.camera)),
+      seed_(seed),
+      run_index_(run_index),
       nav_(SimulateNavigation(trajectory_, scenario.sensors, seed, run_index)),
       pixel_noise_(scenario.sensors.sigma_px, seed, run_index),
       frame_count_(scenes::FrameCount(scenario)) {
@@ -39,8 +40,11 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
   p_in_camera.reserve(2 * static_cast<std::size_t>(frame_count_));
   for (int k = 0; k < frame_count_; ++k) {
     truth_.push_back(trajectory_.At(scenes::FrameTime(scenario_, k)));
+    if (scenario_.camera.mount == scenes::CameraMountKind::kGimbal) {
+      gimbal_truth_.push_back(scenes::TrueGimbalAngles(scenario_, truth_.back()));
+    }
     const geometry::Rigid3d nav_from_camera =
-        scenes::NavFromCamera(truth_.back(), R_body_from_camera_);
+        scenes::NavFromCamera(truth_.back(), scenes::TrueBodyFromCamera(scenario_, truth_.back()));
     p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.goi.p_in_nav));
     p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.target.p_in_nav));
   }
@@ -60,6 +64,11 @@ FrameObservation SyntheticObservationSource::Observe(int k) {
   f.time_s = scenes::FrameTime(scenario_, k);
   f.truth = truth_[k];
   f.nav = nav_.At(f.time_s);
+  if (!gimbal_truth_.empty()) {
+    f.gimbal_truth = gimbal_truth_[k];
+    f.gimbal_reported = ReportedGimbalAngles(scenario_.camera.gimbal.report, gimbal_truth_[k],
+                                             seed_, run_index_, k);
+  }
   // Both draws happen every frame, in view or not (determinism contract).
   const Eigen::Vector2d goi_noise = pixel_noise_.Draw();
   const Eigen::Vector2d target_noise = pixel_noise_.Draw();

@@ -314,9 +314,19 @@ std::string Scenario::Check() const {
   });
   if (!p.empty()) return p;
 
-  if (!(camera.depression_deg >= 0.0 && camera.depression_deg < 90.0)) {
+  if (camera.mount == CameraMountKind::kGimbal) {
+    p = camera.gimbal.Check();
+    if (!p.empty()) return p;
+  } else if (!(camera.depression_deg >= 0.0 && camera.depression_deg < 90.0)) {
     return "camera.depression_deg must be in [0, 90) degrees (got " + Num(camera.depression_deg) +
            ")";
+  }
+  if (!(std::isfinite(camera.azimuth_deg) && std::fabs(camera.azimuth_deg) <= 360.0)) {
+    return "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(camera.azimuth_deg) +
+           ")";
+  }
+  if (!(std::isfinite(camera.roll_deg) && std::fabs(camera.roll_deg) <= 180.0)) {
+    return "camera.roll_deg must be in [-180, 180] degrees (got " + Num(camera.roll_deg) + ")";
   }
   p = PositiveAtMost("camera.frame_rate_hz", camera.frame_rate_hz, kMaxRateHz, "Hz",
                      "a camera's frame rate");

@@ -27,6 +27,14 @@ const std::vector<std::string>& FlightKeys();
 void ReadFlightBlock(const checked_yaml::Block& block, const GeodeticOrigin* origin,
                      FlightSpec* out);
 
+// camera.mount (forward, side, fixed, gimbal) with the keys that go with it:
+// azimuth_deg and roll_deg (fixed), the camera.gimbal block (gimbal)
+// (camera_mount_reader.cpp). CameraMountKeys are camera's extra keys.
+const std::vector<std::string>& CameraMountKeys();
+const std::vector<std::string>& GimbalKeys();
+const std::vector<std::string>& GimbalReportKeys();
+void ReadCameraMount(const checked_yaml::Block& camera_block, CameraSpec* camera);
+
 // north_m, east_m, down_m of a point block.
 void ReadNedPoint(const checked_yaml::Block& block, Eigen::Vector3d* p_in_nav);
 

@@ -35,9 +35,7 @@ std::string Num(double value) {
 
 void ReadCamera(const Block& cam, CameraSpec* camera) {
   cam.Require("mount");
-  cam.Enum<CameraMountKind>(
-      "mount", {{"forward", CameraMountKind::kForward}, {"side", CameraMountKind::kSide}},
-      &camera->mount);
+  ReadCameraMount(cam, camera);  // mount, azimuth_deg, roll_deg, gimbal
   cam.Double("depression_deg", &camera->depression_deg);
   cam.Double("frame_rate_hz", &camera->frame_rate_hz);
   int width = 0;
@@ -208,10 +206,11 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   }
 
   top.Require("camera");
-  ReadCamera(top.Child("camera",
-                       {"mount", "depression_deg", "frame_rate_hz", "width_px", "height_px",
-                        "fov_deg", "fov_axis", "fx_px", "fy_px", "cx_px", "cy_px", "distortion"}),
-             &s.camera);
+  std::vector<std::string> camera_keys = {
+      "mount",    "depression_deg", "frame_rate_hz", "width_px", "height_px", "fov_deg",
+      "fov_axis", "fx_px",          "fy_px",         "cx_px",    "cy_px",     "distortion"};
+  camera_keys.insert(camera_keys.end(), CameraMountKeys().begin(), CameraMountKeys().end());
+  ReadCamera(top.Child("camera", camera_keys), &s.camera);
 
   top.Require("flight");
   ReadFlightBlock(top.Child("flight", FlightKeys()),

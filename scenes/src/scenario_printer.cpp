@@ -78,6 +78,71 @@ void Point(Writer& w, const Eigen::Vector3d& p) {
   w.Number("down_m", p.z(), "m, NED");
 }
 
+// camera.mount and the keys that go with it (docs/scenario-format.md): only
+// those the loader accepts for that mount, so the print loads back.
+void PrintMount(Writer& w, const CameraSpec& c) {
+  switch (c.mount) {
+    case CameraMountKind::kForward:
+      w.Value("mount", "forward", "preset: fixed, azimuth 0, roll 0 (looks ahead)");
+      break;
+    case CameraMountKind::kSide:
+      w.Value("mount", "side", "preset: fixed, azimuth 90 deg, roll 0 (looks to starboard)");
+      break;
+    case CameraMountKind::kFixed:
+      w.Value("mount", "fixed");
+      w.Number("azimuth_deg", c.azimuth_deg, "deg clockwise from body x, seen from above");
+      w.Number("roll_deg", c.roll_deg, "deg about the optical axis");
+      break;
+    case CameraMountKind::kGimbal: {
+      w.Value("mount", "gimbal", "pan/tilt per frame; the estimator uses the reported angles");
+      const GimbalSpec& g = c.gimbal;
+      w.Open("gimbal");
+      switch (g.mode) {
+        case GimbalMode::kPointAt:
+          w.Value("mode", "point_at", "the optical axis through a ground point");
+          w.Value("aim", g.aim == GimbalAim::kGoi      ? "goi"
+                         : g.aim == GimbalAim::kTarget ? "target"
+                                                       : "point");
+          if (g.aim == GimbalAim::kPoint) {
+            w.Open("point");
+            Point(w, g.point_in_nav);
+            w.Close();
+          }
+          break;
+        case GimbalMode::kHoldDepression:
+          w.Value("mode", "hold_depression", "stabilised against pitch and roll");
+          w.Number("azimuth_deg", g.azimuth_deg, "deg clockwise from the heading");
+          w.Number("depression_deg", g.depression_deg, "deg below the local horizontal");
+          break;
+        case GimbalMode::kSchedule:
+          w.Value("mode", "schedule", "pan and tilt linearly interpolated in time");
+          w.Open("schedule");
+          for (const GimbalScheduleEntry& e : g.schedule) {
+            w.Item();
+            w.Number("time_s", e.time_s, "s");
+            w.Number("pan_deg", e.pan_deg, "deg");
+            w.Number("tilt_deg", e.tilt_deg, "deg");
+          }
+          w.Close();
+          break;
+      }
+      w.Number("pan_min_deg", g.pan_min_deg, "deg");
+      w.Number("pan_max_deg", g.pan_max_deg, "deg");
+      w.Number("tilt_min_deg", g.tilt_min_deg, "deg");
+      w.Number("tilt_max_deg", g.tilt_max_deg, "deg");
+      w.Open("report", "reported = true + bias + N(0, sigma^2)");
+      w.Number("bias_pan_deg", g.report.bias_pan_deg, "deg");
+      w.Number("bias_tilt_deg", g.report.bias_tilt_deg, "deg");
+      w.Number("sigma_pan_deg", g.report.sigma_pan_deg, "deg, 1 sigma");
+      w.Number("sigma_tilt_deg", g.report.sigma_tilt_deg, "deg, 1 sigma");
+      w.Close();
+      w.Close();
+      return;  // a gimbal has no fixed depression
+    }
+  }
+  w.Number("depression_deg", c.depression_deg, "deg below the body x-y plane (beta)");
+}
+
 }  // namespace
 
 std::string PrintResolvedScenario(const Scenario& s) {
@@ -93,9 +158,7 @@ std::string PrintResolvedScenario(const Scenario& s) {
 
   const CameraSpec& c = s.camera;
   w.Open("camera");
-  w.Value("mount", c.mount == CameraMountKind::kForward ? "forward" : "side",
-          c.mount == CameraMountKind::kForward ? "looks ahead" : "looks to starboard");
-  w.Number("depression_deg", c.depression_deg, "deg below the body x-y plane (beta)");
+  PrintMount(w, c);
   w.Number("frame_rate_hz", c.frame_rate_hz, "Hz");
   w.Integer("width_px", c.intrinsics.width_px, "px");
   w.Integer("height_px", c.intrinsics.height_px, "px");

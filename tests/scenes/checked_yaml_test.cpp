@@ -37,10 +37,12 @@ TEST(CheckedYaml, UnknownKeyNamesFileLineAndKey) {
   }
   const std::string error = ErrorOfFile(path, {});
   std::remove(path.c_str());
-  EXPECT_EQ(error, path +
-                       ":6: unknown key 'widht_px' in 'camera' (known: mount, depression_deg, "
-                       "frame_rate_hz, width_px, height_px, fov_deg, fov_axis, fx_px, fy_px, "
-                       "cx_px, cy_px, distortion) (did you mean 'width_px'?)");
+  EXPECT_EQ(
+      error,
+      path +
+          ":6: unknown key 'widht_px' in 'camera' (known: mount, depression_deg, "
+          "frame_rate_hz, width_px, height_px, fov_deg, fov_axis, fx_px, fy_px, "
+          "cx_px, cy_px, distortion, azimuth_deg, roll_deg, gimbal) (did you mean 'width_px'?)");
 }
 
 TEST(CheckedYaml, UnknownKeysAnywhere) {
@@ -82,8 +84,9 @@ TEST(CheckedYaml, SyntaxErrorNamesTheLineAndColumn) {
 }
 
 TEST(CheckedYaml, BadEnumListsTheAllowedValues) {
-  EXPECT_EQ(ErrorOf(Edited("  mount: forward\n", "  mount: front\n")),
-            "x.yaml:3: camera.mount: unknown value 'front' (allowed: forward, side)");
+  EXPECT_EQ(
+      ErrorOf(Edited("  mount: forward\n", "  mount: front\n")),
+      "x.yaml:3: camera.mount: unknown value 'front' (allowed: forward, side, fixed, gimbal)");
   EXPECT_EQ(ErrorOf(Edited("maneuver: overflight\n", "maneuver: loitre\n")),
             "x.yaml:1: maneuver: unknown value 'loitre' (allowed: overflight, loiter) (did you "
             "mean 'loiter'?)");

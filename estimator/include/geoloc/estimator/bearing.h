@@ -3,6 +3,7 @@
 // the GOI's (or target's) undistorted normalised image coordinates. The
 // paper's (x_f, y_f, f) is f * (x, y, 1) here; the scale cancels in eq (1).
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,18 @@ struct Bearing {
   NavMeasurement nav;
   // Undistorted normalised image coordinates (x/z, y/z) in the camera frame.
   Eigen::Vector2d xy_image = Eigen::Vector2d::Zero();
+  // The camera mount of this frame, R_body_from_camera, when it moves (a
+  // gimbal: built from the REPORTED pan/tilt, docs/conventions.md "Gimbal").
+  // Unset: the fixed mount every estimator function takes as its argument.
+  // Every use of a mount in the estimator goes through MountOf.
+  std::optional<Eigen::Matrix3d> R_body_from_camera;
 };
+
+// The mount of a bearing: its own (gimbal) or the fixed one.
+inline const Eigen::Matrix3d& MountOf(const Bearing& bearing,
+                                      const Eigen::Matrix3d& R_fixed_body_from_camera) {
+  return bearing.R_body_from_camera ? *bearing.R_body_from_camera : R_fixed_body_from_camera;
+}
 
 // Q_1 and Q_2 of eqs (4)-(5), as independent standard deviations.
 struct MeasurementNoise {

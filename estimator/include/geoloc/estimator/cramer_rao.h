@@ -28,6 +28,7 @@
 // which contains the baro's sigma_d^2 / N of the reference and its
 // correlation with the GOI's down.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,8 @@ struct CrlbPoint {
 struct CrlbFrame {
   NavMeasurement true_nav;       // the TRUE pose (yaw without the bias)
   std::vector<int> points_seen;  // indices into the points; each an image measurement
+  // The TRUE mount of this frame (a gimbal); unset = the fixed mount argument.
+  std::optional<Eigen::Matrix3d> R_body_from_camera;
 };
 
 struct CramerRaoOptions {
@@ -88,6 +91,13 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
 
 // The GOI alone, seen from every pose in `true_poses` (the calibration's
 // bound: delta psi, h and the GOI).
+// The GOI-only bound over the frames given (their points_seen ignored: each
+// sees the GOI), for per-frame mounts (a gimbal).
+CramerRaoBound ComputeGoiCramerRaoBound(const std::vector<CrlbFrame>& goi_frames,
+                                        const Eigen::Vector3d& goi_in_nav,
+                                        const Eigen::Matrix3d& R_body_from_camera,
+                                        const MeasurementNoise& noise,
+                                        const CramerRaoOptions& options = {});
 CramerRaoBound ComputeGoiCramerRaoBound(const std::vector<NavMeasurement>& true_poses,
                                         const Eigen::Vector3d& goi_in_nav,
                                         const Eigen::Matrix3d& R_body_from_camera,

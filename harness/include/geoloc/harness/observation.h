@@ -6,6 +6,7 @@
 // estimation stage does not know which.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 
 #include "geoloc/estimator/bearing.h"
@@ -37,6 +38,11 @@ struct FrameObservation {
   double time_s = 0.0;
   scenes::TruthPose truth;        // scoring only; never reaches an estimator
   estimator::NavMeasurement nav;  // measured, interpolated to time_s
+  // A gimbal's angles (camera.mount: gimbal; unset for a fixed mount): the
+  // true ones (scoring, the truth camera pose) and the reported ones, which
+  // the bearings' R_body_from_camera is built from (docs/conventions.md).
+  std::optional<scenes::GimbalAngles> gimbal_truth;
+  std::optional<scenes::GimbalAngles> gimbal_reported;
   PointSighting goi;
   PointSighting target;
 };

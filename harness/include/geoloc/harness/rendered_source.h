@@ -80,6 +80,7 @@ class RenderedObservationSource : public ObservationSource {
   std::unique_ptr<AprilTagDetector> detector_;
   std::unique_ptr<FramePipeline> pipeline_;  // detectors >= 2; before renderer_ in destruction
   NavTimeline nav_;
+  std::uint64_t seed_ = 0, run_index_ = 0;  // the gimbal report's noise keys
   int frame_count_ = 0;
   int goi_tag_ = -1;
   int target_tag_ = -1;

@@ -30,6 +30,9 @@ enum class NoiseStream : std::uint64_t {
   kBaro,                         // baro down
   kAhrs,                         // AHRS yaw, pitch, roll
   kPixel,                        // detection noise: GOI u, v, then target u, v, every frame
+  // Gimbal angle report of frame k: stream kGimbalFrame0 + k (k < kMaxFrames
+  // < 2^20), pan then tilt, so a frame's report depends on (seed, run, k) alone.
+  kGimbalFrame0 = 0x4E4F495300100000ull,
 };
 
 // The generator of stream `stream` of run `run_index` of seed `seed`.
@@ -51,6 +54,12 @@ class NavTimeline {
 NavTimeline SimulateNavigation(const scenes::Trajectory& trajectory,
                                const scenes::SensorSpec& sensors, std::uint64_t seed,
                                std::uint64_t run_index);
+
+// The gimbal angles the gimbal reports at frame k (what the estimator gets):
+// true + bias + N(0, sigma^2) per axis (scenes::GimbalReportSpec).
+scenes::GimbalAngles ReportedGimbalAngles(const scenes::GimbalReportSpec& report,
+                                          const scenes::GimbalAngles& truth, std::uint64_t seed,
+                                          std::uint64_t run_index, int frame);
 
 // Per-frame detection noise, N(0, sigma_px^2) on each pixel axis.
 class PixelNoise {

@@ -23,11 +23,12 @@ class SyntheticObservationSource : public ObservationSource {
   const scenes::Scenario& scenario_;
   scenes::Trajectory trajectory_;
   scenes::CameraModel camera_;
-  Eigen::Matrix3d R_body_from_camera_;
+  std::uint64_t seed_ = 0, run_index_ = 0;  // the gimbal report's noise keys
   NavTimeline nav_;
   PixelNoise pixel_noise_;
   int frame_count_ = 0;
-  std::vector<scenes::TruthPose> truth_;  // per frame
+  std::vector<scenes::TruthPose> truth_;            // per frame
+  std::vector<scenes::GimbalAngles> gimbal_truth_;  // per frame, camera.mount: gimbal only
   // Per frame, the GOI's then the target's truth pixel; empty out of view.
   std::vector<std::optional<Eigen::Vector2d>> truth_px_;
 };

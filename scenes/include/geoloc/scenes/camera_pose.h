@@ -21,7 +21,8 @@ namespace geoloc::scenes {
 int FrameCount(const Scenario& scenario);
 double FrameTime(const Scenario& scenario, int frame);
 
-// R_body_from_camera of the scenario's mount and depression (beta).
+// R_body_from_camera of a fixed mount (forward, side, fixed; camera_mount.h).
+// A gimbal has none: it throws std::logic_error (use TrueBodyFromCamera).
 Eigen::Matrix3d BodyFromCamera(const CameraSpec& camera);
 
 // The truth attitude of a trajectory pose.
@@ -29,8 +30,16 @@ geometry::Attitude AttitudeOf(const TruthPose& pose);
 
 // The camera at a truth pose, for a mount R_body_from_camera.
 geometry::Rigid3d NavFromCamera(const TruthPose& pose, const Eigen::Matrix3d& R_body_from_camera);
-// The same along the scenario's flight at time t (clamped to the flight).
+// The same along the scenario's flight at time t (clamped to the flight),
+// through the TRUE mount (TrueBodyFromCamera).
 geometry::Rigid3d TruthNavFromCamera(const Scenario& scenario, double time_s);
+
+// A gimbal's TRUE pan and tilt at a truth pose (its time_s for a schedule):
+// the mode's command clamped to the angle limits (docs/conventions.md, "Gimbal").
+GimbalAngles TrueGimbalAngles(const Scenario& scenario, const TruthPose& pose);
+// The true R_body_from_camera at a truth pose: the fixed mount's, or the
+// gimbal's at TrueGimbalAngles.
+Eigen::Matrix3d TrueBodyFromCamera(const Scenario& scenario, const TruthPose& pose);
 
 // A point's pixel through the camera model (distortion included), when it
 // lies in front of the camera; whether it is in the image is the caller's

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/camera_mount.h"
 
 namespace geoloc::scenes {
 
@@ -30,7 +31,6 @@ inline constexpr double kMaxBankLimitDeg = 60.0;     // flight.bank_limit_deg, d
 inline constexpr double kGravityMps2 = 9.80665;      // standard gravity, m/s^2 (turn radius)
 
 enum class Maneuver { kOverflight, kLoiter };
-enum class CameraMountKind { kForward, kSide };  // side = starboard (right)
 enum class PathKind { kLine, kArc, kWaypoints, kOrbit };
 enum class ArcDirection { kClockwise, kCounterClockwise };  // seen from above
 enum class WlsLinearization { kPaperSingle, kIterated };
@@ -43,8 +43,11 @@ struct GeodeticOrigin {
 };
 
 struct CameraSpec {
-  CameraMountKind mount = CameraMountKind::kForward;
-  double depression_deg = 45.0;  // optical axis below the body x-y plane, degrees (beta)
+  CameraMountKind mount = CameraMountKind::kForward;  // camera_mount.h
+  double depression_deg = 45.0;  // fixed mounts: optical axis below the body x-y plane, deg (beta)
+  double azimuth_deg = 0.0;      // mount fixed: clockwise from body x seen from above, degrees
+  double roll_deg = 0.0;         // mount fixed: about the optical axis, degrees
+  GimbalSpec gimbal;             // mount gimbal: camera.gimbal
   double frame_rate_hz = 4.0;    // camera frames per second
   CameraIntrinsics intrinsics;   // from fov_deg or from explicit fx/fy/cx/cy
 };
