@@ -1,5 +1,5 @@
-// End to end in CI: a small rendered overflight, loiter, waypoint flight
-// and orbit (<= 60 frames each) go through render -> AprilTag -> estimate, and must
+// End to end in CI: a small rendered overflight, loiter, waypoint flight,
+// orbit and gimbal pass (<= 60 frames each) go through render -> AprilTag -> estimate, and must
 // locate the target within bounds derived from the synthetic mode at the
 // same settings (independent truth: the synthetic Monte Carlo's spread).
 #include <gtest/gtest.h>
@@ -86,7 +86,9 @@ INSTANTIATE_TEST_SUITE_P(Tags, RenderedPipeline,
                                            // Fillet turns with bank and a climb (55 frames).
                                            Case{"waypoints", "waypoints_tags.yaml", "1.0"},
                                            // Wind, bank and jitter (57 frames).
-                                           Case{"orbit", "orbit_tags.yaml", "0.9"}),
+                                           Case{"orbit", "orbit_tags.yaml", "0.9"},
+                                           // A gimbal pointing at the GOI (54 frames).
+                                           Case{"gimbal", "gimbal_tags.yaml", "2.0"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Without explicit options the source takes the scenario's detector block.
