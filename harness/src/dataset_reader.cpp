@@ -102,14 +102,17 @@ NavigationLog ReadNavigation(const std::string& path, bool* geodetic, std::vecto
                                             : NavPositionColumns::kNorthEastUp;
   }
   // A gimbal's per-record angles would change the camera's mount frame by
-  // frame; the estimators take one fixed mount (the paper's R_cb), so such a
-  // log is refused rather than read with its gimbal columns dropped.
+  // frame. The estimators take a mount per bearing (a scenario's
+  // camera.mount: gimbal), but a dataset's camera is one fixed mount, so
+  // such a log is refused rather than read with its gimbal columns dropped.
   for (size_t i = 0; i < t.header.size(); ++i) {
     if (t.header[i].rfind("gimbal", 0) == 0) {
       throw InputError(t.Where(t.header_line, t.header_columns[i]) + ": column '" + t.header[i] +
-                       "': per-record gimbal angles are not supported; the estimators take one "
-                       "fixed mount (camera.mount and camera.depression_deg in the manifest). If "
-                       "the gimbal held still, give its angles there and drop the column");
+                       "': per-record gimbal angles are not supported in a dataset, whose camera "
+                       "is one fixed mount (camera.mount and camera.depression_deg in the "
+                       "manifest; a scenario's camera.mount: gimbal runs in the synthetic and "
+                       "rendered modes). If the gimbal held still, give its angles there and "
+                       "drop the column");
     }
   }
   const int yaw = OneOf(t, {"yaw_deg", "yaw_rad"}, "the AHRS yaw (heading, clockwise from north)");

@@ -80,7 +80,13 @@ run export_inside_out $BAD_INPUT -- run "$tags" "${small[@]}" --out "$work/o2" \
   --export-dataset "$work/o2/ds"
 run export_synthetic $BAD_INPUT -- run "$tags" --mode synthetic --out "$work/o3" \
   --export-dataset "$work/ds3"
-for p in "$work/o2" "$work/o3" "$work/ds3"; do [ -e "$p" ] && fail "$p was written"; done
+# A gimbal's per-frame angles have no place in the manifest: refused, naming it.
+run export_gimbal $BAD_INPUT -- run "$src/scenes/tags/gimbal_tags.yaml" "${small[@]}" \
+  --out "$work/o4" --export-dataset "$work/ds4"
+grep -q "mount is gimbal" "$work/export_gimbal.log" || fail "export_gimbal: no word of the mount"
+for p in "$work/o2" "$work/o3" "$work/ds3" "$work/o4" "$work/ds4"; do
+  [ -e "$p" ] && fail "$p was written"
+done
 
 # --- estimate on the export: run's results -------------------------------------------
 run estimate 0 -- estimate "$work/ds" --out "$work/est"
