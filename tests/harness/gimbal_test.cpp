@@ -13,6 +13,7 @@
 
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/harness/synthetic_source.h"
@@ -166,6 +167,34 @@ TEST(GimbalSynthetic, AnUnknownTiltBiasShowsInTheEstimates) {
       "[ gimbal ] tilt bias 0.5 deg, noise-free: joint target error %.3f m, h error %.3f m\n",
       joint.target_error_ned_m.norm(), joint.h_error_m);
   EXPECT_GT(joint.target_error_ned_m.norm() + std::abs(joint.h_error_m), 0.05);
+}
+
+// The estimators take the reported angles as exact (docs/conventions.md):
+// their noise models leave the gimbal's noise out. What that costs, shown:
+// with a good AHRS (0.5 deg) the joint ML's NEES is consistent when the
+// gimbal reports its true angles and well above its 95 % band when the
+// reports carry 1 deg of noise the model does not know.
+TEST(GimbalSynthetic, UnmodelledReportNoiseMakesTheJointCovarianceOverconfident) {
+  auto nees = [](double sigma_deg) {
+    const std::string sigma = std::to_string(sigma_deg);
+    const scenes::Scenario s = scenes::LoadScenario(
+        kGimbalTags, {"sensors.sigma_yaw_deg=0.5", "sensors.sigma_pitch_deg=0.5",
+                      "sensors.sigma_roll_deg=0.5", "camera.gimbal.report.sigma_pan_deg=" + sigma,
+                      "camera.gimbal.report.sigma_tilt_deg=" + sigma});
+    MonteCarloOptions o;
+    o.runs = 100;
+    const MonteCarloResult r = RunMonteCarlo(s, o);
+    const MethodStats* joint = r.Find("joint");
+    EXPECT_TRUE(joint);
+    return joint ? joint->nees : estimator::NeesSummary{};
+  };
+  const estimator::NeesSummary exact = nees(0.0), noisy = nees(1.0);
+  std::printf(
+      "[ gimbal ] joint NEES (4 dof) mean %.2f with exact reports, %.2f with 1 deg of "
+      "report noise; 95%% band [%.2f, %.2f]\n",
+      exact.mean, noisy.mean, exact.band.lower, exact.band.upper);
+  EXPECT_TRUE(exact.consistent);
+  EXPECT_GT(noisy.mean, 1.5 * exact.band.upper);
 }
 
 // The rendered frames against the analytic projection through the REPORTED
