@@ -136,15 +136,12 @@ int Run(const RunArgs& a) {
           << "geoloc run: --export-dataset needs the rendered mode (a dataset holds frames)\n";
       return kExitBadInput;
     }
-    if (scenario.camera.mount != scenes::CameraMountKind::kForward &&
-        scenario.camera.mount != scenes::CameraMountKind::kSide) {
-      // The manifest's camera block holds mount forward | side and one
-      // depression (docs/dataset-format.md); a fixed mount of another
-      // azimuth or roll, or a gimbal's per-frame angles, has no place there yet.
-      std::cerr << "geoloc run: --export-dataset writes camera.mount forward or side only; "
-                   "this scenario's mount is "
-                << (scenario.camera.mount == scenes::CameraMountKind::kFixed ? "fixed" : "gimbal")
-                << ": export a forward or side scenario\n";
+    if (scenario.camera.mount == scenes::CameraMountKind::kFixed) {
+      // The manifest's camera block holds mount forward | side | gimbal
+      // (docs/dataset-format.md); a fixed mount of another azimuth or roll
+      // has no place there yet.
+      std::cerr << "geoloc run: --export-dataset writes camera.mount forward, side or gimbal; "
+                   "this scenario's mount is fixed: export a forward, side or gimbal scenario\n";
       return kExitBadInput;
     }
     harness::RefuseDirectoryHoldingInputs(a.export_dir, inputs, "--export-dataset");
@@ -178,7 +175,10 @@ int Run(const RunArgs& a) {
             std::snprintf(name, sizeof name, "frame_%06d.png", f.frame_index);
             renderer::WritePng((frames_dir / name).string(), rendered->last_frame().image);
           }
-          if (exporter) exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image);
+          if (exporter) {
+            exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image,
+                               f.gimbal_reported);
+          }
           snapshots.Offer(f, rendered->last_frame().image);
         }
         progress.Update(f.frame_index + 1);

@@ -66,7 +66,9 @@ int OneOf(const csv::Table& t, const std::vector<std::string>& names, const std:
                    alternatives + ", " + hint + "; the header has: " + t.HeaderList() + unitless);
 }
 
-NavigationLog ReadNavigation(const std::string& path, bool* geodetic, std::vector<Wgs84>* wgs84) {
+// `gimbal`: the manifest's camera is a gimbal, whose angles the log carries.
+NavigationLog ReadNavigation(const std::string& path, bool gimbal, bool* geodetic,
+                             std::vector<Wgs84>* wgs84) {
   const std::string text = scenes::ReadInputFile(path, kMaxNavigationCsvBytes, "navigation log");
   const csv::Table t = csv::Parse(text, path, kMaxNavigationRecords, "navigation log");
   NavigationLog log;
@@ -101,18 +103,25 @@ NavigationLog ReadNavigation(const std::string& path, bool* geodetic, std::vecto
     log.position = t.header[p2] == "down_m" ? NavPositionColumns::kNorthEastDown
                                             : NavPositionColumns::kNorthEastUp;
   }
-  // A gimbal's per-record angles would change the camera's mount frame by
-  // frame. The estimators take a mount per bearing (a scenario's
-  // camera.mount: gimbal), but a dataset's camera is one fixed mount, so
-  // such a log is refused rather than read with its gimbal columns dropped.
+  // A gimbal's per-record angles change the camera's mount frame by frame
+  // (the estimators take a mount per bearing); with a fixed mount such a log
+  // is refused rather than read with its gimbal columns dropped.
+  int pan = -1, tilt = -1;
+  if (gimbal) {
+    pan = OneOf(t, {"gimbal_pan_deg"}, "the gimbal's reported pan (camera.mount: gimbal)");
+    tilt = OneOf(t, {"gimbal_tilt_deg"}, "the gimbal's reported tilt (camera.mount: gimbal)");
+  }
   for (size_t i = 0; i < t.header.size(); ++i) {
-    if (t.header[i].rfind("gimbal", 0) == 0) {
+    const int column = static_cast<int>(i);
+    if (t.header[i].rfind("gimbal", 0) == 0 && column != pan && column != tilt) {
       throw InputError(t.Where(t.header_line, t.header_columns[i]) + ": column '" + t.header[i] +
-                       "': per-record gimbal angles are not supported in a dataset, whose camera "
-                       "is one fixed mount (camera.mount and camera.depression_deg in the "
-                       "manifest; a scenario's camera.mount: gimbal runs in the synthetic and "
-                       "rendered modes). If the gimbal held still, give its angles there and "
-                       "drop the column");
+                       (gimbal ? "': unknown gimbal column; a gimbal's log gives gimbal_pan_deg "
+                                 "and gimbal_tilt_deg"
+                               : "': per-record gimbal angles are not supported with a fixed "
+                                 "mount; declare camera.mount: gimbal in the manifest (and drop "
+                                 "camera.depression_deg), or, if the gimbal held still, give its "
+                                 "angles as camera.mount and camera.depression_deg and drop the "
+                                 "column"));
     }
   }
   const int yaw = OneOf(t, {"yaw_deg", "yaw_rad"}, "the AHRS yaw (heading, clockwise from north)");
@@ -177,6 +186,13 @@ NavigationLog ReadNavigation(const std::string& path, bool* geodetic, std::vecto
     nav.attitude.yaw_rad = rad(y);
     nav.attitude.pitch_rad = rad(p);
     nav.attitude.roll_rad = rad(l);
+    if (gimbal) {
+      const double pan_deg = csv::Number(t, row, pan);
+      const double tilt_deg = csv::Number(t, row, tilt);
+      check(pan, pan_deg, -360.0, 360.0, "a gimbal pan in degrees");
+      check(tilt, tilt_deg, -90.0, 180.0, "a gimbal tilt in degrees");
+      log.gimbal.push_back({geometry::DegToRad(pan_deg), geometry::DegToRad(tilt_deg)});
+    }
     log.records.push_back(nav);
     log.lines.push_back(row.line);
   }
@@ -365,7 +381,8 @@ Dataset ReadDataset(const std::string& dataset, const DatasetReadOptions& option
   bool geodetic = false;
   std::vector<Wgs84> wgs84;
   const std::string nav_path = d.navigation.path;
-  d.navigation = ReadNavigation(nav_path, &geodetic, &wgs84);
+  d.navigation =
+      ReadNavigation(nav_path, m.mount == scenes::CameraMountKind::kGimbal, &geodetic, &wgs84);
   if (m.has_geodetic_origin) {
     d.origin = m.geodetic_origin;
     d.origin_source = "manifest";

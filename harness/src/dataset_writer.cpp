@@ -1,6 +1,7 @@
 // DatasetWriter: a simulated rendered flight in the dataset format
 // (docs/dataset-format.md), every number with the digits that read back the
 // same double, so that `geoloc estimate` on it sees what `geoloc run` saw.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -69,8 +70,27 @@ std::string Methods(const std::vector<std::string>& methods) {
   return out + "]";
 }
 
+// The frames' reported gimbal angles at `time_s`: linear between the frames
+// about it (the pan along the shorter arc), held outside; exact at a frame's
+// own time, so that a log at the camera's times reads back each frame's.
+scenes::GimbalAngles GimbalAtTime(const std::vector<std::pair<double, scenes::GimbalAngles>>& g,
+                                  double time_s) {
+  const auto next = std::upper_bound(
+      g.begin(), g.end(), time_s,
+      [](double t, const std::pair<double, scenes::GimbalAngles>& e) { return t < e.first; });
+  if (next == g.begin()) return g.front().second;
+  if (next == g.end()) return g.back().second;
+  const auto& [ta, a] = *(next - 1);
+  const auto& [tb, b] = *next;
+  const double w = (time_s - ta) / (tb - ta);
+  if (w == 0.0) return a;
+  return {a.pan_rad + w * geometry::WrapAngle(b.pan_rad - a.pan_rad),
+          a.tilt_rad + w * (b.tilt_rad - a.tilt_rad)};
+}
+
 std::string NavigationCsv(const NavTimeline& nav, const scenes::Scenario& s,
-                          const DatasetWriterOptions& o) {
+                          const DatasetWriterOptions& o,
+                          const std::vector<std::pair<double, scenes::GimbalAngles>>& gimbal) {
   std::ostringstream os;
   const bool wgs84 = o.position == NavPositionColumns::kWgs84;
   const bool up = o.position == NavPositionColumns::kNorthEastUp;
@@ -79,7 +99,8 @@ std::string NavigationCsv(const NavTimeline& nav, const scenes::Scenario& s,
   os << "time_s,"
      << (wgs84 ? "latitude_deg,longitude_deg,height_m"
                : (up ? "north_m,east_m,up_m" : "north_m,east_m,down_m"));
-  os << (o.attitude_in_degrees ? ",yaw_deg,pitch_deg,roll_deg\n" : ",yaw_rad,pitch_rad,roll_rad\n");
+  os << (o.attitude_in_degrees ? ",yaw_deg,pitch_deg,roll_deg" : ",yaw_rad,pitch_rad,roll_rad");
+  os << (gimbal.empty() ? "\n" : ",gimbal_pan_deg,gimbal_tilt_deg\n");
   auto angle = [&](double rad) {
     return Exact(o.attitude_in_degrees ? geometry::RadToDeg(rad) : rad);
   };
@@ -93,7 +114,13 @@ std::string NavigationCsv(const NavTimeline& nav, const scenes::Scenario& s,
          << Exact(up ? 0.0 - m.p_in_nav.z() : m.p_in_nav.z());
     }
     os << ',' << angle(m.attitude.yaw_rad) << ',' << angle(m.attitude.pitch_rad) << ','
-       << angle(m.attitude.roll_rad) << '\n';
+       << angle(m.attitude.roll_rad);
+    if (!gimbal.empty()) {
+      const scenes::GimbalAngles g = GimbalAtTime(gimbal, m.time_s);
+      os << ',' << Exact(geometry::RadToDeg(g.pan_rad)) << ','
+         << Exact(geometry::RadToDeg(g.tilt_rad));
+    }
+    os << '\n';
   }
   return os.str();
 }
@@ -121,9 +148,16 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
      << "  speed_mps: " << Exact(s.flight.speed_mps) << "  # the flight's nominal ground speed\n";
   os << "camera:\n"
      << "  calibration: camera_info.yaml\n"
-     << "  mount: " << (s.camera.mount == scenes::CameraMountKind::kForward ? "forward" : "side")
-     << "\n"
-     << "  depression_deg: " << Exact(s.camera.depression_deg) << "\n";
+     << "  mount: "
+     << (s.camera.mount == scenes::CameraMountKind::kForward
+             ? "forward"
+             : (s.camera.mount == scenes::CameraMountKind::kGimbal ? "gimbal" : "side"))
+     << "\n";
+  if (s.camera.mount == scenes::CameraMountKind::kGimbal) {
+    os << "  # the gimbal's reported angles: navigation.csv's gimbal_pan_deg, gimbal_tilt_deg\n";
+  } else {
+    os << "  depression_deg: " << Exact(s.camera.depression_deg) << "\n";
+  }
   os << "shot_time_s: " << Exact(shot_time_s) << "\n";
   const scenes::SensorSpec& n = s.sensors;
   os << "sensors: {sigma_horizontal_m: " << Exact(n.sigma_horizontal_m)
@@ -196,7 +230,9 @@ DatasetWriter::DatasetWriter(std::string directory, const DatasetWriterOptions& 
       "# The camera frames and their capture times, docs/dataset-format.md\nfile,time_s\n";
 }
 
-void DatasetWriter::AddFrame(int frame_index, double time_s, const renderer::ImageU8& image) {
+void DatasetWriter::AddFrame(int frame_index, double time_s, const renderer::ImageU8& image,
+                             const std::optional<scenes::GimbalAngles>& gimbal_reported) {
+  if (gimbal_reported) gimbal_.emplace_back(time_s, *gimbal_reported);
   char name[40];
   std::snprintf(name, sizeof name, "frames/frame_%06d.png", frame_index);
   try {
@@ -218,7 +254,7 @@ void DatasetWriter::Finish(const scenes::Scenario& scenario, const NavTimeline& 
   const fs::path dir(directory_);
   StagedFile((dir / "frames.csv").string(), "--export-dataset").Commit(frames_csv_);
   StagedFile((dir / "navigation.csv").string(), "--export-dataset")
-      .Commit(NavigationCsv(navigation, scenario, options_));
+      .Commit(NavigationCsv(navigation, scenario, options_, gimbal_));
   StagedFile((dir / "camera_info.yaml").string(), "--export-dataset")
       .Commit(scenes::FormatRosCameraInfo(scenario.camera.intrinsics, scenario.name));
   StagedFile((dir / "dataset.yaml").string(), "--export-dataset")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/source_config.h"
 #include "geoloc/scenes/input_file.h"
 
@@ -11,6 +12,25 @@ namespace geoloc::harness {
 std::string RecordedSourceOptions::Check() const {
   if (max_hamming < 0) return "detector max_hamming must be >= 0";
   return detector.Check();
+}
+
+scenes::GimbalAngles GimbalAt(const NavigationLog& log, double time_s) {
+  // Linear in time between the records about time_s, the pan along the
+  // shorter arc (as the yaw, NavTimeline), held outside the log's span.
+  const std::vector<estimator::NavMeasurement>& r = log.records;
+  const auto next =
+      std::upper_bound(r.begin(), r.end(), time_s,
+                       [](double t, const estimator::NavMeasurement& m) { return t < m.time_s; });
+  if (next == r.begin()) return log.gimbal.front();
+  if (next == r.end()) return log.gimbal.back();
+  const size_t j = static_cast<size_t>(next - r.begin());
+  const scenes::GimbalAngles& a = log.gimbal[j - 1];
+  const scenes::GimbalAngles& b = log.gimbal[j];
+  const double w = (time_s - r[j - 1].time_s) / (r[j].time_s - r[j - 1].time_s);
+  scenes::GimbalAngles g;
+  g.pan_rad = a.pan_rad + w * geometry::WrapAngle(b.pan_rad - a.pan_rad);
+  g.tilt_rad = a.tilt_rad + w * (b.tilt_rad - a.tilt_rad);
+  return g;
 }
 
 RecordedSourceOptions RecordedSourceOptionsFor(const Dataset& dataset) {
@@ -71,6 +91,9 @@ FrameObservation RecordedObservationSource::Observe(int k) {
   f.frame_index = k;
   f.time_s = frame.time_s;
   f.nav = nav_.At(frame.time_s + dataset_.time_offset_s);
+  if (!dataset_.navigation.gimbal.empty()) {
+    f.gimbal_reported = GimbalAt(dataset_.navigation, frame.time_s + dataset_.time_offset_s);
+  }
   renderer::ImageU8 image;
   try {
     image = renderer::ReadImageU8(frame.path);

@@ -241,6 +241,14 @@ TimeOffsetFit FitTimeOffset(const scenes::Scenario& scenario, const Observations
   const double hi = given_offset_s + options.half_range_s;
   fit.searched_from_s = lo;
   fit.searched_to_s = hi;
+  if (scenario.camera.mount == scenes::CameraMountKind::kGimbal) {
+    // The search moves the navigation states against the frames with one
+    // fixed mount; a gimbal's angles would have to move with them.
+    fit.message =
+        "not checked: the time offset search takes a fixed mount, and this camera is a "
+        "gimbal (camera.mount: gimbal)";
+    return fit;
+  }
 
   // The GOI sightings that stay within the log over the whole range, so
   // that every offset sees the same ones (none clamped to an end).

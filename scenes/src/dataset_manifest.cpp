@@ -182,11 +182,23 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
     const Block c = top.Child("camera", {"calibration", "mount", "depression_deg"});
     c.String("calibration", &m.calibration_file);
     m.calibration_where = c.WhereIs("calibration");
-    c.Require("mount", " (forward or side)");
-    c.Enum<CameraMountKind>(
-        "mount", {{"forward", CameraMountKind::kForward}, {"side", CameraMountKind::kSide}},
-        &m.mount);
-    c.Require("depression_deg", " (the optical axis below the body x-y plane, degrees)");
+    c.Require("mount", " (forward, side or gimbal)");
+    c.Enum<CameraMountKind>("mount",
+                            {{"forward", CameraMountKind::kForward},
+                             {"side", CameraMountKind::kSide},
+                             {"gimbal", CameraMountKind::kGimbal}},
+                            &m.mount);
+    if (m.mount == CameraMountKind::kGimbal) {
+      // The mount of each frame: the log's gimbal_pan_deg, gimbal_tilt_deg.
+      if (c.Has("depression_deg")) {
+        c.Fail("depression_deg",
+               "camera.depression_deg is for a fixed mount; a gimbal's angles "
+               "are the navigation log's gimbal_pan_deg and gimbal_tilt_deg "
+               "columns: remove it");
+      }
+    } else {
+      c.Require("depression_deg", " (the optical axis below the body x-y plane, degrees)");
+    }
     c.Double("depression_deg", &m.depression_deg);
     if (!(m.depression_deg >= 0.0 && m.depression_deg < 90.0)) {
       c.Fail("depression_deg", "camera.depression_deg must be in [0, 90) degrees (got " +

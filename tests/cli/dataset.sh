@@ -80,13 +80,26 @@ run export_inside_out $BAD_INPUT -- run "$tags" "${small[@]}" --out "$work/o2" \
   --export-dataset "$work/o2/ds"
 run export_synthetic $BAD_INPUT -- run "$tags" --mode synthetic --out "$work/o3" \
   --export-dataset "$work/ds3"
-# A gimbal's per-frame angles have no place in the manifest: refused, naming it.
-run export_gimbal $BAD_INPUT -- run "$src/scenes/tags/gimbal_tags.yaml" "${small[@]}" \
-  --out "$work/o4" --export-dataset "$work/ds4"
-grep -q "mount is gimbal" "$work/export_gimbal.log" || fail "export_gimbal: no word of the mount"
+# A fixed mount of another azimuth has no place in the manifest: refused, naming it.
+run export_fixed $BAD_INPUT -- run "$tags" "${small[@]}" --set camera.mount=fixed \
+  --set camera.azimuth_deg=10 --out "$work/o4" --export-dataset "$work/ds4"
+grep -q "mount is fixed" "$work/export_fixed.log" || fail "export_fixed: no word of the mount"
 for p in "$work/o2" "$work/o3" "$work/ds3" "$work/o4" "$work/ds4"; do
   [ -e "$p" ] && fail "$p was written"
 done
+
+# --- a gimbal's export: its reported angles in the log, run's results back --------------
+gimbal="$src/scenes/tags/gimbal_tags.yaml"
+run export_gimbal 0 -- run "$gimbal" "${small[@]}" --out "$work/run_g" --export-dataset "$work/ds_g"
+head -2 "$work/ds_g/navigation.csv" | grep -q "gimbal_pan_deg,gimbal_tilt_deg" ||
+  fail "export_gimbal: navigation.csv has no gimbal columns"
+run estimate_gimbal 0 -- estimate "$work/ds_g" --out "$work/est_g"
+same_estimates estimate_gimbal "$work/run_g/estimate.json" "$work/est_g/estimate.json"
+if cmp -s "$work/run_g/measurements.csv" "$work/est_g/measurements.csv"; then
+  ok "estimate_gimbal: measurements.csv as run's"
+else
+  fail "estimate_gimbal: measurements.csv differs from run's"
+fi
 
 # --- estimate on the export: run's results -------------------------------------------
 run estimate 0 -- estimate "$work/ds" --out "$work/est"

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "geoloc/geometry/rotation.h"
+#include "geoloc/harness/recorded_source.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/camera_calibration_io.h"
@@ -512,6 +514,63 @@ TEST(Dataset, WrittenTruthHeightIsTheFlownOneAndNoneForAClimb) {
       {"flight.waypoints.points[0].altitude_m=50", "flight.waypoints.points[1].altitude_m=50"});
   ASSERT_TRUE(level.has_h);
   EXPECT_DOUBLE_EQ(level.h_m, -50.0);  // the GOI at down 0, 50 m below
+}
+
+}  // namespace
+}  // namespace geoloc::harness
+
+namespace geoloc::harness {
+namespace {
+
+// A gimbal's dataset: the manifest says camera.mount: gimbal, the log
+// carries gimbal_pan_deg and gimbal_tilt_deg, and each frame's reported
+// angles are the log's, interpolated to the frame's time like the attitude.
+TEST(Dataset, GimbalLogGivesEachFramesReportedAngles) {
+  const HandMadeDataset h("gimbal");
+  Write(h.dir / "dataset.yaml",
+        EditedManifest("  mount: forward\n  depression_deg: 45\n", "  mount: gimbal\n"));
+  h.nav(
+      "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_pan_deg,gimbal_tilt_deg\n"
+      "0,0,0,-45,30,0,0,170,40\n"
+      "1,3.5,0,-45,30,0,0,-170,50\n"
+      "2,7,0,-45,30,0,0,-160,60\n");
+  const Dataset d = ReadDataset(h.dir.string());
+  ASSERT_EQ(d.navigation.gimbal.size(), 3u);
+  EXPECT_EQ(ScenarioView(d).camera.mount, scenes::CameraMountKind::kGimbal);
+  // Frame 0 at 0.5 s: halfway from 170 to -170 deg the shorter way (180 deg),
+  // tilt 45; at a record's own time, the record's angles.
+  const scenes::GimbalAngles a = GimbalAt(d.navigation, 0.5);
+  EXPECT_NEAR(geometry::WrapAngle(a.pan_rad - M_PI), 0.0, 1e-12);
+  EXPECT_NEAR(a.tilt_rad, geometry::DegToRad(45.0), 1e-12);
+  const scenes::GimbalAngles b = GimbalAt(d.navigation, 1.0);
+  EXPECT_EQ(b.pan_rad, geometry::DegToRad(-170.0));
+  EXPECT_EQ(b.tilt_rad, geometry::DegToRad(50.0));
+  EXPECT_EQ(GimbalAt(d.navigation, 9.0).tilt_rad, geometry::DegToRad(60.0));  // held
+}
+
+TEST(Dataset, GimbalColumnsAndMountMustAgree) {
+  const HandMadeDataset h("gimbal_errors");
+  const std::string nav = h.path("navigation.csv");
+  Write(h.dir / "dataset.yaml",
+        EditedManifest("  mount: forward\n  depression_deg: 45\n", "  mount: gimbal\n"));
+  // A gimbal's log without its angles.
+  EXPECT_THAT(h.Error(), HasSubstr(nav + ":1:1: missing column 'gimbal_pan_deg'"));
+  h.nav(
+      "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_pan_deg,gimbal_roll_deg\n"
+      "0,0,0,-45,30,0,0,10,0\n");
+  EXPECT_THAT(h.Error(), HasSubstr(nav + ":1:1: missing column 'gimbal_tilt_deg'"));
+  h.nav(
+      "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_pan_deg,gimbal_tilt_deg,"
+      "gimbal_roll_deg\n0,0,0,-45,30,0,0,10,40,0\n");
+  EXPECT_THAT(h.Error(), HasSubstr("column 'gimbal_roll_deg': unknown gimbal column"));
+  h.nav(
+      "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_pan_deg,gimbal_tilt_deg\n"
+      "0,0,0,-45,30,0,0,10,400\n");
+  EXPECT_THAT(h.Error(), HasSubstr("gimbal_tilt_deg 400 is outside [-90, 180]"));
+  // A fixed mount's depression has no place beside a gimbal.
+  EXPECT_THAT(ManifestError(EditedManifest("  mount: forward\n", "  mount: gimbal\n")),
+              HasSubstr("camera.depression_deg is for a fixed mount; a gimbal's angles are the "
+                        "navigation log's gimbal_pan_deg and gimbal_tilt_deg columns"));
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/time_offset.h"
 #include "geoloc/renderer/scene_mesh.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
@@ -167,6 +168,18 @@ TEST(GimbalSynthetic, AnUnknownTiltBiasShowsInTheEstimates) {
       "[ gimbal ] tilt bias 0.5 deg, noise-free: joint target error %.3f m, h error %.3f m\n",
       joint.target_error_ned_m.norm(), joint.h_error_m);
   EXPECT_GT(joint.target_error_ned_m.norm() + std::abs(joint.h_error_m), 0.05);
+}
+
+// The time offset search takes one fixed mount: for a gimbal it says it did
+// not check rather than move the navigation against frozen gimbal angles.
+TEST(GimbalSynthetic, TheTimeOffsetCheckSaysItIsNotMadeForAGimbal) {
+  const scenes::Scenario s = scenes::LoadScenario(kGimbalTags);
+  SyntheticObservationSource source(s, 1, 0);
+  const Observations obs = CollectObservations(s, source);
+  const NavTimeline nav = SimulateNavigation(scenes::Trajectory(s.flight), s.sensors, 1, 0);
+  const TimeOffsetFit fit = FitTimeOffset(s, obs, nav, 0.0);
+  EXPECT_FALSE(fit.suggests_offset);
+  EXPECT_NE(fit.message.find("not checked"), std::string::npos) << fit.message;
 }
 
 // The estimators take the reported angles as exact (docs/conventions.md):

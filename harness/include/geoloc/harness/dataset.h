@@ -12,7 +12,9 @@
 // names the file, line and column (or the manifest key) and what would fix
 // it, as scenes::InputError.
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geoloc/estimator/bearing.h"
@@ -52,7 +54,10 @@ struct NavigationLog {
   // Records in time order, NED metres from the dataset's origin, times in s
   // from the first record (time_s - first_record_time_s).
   std::vector<estimator::NavMeasurement> records;
-  std::vector<int> lines;            // the file line of each record
+  std::vector<int> lines;  // the file line of each record
+  // The gimbal's reported angles of each record (camera.mount: gimbal; the
+  // gimbal_pan_deg, gimbal_tilt_deg columns); empty for a fixed mount.
+  std::vector<scenes::GimbalAngles> gimbal;
   double first_record_time_s = 0.0;  // time_s of the first record as the file gives it
 };
 
@@ -139,7 +144,10 @@ class DatasetWriter {
   DatasetWriter(std::string directory, const DatasetWriterOptions& options = {});
 
   // frames/frame_NNNNNN.png, and the frame's line of frames.csv.
-  void AddFrame(int frame_index, double time_s, const renderer::ImageU8& image);
+  // `gimbal_reported`: the frame's reported gimbal angles (camera.mount:
+  // gimbal), written into navigation.csv at the log's times.
+  void AddFrame(int frame_index, double time_s, const renderer::ImageU8& image,
+                const std::optional<scenes::GimbalAngles>& gimbal_reported = std::nullopt);
 
   // frames.csv, navigation.csv (`navigation`: the log the estimator saw),
   // camera_info.yaml (ROS camera_info) and dataset.yaml from the scenario:
@@ -155,6 +163,7 @@ class DatasetWriter {
   DatasetWriterOptions options_;
   std::string frames_csv_;
   int frames_ = 0;
+  std::vector<std::pair<double, scenes::GimbalAngles>> gimbal_;  // (frame time, reported)
 };
 
 }  // namespace geoloc::harness

@@ -27,6 +27,11 @@ struct RecordedSourceOptions {
 // mapping as the rendered mode's, source_config.h).
 RecordedSourceOptions RecordedSourceOptionsFor(const Dataset& dataset);
 
+// A gimbal log's reported angles at `time_s` (log times): linear between the
+// records about it, the pan along the shorter arc, held outside the log.
+// `log.gimbal` must not be empty.
+scenes::GimbalAngles GimbalAt(const NavigationLog& log, double time_s);
+
 class RecordedObservationSource : public ObservationSource {
  public:
   // Throws scenes::InputError for bad options (naming the manifest).
