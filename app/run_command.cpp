@@ -136,14 +136,6 @@ int Run(const RunArgs& a) {
           << "geoloc run: --export-dataset needs the rendered mode (a dataset holds frames)\n";
       return kExitBadInput;
     }
-    if (scenario.camera.mount == scenes::CameraMountKind::kFixed) {
-      // The manifest's camera block holds mount forward | side | gimbal
-      // (docs/dataset-format.md); a fixed mount of another azimuth or roll
-      // has no place there yet.
-      std::cerr << "geoloc run: --export-dataset writes camera.mount forward, side or gimbal; "
-                   "this scenario's mount is fixed: export a forward, side or gimbal scenario\n";
-      return kExitBadInput;
-    }
     harness::RefuseDirectoryHoldingInputs(a.export_dir, inputs, "--export-dataset");
     if (harness::PathWithin(a.export_dir, a.out_dir) ||
         harness::PathWithin(a.out_dir, a.export_dir)) {

@@ -497,6 +497,8 @@ scenes::Scenario ScenarioView(const Dataset& d) {
   s.geodetic_origin = d.origin;
   s.camera.mount = m.mount;
   s.camera.depression_deg = m.depression_deg;
+  s.camera.azimuth_deg = m.azimuth_deg;
+  s.camera.roll_deg = m.roll_deg;
   s.camera.intrinsics = d.camera.intrinsics;
   if (d.frames.size() >= 2) {
     s.camera.frame_rate_hz =

@@ -64,6 +64,20 @@ const char* RoleName(scenes::TagRole r) {
                                     : (r == scenes::TagRole::kTarget ? "target" : "clutter");
 }
 
+const char* MountName(scenes::CameraMountKind mount) {
+  switch (mount) {
+    case scenes::CameraMountKind::kForward:
+      return "forward";
+    case scenes::CameraMountKind::kSide:
+      return "side";
+    case scenes::CameraMountKind::kFixed:
+      return "fixed";
+    case scenes::CameraMountKind::kGimbal:
+      break;
+  }
+  return "gimbal";
+}
+
 std::string Methods(const std::vector<std::string>& methods) {
   std::string out = "[";
   for (size_t i = 0; i < methods.size(); ++i) out += (i ? ", " : "") + methods[i];
@@ -148,11 +162,11 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
      << "  speed_mps: " << Exact(s.flight.speed_mps) << "  # the flight's nominal ground speed\n";
   os << "camera:\n"
      << "  calibration: camera_info.yaml\n"
-     << "  mount: "
-     << (s.camera.mount == scenes::CameraMountKind::kForward
-             ? "forward"
-             : (s.camera.mount == scenes::CameraMountKind::kGimbal ? "gimbal" : "side"))
-     << "\n";
+     << "  mount: " << MountName(s.camera.mount) << "\n";
+  if (s.camera.mount == scenes::CameraMountKind::kFixed) {
+    os << "  azimuth_deg: " << Exact(s.camera.azimuth_deg) << "\n"
+       << "  roll_deg: " << Exact(s.camera.roll_deg) << "\n";
+  }
   if (s.camera.mount == scenes::CameraMountKind::kGimbal) {
     os << "  # the gimbal's reported angles: navigation.csv's gimbal_pan_deg, gimbal_tilt_deg\n";
   } else {

@@ -179,15 +179,36 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
 
   top.Require("camera", " (the calibration file and the mount)");
   {
-    const Block c = top.Child("camera", {"calibration", "mount", "depression_deg"});
+    const Block c =
+        top.Child("camera", {"calibration", "mount", "depression_deg", "azimuth_deg", "roll_deg"});
     c.String("calibration", &m.calibration_file);
     m.calibration_where = c.WhereIs("calibration");
-    c.Require("mount", " (forward, side or gimbal)");
+    c.Require("mount", " (forward, side, fixed or gimbal)");
     c.Enum<CameraMountKind>("mount",
                             {{"forward", CameraMountKind::kForward},
                              {"side", CameraMountKind::kSide},
+                             {"fixed", CameraMountKind::kFixed},
                              {"gimbal", CameraMountKind::kGimbal}},
                             &m.mount);
+    // As the scenario's camera (docs/scenario-format.md, `camera`).
+    for (const char* key : {"azimuth_deg", "roll_deg"}) {
+      if (m.mount != CameraMountKind::kFixed && c.Has(key)) {
+        c.Fail(key, c.PathOf(key) +
+                        " is only used with mount: fixed (forward and side are the "
+                        "fixed mount at azimuth 0 and 90 deg); set mount: fixed or "
+                        "remove it");
+      }
+    }
+    c.Double("azimuth_deg", &m.azimuth_deg);
+    c.Double("roll_deg", &m.roll_deg);
+    if (!(std::isfinite(m.azimuth_deg) && std::fabs(m.azimuth_deg) <= 360.0)) {
+      c.Fail("azimuth_deg",
+             "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(m.azimuth_deg) + ")");
+    }
+    if (!(std::isfinite(m.roll_deg) && std::fabs(m.roll_deg) <= 180.0)) {
+      c.Fail("roll_deg",
+             "camera.roll_deg must be in [-180, 180] degrees (got " + Num(m.roll_deg) + ")");
+    }
     if (m.mount == CameraMountKind::kGimbal) {
       // The mount of each frame: the log's gimbal_pan_deg, gimbal_tilt_deg.
       if (c.Has("depression_deg")) {

@@ -80,13 +80,7 @@ run export_inside_out $BAD_INPUT -- run "$tags" "${small[@]}" --out "$work/o2" \
   --export-dataset "$work/o2/ds"
 run export_synthetic $BAD_INPUT -- run "$tags" --mode synthetic --out "$work/o3" \
   --export-dataset "$work/ds3"
-# A fixed mount of another azimuth has no place in the manifest: refused, naming it.
-run export_fixed $BAD_INPUT -- run "$tags" "${small[@]}" --set camera.mount=fixed \
-  --set camera.azimuth_deg=10 --out "$work/o4" --export-dataset "$work/ds4"
-grep -q "mount is fixed" "$work/export_fixed.log" || fail "export_fixed: no word of the mount"
-for p in "$work/o2" "$work/o3" "$work/ds3" "$work/o4" "$work/ds4"; do
-  [ -e "$p" ] && fail "$p was written"
-done
+for p in "$work/o2" "$work/o3" "$work/ds3"; do [ -e "$p" ] && fail "$p was written"; done
 
 # --- a gimbal's export: its reported angles in the log, run's results back --------------
 gimbal="$src/scenes/tags/gimbal_tags.yaml"
@@ -100,6 +94,13 @@ if cmp -s "$work/run_g/measurements.csv" "$work/est_g/measurements.csv"; then
 else
   fail "estimate_gimbal: measurements.csv differs from run's"
 fi
+
+# --- a fixed mount off the presets: azimuth and roll in the manifest, run's results back ---
+run export_fixed 0 -- run "$tags" "${small[@]}" --set camera.mount=fixed --set camera.azimuth_deg=8 \
+  --set camera.roll_deg=3 --out "$work/run_f" --export-dataset "$work/ds_f"
+grep -q "azimuth_deg: 8" "$work/ds_f/dataset.yaml" || fail "export_fixed: no azimuth in dataset.yaml"
+run estimate_fixed 0 -- estimate "$work/ds_f" --out "$work/est_f"
+same_estimates estimate_fixed "$work/run_f/estimate.json" "$work/est_f/estimate.json"
 
 # --- estimate on the export: run's results -------------------------------------------
 run estimate 0 -- estimate "$work/ds" --out "$work/est"

@@ -567,6 +567,13 @@ TEST(Dataset, GimbalColumnsAndMountMustAgree) {
       "time_s,north_m,east_m,down_m,yaw_deg,pitch_deg,roll_deg,gimbal_pan_deg,gimbal_tilt_deg\n"
       "0,0,0,-45,30,0,0,10,400\n");
   EXPECT_THAT(h.Error(), HasSubstr("gimbal_tilt_deg 400 is outside [-90, 180]"));
+  // A fixed mount's azimuth and roll go with mount: fixed only.
+  EXPECT_THAT(
+      ManifestError(EditedManifest("  mount: forward\n", "  mount: forward\n  azimuth_deg: 5\n")),
+      HasSubstr("camera.azimuth_deg is only used with mount: fixed"));
+  EXPECT_THAT(
+      ManifestError(EditedManifest("  mount: forward\n", "  mount: fixed\n  roll_deg: 200\n")),
+      HasSubstr("camera.roll_deg must be in [-180, 180] degrees (got 200)"));
   // A fixed mount's depression has no place beside a gimbal.
   EXPECT_THAT(ManifestError(EditedManifest("  mount: forward\n", "  mount: gimbal\n")),
               HasSubstr("camera.depression_deg is for a fixed mount; a gimbal's angles are the "

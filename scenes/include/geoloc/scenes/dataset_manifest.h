@@ -77,6 +77,8 @@ struct DatasetManifest {
   std::string calibration_where;
   CameraMountKind mount = CameraMountKind::kForward;
   double depression_deg = 45.0;  // optical axis below the body x-y plane, degrees (beta)
+  double azimuth_deg = 0.0;      // mount: fixed: clockwise from body x seen from above, degrees
+  double roll_deg = 0.0;         // mount: fixed: about the optical axis, degrees
 
   double shot_time_s = 0.0;  // the single shot: the frame nearest this frames.csv time, s
   std::string shot_where;
