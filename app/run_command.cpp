@@ -167,7 +167,10 @@ int Run(const RunArgs& a) {
             std::snprintf(name, sizeof name, "frame_%06d.png", f.frame_index);
             renderer::WritePng((frames_dir / name).string(), rendered->last_frame().image);
           }
-          if (exporter) exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image);
+          if (exporter) {
+            exporter->AddFrame(f.frame_index, f.time_s, rendered->last_frame().image,
+                               f.gimbal_reported);
+          }
           snapshots.Offer(f, rendered->last_frame().image);
         }
         progress.Update(f.frame_index + 1);

@@ -82,6 +82,26 @@ run export_synthetic $BAD_INPUT -- run "$tags" --mode synthetic --out "$work/o3"
   --export-dataset "$work/ds3"
 for p in "$work/o2" "$work/o3" "$work/ds3"; do [ -e "$p" ] && fail "$p was written"; done
 
+# --- a gimbal's export: its reported angles in the log, run's results back --------------
+gimbal="$src/scenes/tags/gimbal_tags.yaml"
+run export_gimbal 0 -- run "$gimbal" "${small[@]}" --out "$work/run_g" --export-dataset "$work/ds_g"
+head -2 "$work/ds_g/navigation.csv" | grep -q "gimbal_pan_deg,gimbal_tilt_deg" ||
+  fail "export_gimbal: navigation.csv has no gimbal columns"
+run estimate_gimbal 0 -- estimate "$work/ds_g" --out "$work/est_g"
+same_estimates estimate_gimbal "$work/run_g/estimate.json" "$work/est_g/estimate.json"
+if cmp -s "$work/run_g/measurements.csv" "$work/est_g/measurements.csv"; then
+  ok "estimate_gimbal: measurements.csv as run's"
+else
+  fail "estimate_gimbal: measurements.csv differs from run's"
+fi
+
+# --- a fixed mount off the presets: azimuth and roll in the manifest, run's results back ---
+run export_fixed 0 -- run "$tags" "${small[@]}" --set camera.mount=fixed --set camera.azimuth_deg=8 \
+  --set camera.roll_deg=3 --out "$work/run_f" --export-dataset "$work/ds_f"
+grep -q "azimuth_deg: 8" "$work/ds_f/dataset.yaml" || fail "export_fixed: no azimuth in dataset.yaml"
+run estimate_fixed 0 -- estimate "$work/ds_f" --out "$work/est_f"
+same_estimates estimate_fixed "$work/run_f/estimate.json" "$work/est_f/estimate.json"
+
 # --- estimate on the export: run's results -------------------------------------------
 run estimate 0 -- estimate "$work/ds" --out "$work/est"
 same_estimates estimate "$work/run/estimate.json" "$work/est/estimate.json"
