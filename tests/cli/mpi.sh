@@ -154,9 +154,10 @@ resumed() {  # resumed NAME LAUNCH...: the study resumed by LAUNCH, compared wit
   r=$(sed -n 's/.*reused \([0-9]*\) from.*/\1/p' <<<"$line")
   [ "${r:-0}" -ge 2 ] && [ $(( ${c:-0} + ${r:-0} )) -eq $runs ]
   check "$name: the journaled runs are reused (reused ${r:-?}, computed ${c:-?})" $? "$line"
-  same "$name: JSON byte-identical to the uninterrupted study" "$work/r1.json" "$out.json"
-  same "$name: CSV byte-identical to the uninterrupted study" "$work/r1.csv" "$out.csv"
+  same "$name: JSON byte-identical to the uninterrupted study" "$work/$ref.json" "$out.json"
+  same "$name: CSV byte-identical to the uninterrupted study" "$work/$ref.csv" "$out.csv"
 }
+ref=r1  # the uninterrupted study the resumed ones are compared with
 killed kill_rank1 1
 resumed kill_rank1 "$mpirun" -n 2
 killed kill_rank0 0
@@ -164,7 +165,14 @@ resumed kill_rank0  # on one process: a new allocation of any size
 
 # 2b. SIGTERM, as a scheduler's time limit sends it (mpirun passes it to
 # the ranks): the runs in flight finish and are journaled, rank 0 says how
-# to resume, and --resume gives the same bytes.
+# to resume, and --resume gives the same bytes. A study 4 times as long,
+# so that the signal, which mpirun passes on after a delay of its own,
+# lands before the last run (8 short runs could all finish first).
+runs=$((4 * runs))
+for i in "${!study[@]}"; do [ "${study[$i]}" = --runs ] && study[$((i + 1))]=$runs; done
+"$geoloc" montecarlo "${study[@]}" --json "$work/r4.json" --csv "$work/r4.csv" >/dev/null 2>"$work/r4.log"
+check "$kind, $runs runs, one process (the SIGTERM case's reference)" $? "$(tail -2 "$work/r4.log")"
+ref=r4
 (exec "$mpirun" -n 2 "$geoloc" montecarlo "${study[@]}" --json "$work/term.json" \
   --csv "$work/term.csv" >"$work/term.out" 2>"$work/term.log") &
 job=$!; waited=0
