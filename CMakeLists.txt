@@ -13,7 +13,7 @@ option(GEOLOC_WERROR "Treat compiler warnings as errors" OFF)
 option(GEOLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GEOLOC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GEOLOC_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(GEOLOC_FUZZ "Build the libFuzzer targets in fuzz/ (clang++; the fuzz preset)" OFF)
+option(GEOLOC_FUZZ "Build the libFuzzer targets in fuzz/ (clang++; the asan preset)" OFF)
 option(GEOLOC_MPI "Build the MPI studies (geoloc_distributed) when MPI is found" ON)
 
 # Position-independent code throughout: our static libraries are linked

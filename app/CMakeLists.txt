@@ -30,7 +30,13 @@ target_link_libraries(geoloc_imaging PRIVATE geoloc_harness_imaging CLI11::CLI11
                       geoloc_warnings)
 # Our static libraries' symbols stay inside the module (--exclude-libs), and
 # a module with an unresolved symbol fails here, not at dlopen (-z defs).
-target_link_options(geoloc_imaging PRIVATE -Wl,--exclude-libs,ALL -Wl,-z,defs)
+# Not under clang's sanitizers: clang links the sanitizer runtime (and its
+# coverage callbacks) into executables only, and a module takes them from
+# the executable that loads it.
+target_link_options(geoloc_imaging PRIVATE -Wl,--exclude-libs,ALL)
+if(NOT (GEOLOC_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+  target_link_options(geoloc_imaging PRIVATE -Wl,-z,defs)
+endif()
 target_compile_definitions(geoloc_imaging PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(geoloc_imaging PRIVATE ${PROJECT_BINARY_DIR}/generated)
 # Building geoloc builds the module it loads.

@@ -1,13 +1,15 @@
-# libFuzzer targets for the input readers (docs/testing.md). Configure with the
-# "fuzz" preset (clang++, GEOLOC_SANITIZE=ON, GEOLOC_FUZZ=ON); scripts/fuzz.sh
-# builds and runs them.
+# libFuzzer targets for the input readers (docs/testing.md), built in the
+# "asan" preset's tree (clang++, GEOLOC_SANITIZE=ON, GEOLOC_FUZZ=ON) beside
+# the sanitizer test suite, so that CI compiles the sanitized libraries once
+# for both; scripts/fuzz.sh builds and runs them.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "GEOLOC_FUZZ needs clang++ (libFuzzer): cmake --preset fuzz")
+  message(FATAL_ERROR "GEOLOC_FUZZ needs clang++ (libFuzzer): cmake --preset asan")
 endif()
 
 # Our libraries get libFuzzer's coverage instrumentation (without its main),
 # so that the fuzzer sees the branches of the readers it drives, not just
-# those of the harness. Third-party libraries (yaml-cpp, tinygltf,
+# those of the harness. The test programs of the same tree link them too:
+# the sanitizer runtime defines the coverage callbacks as no-ops there. Third-party libraries (yaml-cpp, tinygltf,
 # OpenImageIO) are Debian's and uninstrumented.
 foreach(lib geoloc_estimator geoloc_scenes geoloc_heightmap_io geoloc_renderer geoloc_harness
             geoloc_harness_imaging)
@@ -21,8 +23,6 @@ target_link_libraries(geoloc_fuzz_util PRIVATE geoloc_warnings)
 
 function(geoloc_fuzz_target name)
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:geoloc_fuzz_util>)
-  # The preset builds the libraries without -Werror (clang 14 warns where
-  # GCC does not); the harnesses themselves stay warning-free.
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer -Werror)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE geoloc_warnings ${ARGN})

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (fuzz/, the "fuzz" preset: clang++, ASan+UBSan)
-# and runs each for SECONDS (default 30) on a working copy of its seed corpus.
+# Builds the libFuzzer targets (fuzz/, in the "asan" preset's tree: clang++,
+# ASan+UBSan; after `GEOLOC_ASAN=1 bash scripts/test.sh` they are already
+# built) and runs each for SECONDS (default 30) on a working copy of its seed
+# corpus.
 #   bash scripts/fuzz.sh          # CI: 30 s a target
 #   bash scripts/fuzz.sh 600      # a long session
 # Prints each target's executions and coverage; exits 1 when any target
@@ -20,11 +22,11 @@ fi
 
 bash scripts/install-deps.sh
 build_start=$(date +%s)
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz   # the three fuzz targets and the libraries they link, -j2
+cmake --preset asan >/dev/null
+cmake --build --preset asan --target geoloc_fuzz   # the four targets and the libraries they link, -j2
 echo "fuzz: built in $(( $(date +%s) - build_start )) s"
 
-BIN=build/fuzz/fuzz
+BIN=build/asan/fuzz
 WORK=build/fuzz/corpus        # working corpora (seeds + what the fuzzer adds)
 ARTIFACTS=build/fuzz/artifacts
 LOGS=build/fuzz/logs
@@ -89,6 +91,6 @@ rm -rf "$TMPDIR"
 echo "fuzz: ${SECONDS_PER_TARGET} s a target"
 printf '  %s\n' "${summary[@]}"
 if [ "$failed" -ne 0 ]; then
-  echo "fuzz: FAILED; reproduce with build/fuzz/fuzz/<target> <artifact> (docs/testing.md)" >&2
+  echo "fuzz: FAILED; reproduce with build/asan/fuzz/<target> <artifact> (docs/testing.md)" >&2
   exit 1
 fi

@@ -39,13 +39,12 @@ void ExpectSame(const std::vector<Bearing>& bearings, const Eigen::Matrix3d& Rbc
   EXPECT_TRUE(Close("h_m", got.h_m, want.h_m));
   EXPECT_TRUE(Close("reference_down_m", got.reference_down_m, want.reference_down_m));
   // h_spread_m = sqrt(mean(h^2) - mean(h)^2): the difference cancels to
-  // ~1e-16 h^2 whatever solves the pairs, so near zero spread the square
-  // root amplifies it; the variance is what both formulations fix to 1e-12.
+  // ~1e-16 h^2 whatever solves the pairs, and the square root divides that
+  // by 2 h_spread_m, so the spread itself is only as close as that allows
+  // (clang's build differed by 1.4e-12 m at spread 0.5 m, h about 100 m).
+  // The variance is what both formulations fix to 1e-12 of h^2.
   const double scale = std::max(1.0, want.h_m * want.h_m + want.h_spread_m * want.h_spread_m);
   EXPECT_NEAR(got.h_spread_m * got.h_spread_m, want.h_spread_m * want.h_spread_m, 1e-12 * scale);
-  if (want.h_spread_m > 1e-3) {
-    EXPECT_TRUE(Close("h_spread_m", got.h_spread_m, want.h_spread_m));
-  }
 }
 
 TEST(LoiterAltitudeClosedForm, MatchesTheLuSolveOnNoisyLoiters) {
