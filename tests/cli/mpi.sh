@@ -14,8 +14,8 @@
 #    mpirun's MPMD syntax) stops the study with exit 9 naming the rank.
 # With `refused` (a build without MPI): under mpirun the command exits 7
 # saying how to get the MPI build, and writes nothing. With `synthetic` (the
-# sanitizer build, where rendering is slow) a synthetic loiter of 300 runs
-# stands in for the rendered study in 1b, 2 and 3.
+# sanitizer build, where rendering is slow) a synthetic loiter of 100 runs
+# (0.2 s a run there) stands in for the rendered study in 1b, 2 and 3.
 # As root, OpenMPI needs its run-as-root switches (set below).
 set -u
 geoloc="$1"; src="$2"; work="$3"; mpirun="$4"; what="${5:-distributed}"; kind="${6:-rendered}"
@@ -41,7 +41,7 @@ light=(--set render.spp=1 --set camera.frame_rate_hz=2)
 if [ "$kind" = rendered ]; then
   runs=8; study=("$tags" --mode rendered --runs $runs --threads 1 "${light[@]}")
 else
-  runs=300; study=("$src/scenes/paper/loiter.yaml" --runs $runs --threads 1)
+  runs=100; study=("$src/scenes/paper/loiter.yaml" --runs $runs --threads 1)
 fi
 
 if [ "$what" = refused ]; then
@@ -165,14 +165,18 @@ resumed kill_rank0  # on one process: a new allocation of any size
 
 # 2b. SIGTERM, as a scheduler's time limit sends it (mpirun passes it to
 # the ranks): the runs in flight finish and are journaled, rank 0 says how
-# to resume, and --resume gives the same bytes. A study 4 times as long,
-# so that the signal, which mpirun passes on after a delay of its own,
-# lands before the last run (8 short runs could all finish first).
-runs=$((4 * runs))
-for i in "${!study[@]}"; do [ "${study[$i]}" = --runs ] && study[$((i + 1))]=$runs; done
-"$geoloc" montecarlo "${study[@]}" --json "$work/r4.json" --csv "$work/r4.csv" >/dev/null 2>"$work/r4.log"
-check "$kind, $runs runs, one process (the SIGTERM case's reference)" $? "$(tail -2 "$work/r4.log")"
-ref=r4
+# to resume, and --resume gives the same bytes. The rendered study runs 4
+# times as long here, so that the signal, which mpirun passes on after a
+# delay of its own, lands before the last run (its 8 short runs could all
+# finish first); the sanitizer build's synthetic study takes long enough.
+if [ "$kind" = rendered ]; then
+  runs=$((4 * runs))
+  for i in "${!study[@]}"; do [ "${study[$i]}" = --runs ] && study[$((i + 1))]=$runs; done
+  "$geoloc" montecarlo "${study[@]}" --json "$work/r4.json" --csv "$work/r4.csv" >/dev/null \
+    2>"$work/r4.log"
+  check "$kind, $runs runs, one process (the SIGTERM case's reference)" $? "$(tail -2 "$work/r4.log")"
+  ref=r4
+fi
 (exec "$mpirun" -n 2 "$geoloc" montecarlo "${study[@]}" --json "$work/term.json" \
   --csv "$work/term.csv" >"$work/term.out" 2>"$work/term.log") &
 job=$!; waited=0
