@@ -12,6 +12,7 @@ add_library(geoloc_scenes
   src/flight_reader.cpp
   src/input_file.cpp
   src/line_arc_path.cpp
+  src/message_number.cpp
   src/orbit_path.cpp
   src/path_segment.cpp
   src/scenario.cpp

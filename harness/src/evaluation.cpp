@@ -18,6 +18,7 @@
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc/scenes/message_number.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
@@ -117,12 +118,7 @@ void ScoreFix(const scenes::Scenario& scenario, const estimator::TargetFix& fix,
   m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
 }
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return scenes::MessageNumber(value, 10); }
 
 // A run's failures in the words of `geoloc scenario check`
 // (feasibility.h): the analysis runs on the first failure that needs it,

@@ -14,17 +14,13 @@
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc/scenes/message_number.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
 namespace {
 
-std::string Num(double value, int precision = 4) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
+std::string Num(double value, int precision = 4) { return scenes::MessageNumber(value, precision); }
 
 std::string Fixed(double value, int decimals) {
   std::ostringstream out;

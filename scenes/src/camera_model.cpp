@@ -6,17 +6,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geoloc/scenes/message_number.h"
+
 namespace geoloc::scenes {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 10); }
 
 cv::Matx33d CameraMatrix(const CameraIntrinsics& k) {
   return cv::Matx33d(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);

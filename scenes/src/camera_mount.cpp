@@ -4,16 +4,12 @@
 #include <sstream>
 
 #include "geoloc/geometry/rotation.h"
+#include "geoloc/scenes/message_number.h"
 
 namespace geoloc::scenes {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 10); }
 
 // cos and sin of an angle in degrees, exact at multiples of 90 degrees (where
 // std::cos(M_PI / 2) is 6e-17, not 0), so that a fixed mount at azimuth 90

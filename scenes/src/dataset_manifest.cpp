@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "checked_yaml.h"
+#include "geoloc/scenes/message_number.h"
 #include "scenario_blocks.h"
 
 namespace geoloc::scenes {
@@ -19,12 +20,7 @@ using checked_yaml::Block;
 using checked_yaml::Context;
 using checked_yaml::Describe;
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 10); }
 
 // A number that must be finite and in [lo, hi] (or (lo, hi] when `open_lo`).
 void Range(const Block& b, const std::string& key, double value, double lo, double hi, bool open_lo,

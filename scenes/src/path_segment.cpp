@@ -6,16 +6,12 @@
 
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/scenes/flight_path.h"
+#include "geoloc/scenes/message_number.h"
 
 namespace geoloc::scenes {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 6); }
 
 }  // namespace
 

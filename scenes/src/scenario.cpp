@@ -5,17 +5,13 @@
 
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/flight_path.h"
+#include "geoloc/scenes/message_number.h"
 #include "geoloc/scenes/terrain.h"
 
 namespace geoloc::scenes {
 namespace {
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 10); }
 
 // Each returns "" when the value is fine, else the message. NaN fails all.
 std::string Positive(const std::string& field, double value) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "checked_yaml.h"
+#include "geoloc/scenes/message_number.h"
 #include "geoloc/scenes/scenario_keys.h"
 #include "scenario_blocks.h"
 
@@ -27,12 +28,7 @@ using checked_yaml::Join;
 constexpr size_t kMaxTags = 1000;    // world.tags
 constexpr size_t kMaxModels = 1000;  // world.models
 
-std::string Num(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+std::string Num(double value) { return MessageNumber(value, 10); }
 
 void ReadCamera(const Block& cam, CameraSpec* camera) {
   cam.Require("mount");

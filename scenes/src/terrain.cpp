@@ -6,18 +6,14 @@
 #include <sstream>
 
 #include "geoloc/scenes/input_file.h"
+#include "geoloc/scenes/message_number.h"
 
 namespace geoloc::scenes {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string Num(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
+std::string Num(double v) { return MessageNumber(v, 6); }
 
 }  // namespace
 
