@@ -57,12 +57,12 @@ estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& s) {
   return estimator::FlatTerrain(s.target.p_in_nav.z());
 }
 
-double SharedPlaneErrorM(const Eigen::Vector3d& uav, const Eigen::Vector3d& goi,
-                         const Eigen::Vector3d& target) {
+std::optional<double> SharedPlaneErrorM(const Eigen::Vector3d& uav, const Eigen::Vector3d& goi,
+                                        const Eigen::Vector3d& target) {
   const double h = goi.z() - uav.z();      // UAV above the GOI's plane
   const double dh = goi.z() - target.z();  // target above it
   const double d = std::hypot(target.x() - uav.x(), target.y() - uav.y());
-  if (!(h - dh > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  if (!(h - dh > 0.0)) return std::nullopt;
   return d * dh / (h - dh);
 }
 
@@ -84,13 +84,19 @@ std::string SharedPlaneNote(const scenes::Scenario& s, const Observations& obs) 
   if (!obs.truth_known.points || !obs.target_in_view || !(std::abs(above_goi_m) > 1e-3)) {
     return "";
   }
-  const double e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, s.target.p_in_nav);
+  const std::optional<double> e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, s.target.p_in_nav);
   std::ostringstream o;
   o << std::fixed << std::setprecision(2)
     << "Shared ground plane (eqs (17)-(18)): the target stands " << above_goi_m
-    << " m above the GOI; the paper method puts it on the GOI's plane, " << e
-    << " m horizontally beyond the target as seen from the shot pose (the error this assumption "
-       "predicts; the terrain baseline casts onto the scenario's terrain).";
+    << " m above the GOI; the paper method puts it on the GOI's plane, ";
+  if (e) {
+    o << *e
+      << " m horizontally beyond the target as seen from the shot pose (the error this "
+         "assumption predicts; the terrain baseline casts onto the scenario's terrain).";
+  } else {
+    o << "which the ray from the shot pose never meets: the UAV is not above the target "
+         "(the terrain baseline casts onto the scenario's terrain).";
+  }
   return o.str();
 }
 

@@ -99,9 +99,10 @@ TEST(SharedPlaneError, IsTheRaysMeetingWithTheGoiPlane) {
     const Eigen::Vector3d on_goi_plane = MeetPlane(uav, target - uav, goi.z(), 0, 0, 0, 0);
     const double beyond = std::hypot(on_goi_plane.x() - uav.x(), on_goi_plane.y() - uav.y()) -
                           std::hypot(target.x() - uav.x(), target.y() - uav.y());
-    EXPECT_NEAR(SharedPlaneErrorM(uav, goi, target), beyond, 1e-9) << up;
+    ASSERT_TRUE(SharedPlaneErrorM(uav, goi, target).has_value()) << up;
+    EXPECT_NEAR(*SharedPlaneErrorM(uav, goi, target), beyond, 1e-9) << up;
   }
-  EXPECT_TRUE(std::isnan(SharedPlaneErrorM(uav, goi, Eigen::Vector3d(58, 5, -50))));
+  EXPECT_FALSE(SharedPlaneErrorM(uav, goi, Eigen::Vector3d(58, 5, -50)).has_value());
 }
 
 // The formula against the estimator: noise free, the paper method's
@@ -117,7 +118,8 @@ TEST(SharedPlaneError, IsThePaperMethodsNoiseFreeHorizontalError) {
   const MonteCarloResult r = RunMonteCarlo(s, o);
   const MethodStats* m = r.Find("paper");
   ASSERT_TRUE(m && m->succeeded == 1);
-  const double predicted = SharedPlaneErrorM(ShotCamera(s), s.goi.p_in_nav, s.target.p_in_nav);
+  const double predicted =
+      SharedPlaneErrorM(ShotCamera(s), s.goi.p_in_nav, s.target.p_in_nav).value();
   std::printf("[shared plane] paper horizontal error %.6f m, predicted %.6f m\n",
               std::hypot(m->north_m.mean, m->east_m.mean), predicted);
   EXPECT_NEAR(std::hypot(m->north_m.mean, m->east_m.mean), predicted, 1e-4);
@@ -141,7 +143,7 @@ TEST(SharedPlaneError, ReportsSayItOnlyWhenTheTargetLeavesTheGoisPlane) {
   const std::string note = SharedPlaneNote(s, obs);
   char expected[64];  // from the true position at the shot frame
   std::snprintf(expected, sizeof expected, "%.2f m horizontally beyond",
-                SharedPlaneErrorM(uav, s.goi.p_in_nav, s.target.p_in_nav));
+                SharedPlaneErrorM(uav, s.goi.p_in_nav, s.target.p_in_nav).value());
   EXPECT_NE(note.find("the target stands 5.00 m above the GOI"), std::string::npos) << note;
   EXPECT_NE(note.find(expected), std::string::npos) << note << " / " << expected;
   obs.target_in_view = false;

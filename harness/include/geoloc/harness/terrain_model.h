@@ -3,6 +3,7 @@
 // (scenes/terrain.h is the truth; this picks the model each consumer gets).
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "geoloc/estimator/terrain_geolocation.h"
@@ -29,9 +30,11 @@ estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario)
 // target down) seen from `uav_in_nav`, the ray through the target meets the
 // GOI's plane this far beyond the target, horizontally, metres:
 //   d * dh / (H - dh), d the horizontal range to the target, H the UAV's
-// height above the GOI's plane. NaN when the UAV is not above the target.
-double SharedPlaneErrorM(const Eigen::Vector3d& uav_in_nav, const Eigen::Vector3d& goi_in_nav,
-                         const Eigen::Vector3d& target_in_nav);
+// height above the GOI's plane. None when the UAV is not above the target
+// (the ray never meets the GOI's plane beyond it).
+std::optional<double> SharedPlaneErrorM(const Eigen::Vector3d& uav_in_nav,
+                                        const Eigen::Vector3d& goi_in_nav,
+                                        const Eigen::Vector3d& target_in_nav);
 
 // report.md's and report.html's sentence on it: "" when the target shares
 // the GOI's plane (within 1 mm), was not in view at the shot, or the truth
