@@ -137,7 +137,8 @@ int Estimate(const EstimateArgs& a) {
   obs.truth_known = known;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const harness::RunResult result = harness::EstimateAndScore(view, obs, 0);
+  harness::RunResult result = harness::EstimateAndScore(view, obs, 0);
+  harness::ScoreTargets(view, obs, result);
 
   std::cout << "geoloc estimate: " << view.name << " (" << dataset.maneuver_source << ": "
             << (dataset.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter")
@@ -223,12 +224,12 @@ int Estimate(const EstimateArgs& a) {
   }
   if (!any_ok) {
     std::cerr << "geoloc estimate: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,report.md,report.html} marked FAILED (no "
+              << "/{detections.csv,measurements.csv,targets.csv,report.md,report.html} marked FAILED (no "
                  "estimate.json)\n";
     return kExitEstimation;
   }
   std::cout << "wrote " << a.out_dir
-            << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
+            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,estimate.kml,"
                "target.cot.xml,report.md,report.html}"
             << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {

@@ -177,7 +177,8 @@ int Run(const RunArgs& a) {
       });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const harness::RunResult result = harness::EstimateAndScore(scenario, obs, 0);
+  harness::RunResult result = harness::EstimateAndScore(scenario, obs, 0);
+  harness::ScoreTargets(scenario, obs, result);
   const harness::DetectionStats det = harness::SummarizeDetections(obs);
 
   std::cout << "geoloc run: " << scenario.name << " (" << mode << "), " << obs.frames_flown
@@ -249,12 +250,12 @@ int Run(const RunArgs& a) {
   const std::string frames = a.save_frames ? ",frames/" : "";
   if (!any_ok) {
     std::cerr << "geoloc run: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,report.md,report.html" << frames
+              << "/{detections.csv,measurements.csv,targets.csv,report.md,report.html" << frames
               << "} marked FAILED (no estimate.json)\n";
     return kExitEstimation;  // before kExitExpectation: the more basic failure
   }
   std::cout << "wrote " << a.out_dir
-            << "/{detections.csv,measurements.csv,estimate.json,estimate.geojson,estimate.kml,"
+            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,estimate.kml,"
                "target.cot.xml,report.md,report.html"
             << frames << "}" << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {

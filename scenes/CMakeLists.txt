@@ -19,6 +19,9 @@ add_library(geoloc_scenes
   src/scenario_loader.cpp
   src/scenario_path.cpp
   src/scenario_printer.cpp
+  src/target_check.cpp
+  src/target_reader.cpp
+  src/target_track.cpp
   src/terrain.cpp
   src/trajectory.cpp
   src/waypoint_path.cpp

@@ -22,16 +22,25 @@
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
+int ShotFrame(const scenes::Scenario& scenario, double shot_time_s) {
+  return static_cast<int>(std::lround(shot_time_s * scenario.camera.frame_rate_hz));
+}
+
 Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source,
                                  const std::function<void(const FrameObservation&)>& on_frame) {
-  const int shot_frame =
-      static_cast<int>(std::lround(scenario.target.shot_time_s * scenario.camera.frame_rate_hz));
-  return CollectObservations(scenario.camera.intrinsics, shot_frame, source, on_frame);
+  std::vector<int> other_shot_frames;
+  for (const scenes::TargetSpec& t : scenario.other_targets) {
+    other_shot_frames.push_back(ShotFrame(scenario, t.shot_time_s));
+  }
+  return CollectObservations(scenario.camera.intrinsics,
+                             ShotFrame(scenario, scenario.target.shot_time_s), source, on_frame,
+                             other_shot_frames);
 }
 
 Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int shot_frame,
                                  ObservationSource& source,
-                                 const std::function<void(const FrameObservation&)>& on_frame) {
+                                 const std::function<void(const FrameObservation&)>& on_frame,
+                                 const std::vector<int>& other_shot_frames) {
   Observations obs;
   const scenes::CameraModel camera(intrinsics);
   obs.frames.reserve(source.frame_count());
@@ -39,6 +48,8 @@ Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int
   // per-call set-up of OpenCV's undistortion cost more than the
   // undistortion; issue 13): the bearings are filled in at the end.
   std::vector<Eigen::Vector2d> goi_px, target_px;
+  std::vector<std::vector<Eigen::Vector2d>> other_px;
+  std::vector<int> other_shot_bearing;
   int shot_bearing = -1;  // index into target_bearings of the shot frame's
   for (int k = 0; k < source.frame_count(); ++k) {
     const FrameObservation f = source.Observe(k);
@@ -50,11 +61,36 @@ Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int
       return b;
     };
     if (f.goi.detected) obs.goi_bearings.push_back(bearing(f.goi, goi_px));
-    if (f.target.detected) obs.target_bearings.push_back(bearing(f.target, target_px));
+    if (f.target.detected) {
+      obs.target_bearings.push_back(bearing(f.target, target_px));
+      obs.target_bearing_frames.push_back(k);
+    }
     if (k == shot_frame) {
       obs.target_shot_time_s = f.time_s;
       obs.target_in_view = f.target.detected;
       if (f.target.detected) shot_bearing = static_cast<int>(obs.target_bearings.size()) - 1;
+    }
+    if (obs.other_targets.size() < f.other_targets.size()) {
+      obs.other_targets.resize(f.other_targets.size());
+      other_px.resize(f.other_targets.size());
+      other_shot_bearing.resize(f.other_targets.size(), -1);
+      for (std::size_t j = 0; j < obs.other_targets.size(); ++j) {
+        obs.other_targets[j].shot_frame = j < other_shot_frames.size() ? other_shot_frames[j] : 0;
+      }
+    }
+    for (std::size_t j = 0; j < f.other_targets.size(); ++j) {
+      OtherTargetBearings& o = obs.other_targets[j];
+      const PointSighting& sighting = f.other_targets[j];
+      o.frames_in_view += sighting.in_view ? 1 : 0;
+      if (sighting.detected) {
+        o.bearings.push_back(bearing(sighting, other_px[j]));
+        o.frames.push_back(k);
+      }
+      if (k == o.shot_frame) {
+        o.shot_time_s = f.time_s;
+        o.in_view_at_shot = sighting.detected;
+        if (sighting.detected) other_shot_bearing[j] = static_cast<int>(o.bearings.size()) - 1;
+      }
     }
     if (on_frame) on_frame(f);
     obs.frames.push_back(f);
@@ -64,6 +100,13 @@ Observations CollectObservations(const scenes::CameraIntrinsics& intrinsics, int
   const std::vector<Eigen::Vector2d> target_xy = camera.NormalizedFromPixels(target_px);
   for (std::size_t i = 0; i < target_xy.size(); ++i) obs.target_bearings[i].xy_image = target_xy[i];
   if (shot_bearing >= 0) obs.target_bearing = obs.target_bearings[shot_bearing];
+  for (std::size_t j = 0; j < obs.other_targets.size(); ++j) {
+    OtherTargetBearings& o = obs.other_targets[j];
+    if (other_px[j].empty()) continue;
+    const std::vector<Eigen::Vector2d> xy = camera.NormalizedFromPixels(other_px[j]);
+    for (std::size_t i = 0; i < xy.size(); ++i) o.bearings[i].xy_image = xy[i];
+    if (other_shot_bearing[j] >= 0) o.shot_bearing = o.bearings[other_shot_bearing[j]];
+  }
   obs.frames_flown = source.frame_count();
   return obs;
 }
@@ -97,10 +140,11 @@ void Fail(MethodResult& m, const std::string& reason, const std::string& message
 
 // Scores a calibration and a target fix into a calibrating method's result.
 void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalibration& cal,
-                     const Eigen::Vector3d& target_in_nav, MethodResult& m) {
+                     const Eigen::Vector3d& target_in_nav, const Eigen::Vector3d& truth_in_nav,
+                     MethodResult& m) {
   m.ok = true;
   m.target_in_nav = target_in_nav;
-  m.target_error_ned_m = target_in_nav - scenario.target.p_in_nav;
+  m.target_error_ned_m = target_in_nav - truth_in_nav;
   m.h_m = cal.h_m;
   m.yaw_bias_deg = geometry::RadToDeg(cal.yaw_bias_rad);
   m.h_error_m = cal.h_m - TrueRelativeAltitudeM(scenario, cal.reference_down_m);
@@ -108,14 +152,15 @@ void ScoreCalibrated(const scenes::Scenario& scenario, const estimator::GoiCalib
 }
 
 // Scores a non-calibrating method's target fix (or its failure).
-void ScoreFix(const scenes::Scenario& scenario, const estimator::TargetFix& fix, MethodResult& m) {
+void ScoreFix(const estimator::TargetFix& fix, const Eigen::Vector3d& truth_in_nav,
+              MethodResult& m) {
   if (fix.status != estimator::Status::kOk) {
     Fail(m, estimator::StatusName(fix.status), fix.message);
     return;
   }
   m.ok = true;
   m.target_in_nav = fix.p_in_nav;
-  m.target_error_ned_m = fix.p_in_nav - scenario.target.p_in_nav;
+  m.target_error_ned_m = fix.p_in_nav - truth_in_nav;
 }
 
 std::string Num(double value) { return scenes::MessageNumber(value, 10); }
@@ -176,22 +221,63 @@ class FailureWords {
   std::optional<FeasibilityReport> report_;
 };
 
-bool NeedShot(const Observations& obs, MethodResult& m, FailureWords& words) {
-  if (obs.target_in_view) return true;
-  Fail(m, "target_not_in_view", words.MissingShot());
+// One target as the methods see it: the primary (from Observations'
+// target fields) or one of scenario.other_targets.
+struct TargetView {
+  const scenes::TargetSpec* spec = nullptr;
+  bool in_view_at_shot = false;
+  const estimator::Bearing* shot = nullptr;                   // when in_view_at_shot
+  const std::vector<estimator::Bearing>* bearings = nullptr;  // every frame it is detected
+  Eigen::Vector3d truth_at_shot = Eigen::Vector3d::Zero();    // PositionAt the shot frame's time
+  std::function<std::string()> missing_shot;                  // why there is no shot bearing
+};
+
+TargetView PrimaryView(const scenes::Scenario& scenario, const Observations& obs,
+                       FailureWords& words) {
+  TargetView v;
+  v.spec = &scenario.target;
+  v.in_view_at_shot = obs.target_in_view;
+  v.shot = &obs.target_bearing;
+  v.bearings = &obs.target_bearings;
+  v.truth_at_shot = scenario.target.PositionAt(obs.target_shot_time_s);
+  v.missing_shot = [&words] { return words.MissingShot(); };
+  return v;
+}
+
+TargetView OtherView(const scenes::Scenario& scenario, const Observations& obs, std::size_t j) {
+  TargetView v;
+  const scenes::TargetSpec& t = scenario.other_targets[j];
+  const OtherTargetBearings& o = obs.other_targets[j];
+  v.spec = &t;
+  v.in_view_at_shot = o.in_view_at_shot;
+  v.shot = &o.shot_bearing;
+  v.bearings = &o.bearings;
+  v.truth_at_shot = t.PositionAt(o.shot_time_s);
+  const std::string key = scenario.TargetKey(j + 1);
+  v.missing_shot = [key, &t, &o] {
+    std::string m = key + " (\"" + t.name + "\") is not detected at its shot frame " +
+                    std::to_string(o.shot_frame) + " (t = " + Num(o.shot_time_s) + " s; " + key +
+                    ".shot_time_s snaps to the nearest frame); it is detected in " +
+                    std::to_string(o.frames.size()) + " frames";
+    if (!o.frames.empty()) m += ", first at frame " + std::to_string(o.frames.front());
+    return m + "; move " + key + ".shot_time_s to a frame that sees it";
+  };
+  return v;
+}
+
+bool NeedShot(const TargetView& t, MethodResult& m) {
+  if (t.in_view_at_shot) return true;
+  Fail(m, "target_not_in_view", t.missing_shot());
   return false;
 }
 
 // The usual approach: raw yaw, true target altitude (Table II).
-MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations& obs,
-                           const Eigen::Matrix3d& R_body_from_camera, FailureWords& words) {
+MethodResult UsualApproach(const TargetView& t, const Eigen::Matrix3d& R_body_from_camera) {
   MethodResult m;
   m.name = "usual";
-  if (!NeedShot(obs, m, words)) return m;
-  ScoreFix(scenario,
-           estimator::LocateTargetUsualApproach(obs.target_bearing, R_body_from_camera,
-                                                scenario.target.p_in_nav.z()),
-           m);
+  if (!NeedShot(t, m)) return m;
+  ScoreFix(estimator::LocateTargetUsualApproach(*t.shot, R_body_from_camera, t.truth_at_shot.z()),
+           t.truth_at_shot, m);
   return m;
 }
 
@@ -199,24 +285,23 @@ MethodResult UsualApproach(const scenes::Scenario& scenario, const Observations&
 // the terrain model, with the scenario's terrain height error: the world's
 // tilted_plane or heightmap, else the flat ground through the target
 // (harness/terrain_model.h).
-MethodResult TerrainApproach(const scenes::Scenario& scenario, const Observations& obs,
-                             const Eigen::Matrix3d& R_body_from_camera, FailureWords& words) {
+MethodResult TerrainApproach(const scenes::Scenario& scenario, const TargetView& t,
+                             const Eigen::Matrix3d& R_body_from_camera) {
   MethodResult m;
   m.name = "terrain";
-  if (!NeedShot(obs, m, words)) return m;
+  if (!NeedShot(t, m)) return m;
   estimator::TerrainRayCastOptions o;
   o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
-  ScoreFix(scenario,
-           estimator::LocateTargetOnTerrain(obs.target_bearing, R_body_from_camera,
-                                            TerrainModelFor(scenario), o),
-           m);
+  ScoreFix(estimator::LocateTargetOnTerrain(*t.shot, R_body_from_camera,
+                                            TerrainModelFor(scenario, t.truth_at_shot.z()), o),
+           t.truth_at_shot, m);
   return m;
 }
 
-// The paper's method: calibrate on the GOI (Sec. III), then eqs (17)-(18).
-MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& obs,
-                         const Eigen::Matrix3d& R_body_from_camera,
-                         estimator::CalibrationResult* calibration, FailureWords& words) {
+// The paper's calibration on the GOI (Sec. III), or why there is none.
+MethodResult PaperCalibration(const scenes::Scenario& scenario, const Observations& obs,
+                              const Eigen::Matrix3d& R_body_from_camera,
+                              estimator::CalibrationResult* calibration, FailureWords& words) {
   MethodResult m;
   m.name = "paper";
   m.calibrates = true;
@@ -233,42 +318,51 @@ MethodResult PaperMethod(const scenes::Scenario& scenario, const Observations& o
                                                   LoiterOptionsFor(scenario));
   if (calibration->status != estimator::Status::kOk) {
     Fail(m, estimator::StatusName(calibration->status), calibration->message);
-    return m;
+  } else {
+    m.ok = true;  // calibrated; the target is located per target (PaperTarget)
   }
-  if (!NeedShot(obs, m, words)) return m;
-  const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
-      obs.target_bearing, R_body_from_camera, calibration->calibration);
+  return m;
+}
+
+// The paper's method for one target: eqs (17)-(18) with the calibration.
+MethodResult PaperTarget(const scenes::Scenario& scenario, const TargetView& t,
+                         const Eigen::Matrix3d& R_body_from_camera,
+                         const estimator::CalibrationResult& calibration,
+                         const MethodResult& calibrated) {
+  MethodResult m = calibrated;
+  if (!calibrated.ok) return m;
+  m.ok = false;
+  if (!NeedShot(t, m)) return m;
+  const estimator::TargetFix fix =
+      estimator::LocateTargetSingleShot(*t.shot, R_body_from_camera, calibration.calibration);
   if (fix.status != estimator::Status::kOk) {
     Fail(m, estimator::StatusName(fix.status), fix.message);
     return m;
   }
-  ScoreCalibrated(scenario, calibration->calibration, fix.p_in_nav, m);
+  ScoreCalibrated(scenario, calibration.calibration, fix.p_in_nav, t.truth_at_shot, m);
   return m;
 }
 
-// Beyond the paper: the joint ML calibration from the paper's start, the
-// single shot with it ("joint"), and the target fused over every frame that
-// sees it with a robust loss ("joint_fused").
-void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
-                  const Eigen::Matrix3d& R_body_from_camera,
-                  const estimator::CalibrationResult& paper, const MethodResult& paper_result,
-                  const JointMethodOptions& options, FailureWords& words,
-                  std::vector<MethodResult>& out) {
-  MethodResult single, fused;
-  single.name = "joint";
-  fused.name = "joint_fused";
-  single.calibrates = fused.calibrates = true;
-  auto fail_both = [&](const std::string& reason, const std::string& message) {
-    Fail(single, reason, message);
-    Fail(fused, reason, message);
-    out.push_back(single);
-    out.push_back(fused);
-  };
+void MarkCapped(MethodResult& m, const std::string& message) {
+  m.capped = true;
+  m.message += (m.message.empty() ? "" : "; ") + message;
+}
+
+// Beyond the paper: the joint ML calibration from the paper's start, shared
+// by every target (JointCalibrationState), then per target the single shot
+// with it ("joint") and the target fused over every frame that sees it
+// with a robust loss ("joint_fused").
+JointCalibrationState JointCalibrate(const scenes::Scenario& scenario, const Observations& obs,
+                                     const Eigen::Matrix3d& R_body_from_camera,
+                                     const estimator::CalibrationResult& paper,
+                                     const MethodResult& paper_result,
+                                     const JointMethodOptions& options) {
+  JointCalibrationState j;
   if (paper.status != estimator::Status::kOk || obs.goi_bearings.size() < 2) {
-    fail_both(paper_result.reason.empty() ? "initialisation_failed" : paper_result.reason,
-              "the joint estimator starts from the paper's calibration, which failed: " +
-                  paper_result.message);
-    return;
+    j.reason = paper_result.reason.empty() ? "initialisation_failed" : paper_result.reason;
+    j.message = "the joint estimator starts from the paper's calibration, which failed: " +
+                paper_result.message;
+    return j;
   }
   const estimator::MeasurementNoise noise = NoiseModelFor(scenario);
   const estimator::JointEstimate joint = estimator::EstimateJoint(
@@ -276,57 +370,109 @@ void JointMethods(const scenes::Scenario& scenario, const Observations& obs,
   // A solve capped at its iterations (kIterationLimit) still gives the
   // estimate: it is scored, and marked `capped` for Monte Carlo to count.
   if (!estimator::HasEstimate(joint.status)) {
-    fail_both(estimator::StatusName(joint.status), joint.message);
-    return;
+    j.reason = estimator::StatusName(joint.status);
+    j.message = joint.message;
+    return j;
   }
-  const bool joint_capped = joint.status == estimator::Status::kIterationLimit;
-  auto mark_capped = [](MethodResult& m, const std::string& message) {
-    m.capped = true;
-    m.message += (m.message.empty() ? "" : "; ") + message;
-  };
+  j.ok = true;
+  j.calibration = joint.calibration;
+  j.capped = joint.status == estimator::Status::kIterationLimit;
+  if (j.capped) j.capped_message = joint.message;
   // NEES of [GOI north, east, down, delta psi] against the solver's covariance.
   Eigen::Vector4d error;
   error << joint.goi_in_nav - scenario.goi.p_in_nav,
       joint.calibration.yaw_bias_rad - geometry::DegToRad(scenario.sensors.yaw_bias_deg);
-  const double calibration_nees = estimator::Nees(error, joint.covariance.topLeftCorner<4, 4>());
+  j.calibration_nees = estimator::Nees(error, joint.covariance.topLeftCorner<4, 4>());
+  // [delta psi, GOI down], what the target fusion propagates.
+  j.calibration_cov << joint.covariance(3, 3), joint.covariance(3, 2), joint.covariance(2, 3),
+      joint.covariance(2, 2);
+  return j;
+}
 
-  if (NeedShot(obs, single, words)) {
-    const estimator::TargetFix fix = estimator::LocateTargetSingleShot(
-        obs.target_bearing, R_body_from_camera, joint.calibration);
+void JointTargets(const scenes::Scenario& scenario, const TargetView& t,
+                  const Eigen::Matrix3d& R_body_from_camera, const JointCalibrationState& joint,
+                  const JointMethodOptions& options, bool truth_camera_pose,
+                  std::vector<MethodResult>& out) {
+  MethodResult single, fused;
+  single.name = "joint";
+  fused.name = "joint_fused";
+  single.calibrates = fused.calibrates = true;
+  if (!joint.ok) {
+    Fail(single, joint.reason, joint.message);
+    Fail(fused, joint.reason, joint.message);
+    out.push_back(single);
+    out.push_back(fused);
+    return;
+  }
+  if (NeedShot(t, single)) {
+    const estimator::TargetFix fix =
+        estimator::LocateTargetSingleShot(*t.shot, R_body_from_camera, joint.calibration);
     if (fix.status == estimator::Status::kOk) {
-      ScoreCalibrated(scenario, joint.calibration, fix.p_in_nav, single);
-      single.nees = calibration_nees;
+      ScoreCalibrated(scenario, joint.calibration, fix.p_in_nav, t.truth_at_shot, single);
+      single.nees = joint.calibration_nees;
       single.nees_dof = 4;
-      if (joint_capped) mark_capped(single, joint.message);
+      if (joint.capped) MarkCapped(single, joint.capped_message);
     } else {
       Fail(single, estimator::StatusName(fix.status), fix.message);
     }
   }
 
-  if (obs.target_bearings.empty()) {
+  if (t.spec->moves()) {
+    // Fusing every frame's bearing assumes one position (eq (17) per frame,
+    // then a weighted mean): a moving target has none.
+    Fail(fused, "moving_target",
+         "joint_fused fuses every frame into one position, which a moving target does not "
+         "have; its per-frame fixes are in targets.csv");
+  } else if (t.bearings->empty()) {
     Fail(fused, "target_never_in_view",
          "the target is detected in no frame" +
-             (obs.truth_known.camera_pose ? ": " + words.MissingShot() : std::string()));
+             (truth_camera_pose ? ": " + t.missing_shot() : std::string()));
   } else {
-    Eigen::Matrix2d cal_cov;  // [delta psi, GOI down]
-    cal_cov << joint.covariance(3, 3), joint.covariance(3, 2), joint.covariance(2, 3),
-        joint.covariance(2, 2);
-    const estimator::FusedTarget t = estimator::FuseTarget(
-        obs.target_bearings, R_body_from_camera, noise, joint.calibration, cal_cov, options.fusion);
-    if (estimator::HasEstimate(t.status)) {
-      ScoreCalibrated(scenario, joint.calibration, t.p_in_nav, fused);
-      fused.nees = estimator::Nees(fused.target_error_ned_m, t.covariance);
+    const estimator::FusedTarget f =
+        estimator::FuseTarget(*t.bearings, R_body_from_camera, NoiseModelFor(scenario),
+                              joint.calibration, joint.calibration_cov, options.fusion);
+    if (estimator::HasEstimate(f.status)) {
+      ScoreCalibrated(scenario, joint.calibration, f.p_in_nav, t.truth_at_shot, fused);
+      fused.nees = estimator::Nees(fused.target_error_ned_m, f.covariance);
       fused.nees_dof = 3;
       fused.has_covariance = true;
-      fused.target_covariance_ned_m2 = t.covariance;
-      if (joint_capped) mark_capped(fused, joint.message);
-      if (t.status == estimator::Status::kIterationLimit) mark_capped(fused, t.message);
+      fused.target_covariance_ned_m2 = f.covariance;
+      if (joint.capped) MarkCapped(fused, joint.capped_message);
+      if (f.status == estimator::Status::kIterationLimit) MarkCapped(fused, f.message);
     } else {
-      Fail(fused, estimator::StatusName(t.status), t.message);
+      Fail(fused, estimator::StatusName(f.status), f.message);
     }
   }
   out.push_back(single);
   out.push_back(fused);
+}
+
+// Every selected method for one target, in EstimatorSpec::AllMethods' order.
+std::vector<MethodResult> MethodsForTarget(const scenes::Scenario& scenario, const TargetView& t,
+                                           const Eigen::Matrix3d& R_body_from_camera,
+                                           const estimator::CalibrationResult& paper,
+                                           const MethodResult& paper_calibrated,
+                                           const JointCalibrationState& joint,
+                                           const JointMethodOptions& options,
+                                           bool truth_camera_pose) {
+  std::vector<MethodResult> all;
+  if (scenario.estimator.Runs("usual")) all.push_back(UsualApproach(t, R_body_from_camera));
+  if (scenario.estimator.Runs("terrain")) {
+    all.push_back(TerrainApproach(scenario, t, R_body_from_camera));
+  }
+  const bool runs_joint =
+      scenario.estimator.Runs("joint") || scenario.estimator.Runs("joint_fused");
+  if (scenario.estimator.Runs("paper") || runs_joint) {
+    all.push_back(PaperTarget(scenario, t, R_body_from_camera, paper, paper_calibrated));
+    if (runs_joint) {
+      JointTargets(scenario, t, R_body_from_camera, joint, options, truth_camera_pose, all);
+    }
+  }
+  std::vector<MethodResult> selected;
+  for (MethodResult& m : all) {
+    if (scenario.estimator.Runs(m.name)) selected.push_back(std::move(m));
+  }
+  return selected;
 }
 
 }  // namespace
@@ -345,7 +491,10 @@ Eigen::Matrix3d FixedMountOrChecked(const scenes::Scenario& scenario, const Obse
   if (scenario.camera.mount != scenes::CameraMountKind::kGimbal) {
     return scenes::BodyFromCamera(scenario.camera);
   }
-  for (const auto* list : {&obs.goi_bearings, &obs.target_bearings}) {
+  std::vector<const std::vector<estimator::Bearing>*> lists = {&obs.goi_bearings,
+                                                               &obs.target_bearings};
+  for (const OtherTargetBearings& o : obs.other_targets) lists.push_back(&o.bearings);
+  for (const auto* list : lists) {
     for (const estimator::Bearing& b : *list) {
       if (!b.R_body_from_camera) {
         throw scenes::InputError(
@@ -382,26 +531,125 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
   // The paper's calibration also starts the joint estimator, so it runs
   // whenever either is asked for; only the selected methods are reported,
   // in the fixed order of EstimatorSpec::AllMethods().
-  std::vector<MethodResult> all;
   FailureWords words(scenario, obs);
-  if (scenario.estimator.Runs("usual")) {
-    all.push_back(UsualApproach(scenario, obs, R_body_from_camera, words));
-  }
-  if (scenario.estimator.Runs("terrain")) {
-    all.push_back(TerrainApproach(scenario, obs, R_body_from_camera, words));
-  }
   const bool joint = scenario.estimator.Runs("joint") || scenario.estimator.Runs("joint_fused");
   if (scenario.estimator.Runs("paper") || joint) {
-    all.push_back(PaperMethod(scenario, obs, R_body_from_camera, &r.calibration, words));
+    r.paper_calibration =
+        PaperCalibration(scenario, obs, R_body_from_camera, &r.calibration, words);
     if (joint) {
-      JointMethods(scenario, obs, R_body_from_camera, r.calibration, all.back(), joint_options,
-                   words, all);
+      r.joint = JointCalibrate(scenario, obs, R_body_from_camera, r.calibration,
+                               r.paper_calibration, joint_options);
     }
   }
-  for (MethodResult& m : all) {
-    if (scenario.estimator.Runs(m.name)) r.methods.push_back(std::move(m));
-  }
+  r.methods = MethodsForTarget(scenario, PrimaryView(scenario, obs, words), R_body_from_camera,
+                               r.calibration, r.paper_calibration, r.joint, joint_options,
+                               obs.truth_known.camera_pose);
   return r;
+}
+
+namespace {
+
+// Every frame's fix of one target by the single-frame methods.
+std::vector<TargetFrameResult> FrameFixes(const scenes::Scenario& scenario,
+                                          const scenes::TargetSpec& target,
+                                          const std::vector<estimator::Bearing>& bearings,
+                                          const std::vector<int>& frames,
+                                          const Eigen::Matrix3d& R_body_from_camera,
+                                          const RunResult& r) {
+  std::vector<TargetFrameResult> out;
+  const bool paper_ok = r.paper_calibration.ok && r.calibration.status == estimator::Status::kOk;
+  for (std::size_t i = 0; i < bearings.size(); ++i) {
+    const estimator::Bearing& b = bearings[i];
+    TargetFrameResult f;
+    f.frame = frames[i];
+    f.time_s = b.nav.time_s;
+    f.truth_in_nav = target.PositionAt(b.nav.time_s);
+    auto add = [&](const std::string& method, const estimator::TargetFix& fix) {
+      TargetFrameFix x;
+      x.method = method;
+      x.ok = fix.status == estimator::Status::kOk;
+      if (x.ok) {
+        x.p_in_nav = fix.p_in_nav;
+        x.error_ned_m = fix.p_in_nav - f.truth_in_nav;
+      } else {
+        x.reason = estimator::StatusName(fix.status);
+      }
+      f.fixes.push_back(x);
+    };
+    auto failed = [&](const std::string& method, const std::string& reason) {
+      TargetFrameFix x;
+      x.method = method;
+      x.reason = reason;
+      f.fixes.push_back(x);
+    };
+    if (scenario.estimator.Runs("usual")) {
+      add("usual", estimator::LocateTargetUsualApproach(b, R_body_from_camera, f.truth_in_nav.z()));
+    }
+    if (scenario.estimator.Runs("terrain")) {
+      estimator::TerrainRayCastOptions o;
+      o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
+      add("terrain", estimator::LocateTargetOnTerrain(
+                         b, R_body_from_camera, TerrainModelFor(scenario, f.truth_in_nav.z()), o));
+    }
+    if (scenario.estimator.Runs("paper")) {
+      if (paper_ok) {
+        add("paper",
+            estimator::LocateTargetSingleShot(b, R_body_from_camera, r.calibration.calibration));
+      } else {
+        failed("paper", r.paper_calibration.reason);
+      }
+    }
+    if (scenario.estimator.Runs("joint")) {
+      if (r.joint.ok) {
+        add("joint", estimator::LocateTargetSingleShot(b, R_body_from_camera, r.joint.calibration));
+      } else {
+        failed("joint", r.joint.reason);
+      }
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace
+
+void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, RunResult& r,
+                  const JointMethodOptions& joint_options) {
+  const Eigen::Matrix3d R_body_from_camera = FixedMountOrChecked(scenario, obs);
+  r.targets.clear();
+  {
+    TargetResult t;
+    t.name = scenario.target.name;
+    t.role = scenario.target.role;
+    t.moves = scenario.target.moves();
+    if (obs.truth_known.camera_pose) {
+      t.frames_in_view = 0;
+      for (const FrameObservation& f : obs.frames) t.frames_in_view += f.target.in_view ? 1 : 0;
+    }
+    t.frames_detected = static_cast<int>(obs.target_bearings.size());
+    t.shot_time_s = obs.target_shot_time_s;
+    t.frames = FrameFixes(scenario, scenario.target, obs.target_bearings, obs.target_bearing_frames,
+                          R_body_from_camera, r);
+    r.targets.push_back(std::move(t));
+  }
+  for (std::size_t j = 0; j < scenario.other_targets.size() && j < obs.other_targets.size(); ++j) {
+    const scenes::TargetSpec& spec = scenario.other_targets[j];
+    const OtherTargetBearings& o = obs.other_targets[j];
+    TargetResult t;
+    t.name = spec.name;
+    t.role = spec.role;
+    t.moves = spec.moves();
+    t.frames_in_view = obs.truth_known.camera_pose ? o.frames_in_view : -1;
+    t.frames_detected = static_cast<int>(o.bearings.size());
+    if (spec.role != scenes::TargetRole::kDecoy) {
+      t.shot_time_s = o.shot_time_s;
+      t.shot = MethodsForTarget(scenario, OtherView(scenario, obs, j), R_body_from_camera,
+                                r.calibration, r.paper_calibration, r.joint, joint_options,
+                                obs.truth_known.camera_pose);
+      t.frames = FrameFixes(scenario, spec, o.bearings, o.frames, R_body_from_camera, r);
+    }
+    r.targets.push_back(std::move(t));
+  }
 }
 
 }  // namespace geoloc::harness

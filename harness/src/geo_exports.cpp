@@ -129,8 +129,10 @@ std::string GeoJson(const scenes::Scenario& s, const Observations& obs, const Ru
   Json features = Json::array();
   // A LineString needs two positions (RFC 7946 3.1.4); a one-frame flight has no track.
   if (obs.frames.size() >= 2) features.push_back(TrackFeature(s, obs, p));
+  // A moving target's truth at the shot frame, as the estimates are scored.
+  const Eigen::Vector3d target_truth = s.target.PositionAt(obs.target_shot_time_s);
   const std::pair<const char*, const Eigen::Vector3d*> truths[] = {{"goi", &s.goi.p_in_nav},
-                                                                   {"target", &s.target.p_in_nav}};
+                                                                   {"target", &target_truth}};
   for (const auto& [role, p_in_nav] : truths) {
     if (!obs.truth_known.points) break;  // a dataset without truth
     features.push_back(Feature(PointGeometry(Wgs84FromNed(s.geodetic_origin, *p_in_nav)),
@@ -232,8 +234,9 @@ std::string Kml(const scenes::Scenario& s, const Observations& obs, const RunRes
   if (obs.truth_known.points) {  // a dataset may have no truth
     KmlPlacemark(os, "truth_goi", "GOI (truth)", {{"role", "goi"}, {"truth", "true"}},
                  KmlPoint(Wgs84FromNed(s.geodetic_origin, s.goi.p_in_nav)));
-    KmlPlacemark(os, "truth_target", "target (truth)", {{"role", "target"}, {"truth", "true"}},
-                 KmlPoint(Wgs84FromNed(s.geodetic_origin, s.target.p_in_nav)));
+    KmlPlacemark(
+        os, "truth_target", "target (truth)", {{"role", "target"}, {"truth", "true"}},
+        KmlPoint(Wgs84FromNed(s.geodetic_origin, s.target.PositionAt(obs.target_shot_time_s))));
   }
   for (const MethodResult& m : result.methods) {
     if (!m.ok) continue;

@@ -52,6 +52,7 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   std::vector<estimator::CrlbFrame> frames;
   std::vector<estimator::NavMeasurement> goi_poses;
   std::vector<estimator::CrlbFrame> goi_frames;
+  const int shot_frame = ShotFrame(scenario, scenario.target.shot_time_s);
   for (int k = 0; k < source.frame_count(); ++k) {
     const FrameObservation f = source.Observe(k);
     estimator::CrlbFrame c;
@@ -66,12 +67,16 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
       goi_poses.push_back(c.true_nav);
       goi_frames.push_back(c);
     }
-    if (f.target.in_view) c.points_seen.push_back(1);
+    // A moving target has one position per frame: the bound is then that of
+    // the single shot, the target seen in the shot frame alone (at its
+    // position there) with the calibration from every GOI frame.
+    const bool moving = scenario.target.moves();
+    if (f.target.in_view && (!moving || f.frame_index == shot_frame)) c.points_seen.push_back(1);
     if (!c.points_seen.empty()) frames.push_back(c);
   }
   std::vector<estimator::CrlbPoint> points(2);
   points[0].p_in_nav = scenario.goi.p_in_nav;
-  points[1].p_in_nav = scenario.target.p_in_nav;
+  points[1].p_in_nav = scenario.target.PositionAt(scenes::FrameTime(scenario, shot_frame));
   points[1].down_tied_to_goi = true;
   const bool gimbal = scenario.camera.mount == scenes::CameraMountKind::kGimbal;
   // A gimbal's frames carry their mounts; the fixed argument is then unused.

@@ -63,11 +63,31 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
                              "synthetic for analytic projection");
   }
   goi_tag_ = FindRole(scenario_, scenes::TagRole::kGoi);
-  target_tag_ = FindRole(scenario_, scenes::TagRole::kTarget);
+  target_tag_ = scenario_.TagOfTarget(0);
   if (goi_tag_ < 0 || target_tag_ < 0) {
     throw scenes::InputError(where +
                              ": world.tags needs one tag with role: goi and one with "
                              "role: target (the rendered mode detects them)");
+  }
+  // Every other target is seen through its own tag (Scenario::Check links
+  // each tag_id to one role: target tag).
+  for (std::size_t j = 0; j < scenario_.other_targets.size(); ++j) {
+    const int tag = scenario_.TagOfTarget(j + 1);
+    if (tag < 0) {
+      throw scenes::InputError(where + ": " + scenario_.TargetKey(j + 1) + " (\"" +
+                               scenario_.other_targets[j].name +
+                               "\") has no world tag: give it tag_id and a world.tags item "
+                               "with that id and role: target");
+    }
+    other_tags_.push_back(tag);
+  }
+  for (std::size_t i = 0; i < 1 + scenario_.other_targets.size(); ++i) {
+    if (scenario_.AllTargets()[i]->moves()) {
+      throw scenes::InputError(
+          where + ": " + scenario_.TargetKey(i) +
+          " moves, and the rendered mode does not draw moving tags yet; run it with --mode "
+          "synthetic");
+    }
   }
   if (const std::string bad = options_.Check(); !bad.empty()) {
     throw scenes::InputError(where + ": " + bad);
@@ -178,6 +198,7 @@ FrameObservation RenderedObservationSource::Observe(int k) {
 
   f.goi = Sight(goi_tag_, detections);
   f.target = Sight(target_tag_, detections);
+  for (const int tag : other_tags_) f.other_targets.push_back(Sight(tag, detections));
   last_stats_ = {};
   last_stats_.render_ms = last_frame_->render_ms + last_frame_->develop_ms;
   last_stats_.wait_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -57,6 +58,12 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     for (const FrameObservation& f : obs.frames) {
       Sighting(os, f, "goi", f.goi, obs.truth_known.camera_pose);
       Sighting(os, f, "target", f.target, obs.truth_known.camera_pose);
+      // The other targets by name (Scenario::Check keeps "goi" and "target" theirs).
+      for (std::size_t j = 0; j < f.other_targets.size() && j < scenario.other_targets.size();
+           ++j) {
+        Sighting(os, f, scenario.other_targets[j].name.c_str(), f.other_targets[j],
+                 obs.truth_known.camera_pose);
+      }
     }
     out.detections_csv = os.str();
   }
@@ -83,6 +90,42 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     out.measurements_csv = os.str();
   }
 
+  if (!result.targets.empty()) {
+    std::ostringstream os;
+    os << std::setprecision(10);
+    os << "target,role,frame,time_s,method,ok,reason,north_m,east_m,down_m";
+    if (obs.truth_known.points) {
+      os << ",truth_north_m,truth_east_m,truth_down_m,error_north_m,error_east_m,error_down_m,"
+            "error_horizontal_m";
+    }
+    os << '\n';
+    for (const TargetResult& t : result.targets) {
+      for (const TargetFrameResult& f : t.frames) {
+        for (const TargetFrameFix& x : f.fixes) {
+          os << t.name << ',' << scenes::TargetRoleName(t.role) << ',' << f.frame << ',' << f.time_s
+             << ',' << x.method << ',' << x.ok << ',' << x.reason << ',';
+          if (x.ok) {
+            os << x.p_in_nav.x() << ',' << x.p_in_nav.y() << ',' << x.p_in_nav.z();
+          } else {
+            os << ",,";
+          }
+          if (obs.truth_known.points) {
+            os << ',' << f.truth_in_nav.x() << ',' << f.truth_in_nav.y() << ','
+               << f.truth_in_nav.z() << ',';
+            if (x.ok) {
+              os << x.error_ned_m.x() << ',' << x.error_ned_m.y() << ',' << x.error_ned_m.z() << ','
+                 << x.error_ned_m.head<2>().norm();
+            } else {
+              os << ",,,";
+            }
+          }
+          os << '\n';
+        }
+      }
+    }
+    out.targets_csv = os.str();
+  }
+
   nlohmann::json j;
   j["scenario"] = scenario.name;
   j["source"] = scenario.source_path;
@@ -102,12 +145,15 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
   const std::optional<double> level_h_m = LevelFlightTrueRelativeAltitudeM(scenario);
   const double true_h_m = level_h_m.value_or(0.0);
   nlohmann::json truth = nlohmann::json::object();
-  if (known.points) truth["target_in_nav_m"] = Vec(scenario.target.p_in_nav);
+  // A moving target's truth is where it is at the shot frame.
+  if (known.points) {
+    truth["target_in_nav_m"] = Vec(scenario.target.PositionAt(obs.target_shot_time_s));
+  }
   if (known.yaw_bias) truth["yaw_bias_deg"] = scenario.sensors.yaw_bias_deg;
   if (known.h && level_h_m) truth["h_m"] = true_h_m;
   if (!truth.empty()) j["truth"] = truth;
   j["frame"] = "NED metres from geodetic_origin; h = z_p - z_v (paper sign, < 0 below the UAV)";
-  for (const MethodResult& m : result.methods) {
+  auto method_json = [&](const MethodResult& m) {
     nlohmann::json b;
     b["ok"] = m.ok;
     if (!m.ok) {
@@ -129,7 +175,51 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
         if (known.h) b["h_error_m"] = m.h_error_m;
       }
     }
-    j["methods"][m.name] = b;
+    return b;
+  };
+  for (const MethodResult& m : result.methods) j["methods"][m.name] = method_json(m);
+  // Every target (the primary first): its shot (a secondary's; the
+  // primary's is "methods" above) and the rms of its per-frame fixes.
+  for (const TargetResult& t : result.targets) {
+    nlohmann::json b;
+    b["role"] = scenes::TargetRoleName(t.role);
+    b["moves"] = t.moves;
+    if (t.frames_in_view >= 0) b["frames_in_view"] = t.frames_in_view;
+    b["frames_detected"] = t.frames_detected;
+    if (t.role == scenes::TargetRole::kSecondary) {
+      b["shot_time_s"] = t.shot_time_s;
+      for (const MethodResult& m : t.shot) b["methods"][m.name] = method_json(m);
+      const std::vector<const scenes::TargetSpec*> all = scenario.AllTargets();
+      for (const scenes::TargetSpec* spec : all) {
+        if (known.points && spec->name == t.name) {
+          b["truth_at_shot_in_nav_m"] = Vec(spec->PositionAt(t.shot_time_s));
+        }
+      }
+    }
+    if (t.role != scenes::TargetRole::kDecoy) {
+      std::map<std::string, std::pair<int, double>> per_method;  // fixes, sum of squares
+      std::map<std::string, int> failed;
+      std::vector<std::string> order;
+      for (const TargetFrameResult& f : t.frames) {
+        for (const TargetFrameFix& x : f.fixes) {
+          if (!per_method.count(x.method)) order.push_back(x.method);
+          auto& [n, sum] = per_method[x.method];
+          if (x.ok) {
+            ++n;
+            sum += x.error_ned_m.head<2>().squaredNorm();
+          } else {
+            ++failed[x.method];
+          }
+        }
+      }
+      for (const std::string& name : order) {
+        const auto& [n, sum] = per_method[name];
+        nlohmann::json m = {{"fixes", n}, {"failed", failed[name]}};
+        if (known.points && n > 0) m["horizontal_rms_m"] = std::sqrt(sum / n);
+        b["per_frame"][name] = m;
+      }
+    }
+    j["targets"][t.name] = b;
   }
   if (const MethodResult* paper = result.Find("paper"); paper && paper->ok) {
     nlohmann::json c;
@@ -192,6 +282,53 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     md << "No target truth: the table gives the estimates (NED metres from the origin), "
           "unscored.\n";
   }
+  // Several or moving targets: one line each, with the per-frame fixes'
+  // horizontal rms (targets.csv holds every fix).
+  if (result.targets.size() > 1 || (!result.targets.empty() && result.targets[0].moves)) {
+    md << "\n| target | role | moves | frames in view | detected | shot: paper horiz. err, m | "
+          "per-frame horiz. rms, m |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < result.targets.size(); ++i) {
+      const TargetResult& t = result.targets[i];
+      md << "| " << t.name << " | " << scenes::TargetRoleName(t.role) << " | "
+         << (t.moves ? "yes" : "no") << " | "
+         << (t.frames_in_view >= 0 ? std::to_string(t.frames_in_view) : std::string("—")) << " | "
+         << t.frames_detected << " | ";
+      const std::vector<MethodResult>& shot = i == 0 ? result.methods : t.shot;
+      const MethodResult* paper = nullptr;
+      for (const MethodResult& m : shot) paper = m.name == "paper" ? &m : paper;
+      if (t.role == scenes::TargetRole::kDecoy) {
+        md << "— (decoy) | — |\n";
+        continue;
+      }
+      if (paper && paper->ok && known.points) {
+        md << paper->target_error_ned_m.head<2>().norm();
+      } else {
+        md << (paper && !paper->ok ? "failed: " + paper->reason : std::string("—"));
+      }
+      md << " | ";
+      std::map<std::string, std::pair<int, double>> rms;
+      std::vector<std::string> order;
+      for (const TargetFrameResult& f : t.frames) {
+        for (const TargetFrameFix& x : f.fixes) {
+          if (!rms.count(x.method)) order.push_back(x.method);
+          if (x.ok) {
+            ++rms[x.method].first;
+            rms[x.method].second += x.error_ned_m.head<2>().squaredNorm();
+          }
+        }
+      }
+      std::string cells;
+      for (const std::string& name : order) {
+        const auto& [n, sum] = rms[name];
+        if (n == 0 || !known.points) continue;
+        std::ostringstream c;
+        c << std::fixed << std::setprecision(2) << name << " " << std::sqrt(sum / n) << " (" << n
+          << ")";
+        cells += (cells.empty() ? "" : ", ") + c.str();
+      }
+      md << (cells.empty() ? "—" : cells) << " |\n";
+    }
+  }
   const std::string plane_note = SharedPlaneNote(scenario, obs);
   if (!plane_note.empty()) md << plane_note << "\n";
   out.report_md = md.str();
@@ -201,11 +338,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
 void WriteRunOutputs(const std::string& dir, const RunOutputs& o) {
   namespace fs = std::filesystem;
   const std::pair<const char*, const std::string*> files[] = {
-      {"detections.csv", &o.detections_csv},
-      {"measurements.csv", &o.measurements_csv},
-      {"estimate.json", &o.estimate_json},
-      {"report.md", &o.report_md},
-      {"report.html", &o.report_html}};
+      {"detections.csv", &o.detections_csv}, {"measurements.csv", &o.measurements_csv},
+      {"targets.csv", &o.targets_csv},       {"estimate.json", &o.estimate_json},
+      {"report.md", &o.report_md},           {"report.html", &o.report_html}};
   for (const auto& [name, content] : files) {
     if (content->empty()) continue;  // estimate.json of a failed run
     StagedFile((fs::path(dir) / name).string(), "--out").Commit(*content);

@@ -93,8 +93,9 @@ scenes::GimbalAngles ReportedGimbalAngles(const scenes::GimbalReportSpec& report
   return r;
 }
 
-PixelNoise::PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index)
-    : sigma_px_(sigma_px), rng_(RunRandom(seed, run_index, NoiseStream::kPixel)) {}
+PixelNoise::PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index,
+                       NoiseStream stream)
+    : sigma_px_(sigma_px), rng_(RunRandom(seed, run_index, stream)) {}
 
 Eigen::Vector2d PixelNoise::Draw() {
   const double u = sigma_px_ * rng_.Gaussian();

@@ -36,8 +36,14 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
   // cost more than the projection (issue 13). The pixels are Project's,
   // bit for bit, and the noise is still drawn frame by frame in Observe.
   truth_.reserve(frame_count_);
+  points_per_frame_ = 2 + scenario.other_targets.size();
+  for (std::size_t j = 0; j < scenario.other_targets.size(); ++j) {
+    other_noise_.emplace_back(
+        scenario.sensors.sigma_px, seed, run_index,
+        static_cast<NoiseStream>(static_cast<std::uint64_t>(NoiseStream::kOtherTarget0) + j));
+  }
   std::vector<Eigen::Vector3d> p_in_camera;
-  p_in_camera.reserve(2 * static_cast<std::size_t>(frame_count_));
+  p_in_camera.reserve(points_per_frame_ * static_cast<std::size_t>(frame_count_));
   for (int k = 0; k < frame_count_; ++k) {
     truth_.push_back(trajectory_.At(scenes::FrameTime(scenario_, k)));
     if (scenario_.camera.mount == scenes::CameraMountKind::kGimbal) {
@@ -46,7 +52,11 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
     const geometry::Rigid3d nav_from_camera =
         scenes::NavFromCamera(truth_.back(), scenes::TrueBodyFromCamera(scenario_, truth_.back()));
     p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.goi.p_in_nav));
-    p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.target.p_in_nav));
+    const double t_s = scenes::FrameTime(scenario_, k);
+    p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.target.PositionAt(t_s)));
+    for (const scenes::TargetSpec& other : scenario_.other_targets) {
+      p_in_camera.push_back(nav_from_camera.InverseApply(other.PositionAt(t_s)));
+    }
   }
   truth_px_ = camera_.ProjectAll(p_in_camera);
   for (std::optional<Eigen::Vector2d>& px : truth_px_) {
@@ -83,8 +93,12 @@ FrameObservation SyntheticObservationSource::Observe(int k) {
     }
     return s;
   };
-  f.goi = sight(truth_px_[2 * k], goi_noise);
-  f.target = sight(truth_px_[2 * k + 1], target_noise);
+  const std::size_t first = points_per_frame_ * static_cast<std::size_t>(k);
+  f.goi = sight(truth_px_[first], goi_noise);
+  f.target = sight(truth_px_[first + 1], target_noise);
+  for (std::size_t j = 0; j < other_noise_.size(); ++j) {
+    f.other_targets.push_back(sight(truth_px_[first + 2 + j], other_noise_[j].Draw()));
+  }
   return f;
 }
 

@@ -51,10 +51,14 @@ std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& s
 }
 
 estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& s) {
+  return TerrainModelFor(s, s.target.p_in_nav.z());
+}
+
+estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& s, double flat_down_m) {
   if (std::shared_ptr<const scenes::Terrain> t = ScenarioTerrain(s)) {
     return [t](double north_m, double east_m) { return t->DownAt(north_m, east_m); };
   }
-  return estimator::FlatTerrain(s.target.p_in_nav.z());
+  return estimator::FlatTerrain(flat_down_m);
 }
 
 std::optional<double> SharedPlaneErrorM(const Eigen::Vector3d& uav, const Eigen::Vector3d& goi,
@@ -80,11 +84,12 @@ std::string SharedPlaneNote(const scenes::Scenario& s, const Observations& obs) 
       }
     }
   }
-  const double above_goi_m = s.goi.p_in_nav.z() - s.target.p_in_nav.z();
+  const Eigen::Vector3d target = s.target.PositionAt(obs.target_shot_time_s);
+  const double above_goi_m = s.goi.p_in_nav.z() - target.z();
   if (!obs.truth_known.points || !obs.target_in_view || !(std::abs(above_goi_m) > 1e-3)) {
     return "";
   }
-  const std::optional<double> e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, s.target.p_in_nav);
+  const std::optional<double> e = SharedPlaneErrorM(uav_at_shot, s.goi.p_in_nav, target);
   std::ostringstream o;
   o << std::fixed << std::setprecision(2)
     << "Shared ground plane (eqs (17)-(18)): the target stands " << above_goi_m

@@ -139,8 +139,9 @@ TopViewFigures TopViewSpecs(const scenes::Scenario& s, const Observations& obs,
   }
   if (truth_points) {
     add(flight, flight_bounds, Row("point", "GOI (truth)", s.goi.p_in_nav));
-    add(flight, flight_bounds, Row("point", "target (truth)", s.target.p_in_nav));
-    add(zoom, zoom_bounds, Row("point", "target (truth)", s.target.p_in_nav));
+    const Eigen::Vector3d target = s.target.PositionAt(obs.target_shot_time_s);
+    add(flight, flight_bounds, Row("point", "target (truth)", target));
+    add(zoom, zoom_bounds, Row("point", "target (truth)", target));
   }
   // The UAV at the single shot (Fig. 10's triangle): the frame nearest the shot time.
   const FrameObservation* shot = nullptr;

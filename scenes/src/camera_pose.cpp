@@ -87,9 +87,10 @@ GimbalAngles TrueGimbalAngles(const Scenario& scenario, const TruthPose& pose) {
   const Eigen::Matrix3d R_nav_from_body = geometry::RotationNavFromBody(AttitudeOf(pose));
   switch (g.mode) {
     case GimbalMode::kPointAt: {
-      const Eigen::Vector3d p = g.aim == GimbalAim::kGoi      ? scenario.goi.p_in_nav
-                                : g.aim == GimbalAim::kTarget ? scenario.target.p_in_nav
-                                                              : g.point_in_nav;
+      const Eigen::Vector3d p = g.aim == GimbalAim::kGoi ? scenario.goi.p_in_nav
+                                : g.aim == GimbalAim::kTarget
+                                    ? scenario.target.PositionAt(pose.time_s)
+                                    : g.point_in_nav;
       return Clamped(g, AnglesAlong(R_nav_from_body.transpose() * (p - pose.p_in_nav)));
     }
     case GimbalMode::kHoldDepression: {

@@ -12,38 +12,14 @@
 #include "scenario_blocks.h"
 
 namespace geoloc::scenes {
-namespace {
-
-using checked_yaml::Block;
-using checked_yaml::EnumValues;
-
-const char* PathName(PathKind kind) {
-  switch (kind) {
-    case PathKind::kLine:
-      return "line";
-    case PathKind::kArc:
-      return "arc";
-    case PathKind::kWaypoints:
-      return "waypoints";
-    case PathKind::kOrbit:
-      return "orbit";
-  }
-  return "";
-}
-
-const EnumValues<ArcDirection>& Directions() {
-  static const EnumValues<ArcDirection> values = {
-      {"clockwise", ArcDirection::kClockwise},
-      {"counterclockwise", ArcDirection::kCounterClockwise}};
-  return values;
-}
 
 // North and east of a latitude/longitude pair in the block, through the
 // origin's LocalCartesian (ENU: x east, y north); `lat_key`, `lon_key` name
 // the keys, which must both be there and must not come with north/east.
-void ReadGeodetic(const Block& b, const std::string& lat_key, const std::string& lon_key,
-                  const std::string& north_key, const std::string& east_key,
-                  const GeodeticOrigin* origin, double* north_m, double* east_m) {
+void ReadGeodetic(const checked_yaml::Block& b, const std::string& lat_key,
+                  const std::string& lon_key, const std::string& north_key,
+                  const std::string& east_key, const GeodeticOrigin* origin, double* north_m,
+                  double* east_m) {
   const bool lat = b.Has(lat_key);
   const bool lon = b.Has(lon_key);
   if (!lat && !lon) return;
@@ -88,6 +64,32 @@ void ReadGeodetic(const Block& b, const std::string& lat_key, const std::string&
   local.Forward(latitude_deg, longitude_deg, origin->height_m, x_east, y_north, z_up);
   *north_m = y_north;
   *east_m = x_east;
+}
+
+namespace {
+
+using checked_yaml::Block;
+using checked_yaml::EnumValues;
+
+const char* PathName(PathKind kind) {
+  switch (kind) {
+    case PathKind::kLine:
+      return "line";
+    case PathKind::kArc:
+      return "arc";
+    case PathKind::kWaypoints:
+      return "waypoints";
+    case PathKind::kOrbit:
+      return "orbit";
+  }
+  return "";
+}
+
+const EnumValues<ArcDirection>& Directions() {
+  static const EnumValues<ArcDirection> values = {
+      {"clockwise", ArcDirection::kClockwise},
+      {"counterclockwise", ArcDirection::kCounterClockwise}};
+  return values;
 }
 
 void ReadWaypoints(const Block& w, const GeodeticOrigin* origin, WaypointPath* out) {

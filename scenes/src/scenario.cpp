@@ -7,6 +7,7 @@
 #include "geoloc/scenes/flight_path.h"
 #include "geoloc/scenes/message_number.h"
 #include "geoloc/scenes/terrain.h"
+#include "target_check.h"
 
 namespace geoloc::scenes {
 namespace {
@@ -211,18 +212,15 @@ std::string CheckWorld(const Scenario& s) {
                       Unit(at + ".black_albedo", t.black_albedo),
                       Unit(at + ".white_albedo", t.white_albedo)});
     if (!p.empty()) return p;
-    if (t.role != TagRole::kClutter) {
-      const bool goi = t.role == TagRole::kGoi;
-      const Eigen::Vector3d& point = goi ? s.goi.p_in_nav : s.target.p_in_nav;
-      if ((t.p_in_nav - point).norm() > 1e-3) {
-        const std::string name = goi ? "goi" : "target";
-        return at + " has role " + name + " but its centre (" + Num(t.p_in_nav.x()) + ", " +
-               Num(t.p_in_nav.y()) + ", " + Num(t.p_in_nav.z()) + ") is not " + name + " (" +
-               Num(point.x()) + ", " + Num(point.y()) + ", " + Num(point.z()) +
-               "); give both the same north_m, east_m, down_m";
-      }
+    if (t.role == TagRole::kGoi && (t.p_in_nav - s.goi.p_in_nav).norm() > 1e-3) {
+      return at + " has role goi but its centre (" + Num(t.p_in_nav.x()) + ", " +
+             Num(t.p_in_nav.y()) + ", " + Num(t.p_in_nav.z()) + ") is not goi (" +
+             Num(s.goi.p_in_nav.x()) + ", " + Num(s.goi.p_in_nav.y()) + ", " +
+             Num(s.goi.p_in_nav.z()) + "); give both the same north_m, east_m, down_m";
     }
   }
+  p = CheckTargetTags(s);
+  if (!p.empty()) return p;
   // Tags on a tilted plane (no file to read): on it, and not buried. A
   // heightmap's are checked where it is read (scenes/heightmap_reader.h).
   if (g.kind == GroundKind::kTiltedPlane) {
@@ -428,6 +426,8 @@ std::string Scenario::Check() const {
     return "target.shot_time_s must be within the flight, [0, " + Num(duration_s) + "] s (got " +
            Num(target.shot_time_s) + "); the flight lasts " + lasts;
   }
+  p = CheckTargets(*this, duration_s);
+  if (!p.empty()) return p;
 
   p = estimator.Check();
   if (!p.empty()) return p;

@@ -35,6 +35,22 @@ const std::vector<std::string>& GimbalKeys();
 const std::vector<std::string>& GimbalReportKeys();
 void ReadCameraMount(const checked_yaml::Block& camera_block, CameraSpec* camera);
 
+// North and east of a latitude/longitude pair in the block (lat_key,
+// lon_key), through geodetic_origin's LocalCartesian; both keys or neither,
+// never with north_key/east_key; nothing is written when neither is there
+// (flight_reader.cpp).
+void ReadGeodetic(const checked_yaml::Block& b, const std::string& lat_key,
+                  const std::string& lon_key, const std::string& north_key,
+                  const std::string& east_key, const GeodeticOrigin* origin, double* north_m,
+                  double* east_m);
+
+// The `target:` block (the primary) and the `targets:` list (target_reader.cpp).
+const std::vector<std::string>& TargetKeys();
+void ReadTargetBlock(const checked_yaml::Block& block, const GeodeticOrigin* origin,
+                     TargetRole role, TargetSpec* out);
+void ReadTargetList(const checked_yaml::Block& top, const GeodeticOrigin* origin,
+                    std::vector<TargetSpec>* out);
+
 // north_m, east_m, down_m of a point block.
 void ReadNedPoint(const checked_yaml::Block& block, Eigen::Vector3d* p_in_nav);
 

@@ -222,7 +222,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   }
   const Block top(ctx, root, "", root.Mark(),
                   {"name", "maneuver", "geodetic_origin", "camera", "flight", "sensors", "goi",
-                   "target", "estimator", "world", "render", "renderer", "detector"});
+                   "target", "targets", "estimator", "world", "render", "renderer", "detector"});
   Scenario s;
   top.String("name", &s.name);
   top.Require("maneuver");
@@ -266,10 +266,11 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   ReadPoint(top.Child("goi", {"north_m", "east_m", "down_m"}), &s.goi.p_in_nav);
 
   top.Require("target");
-  const Block target = top.Child("target", {"north_m", "east_m", "down_m", "shot_time_s"});
-  ReadPoint(target, &s.target.p_in_nav);
-  target.Require("shot_time_s");
-  target.Double("shot_time_s", &s.target.shot_time_s);
+  const GeodeticOrigin* origin = top.Has("geodetic_origin") ? &s.geodetic_origin : nullptr;
+  std::vector<std::string> primary_keys = TargetKeys();
+  primary_keys.erase(std::find(primary_keys.begin(), primary_keys.end(), "role"));
+  ReadTargetBlock(top.Child("target", primary_keys), origin, TargetRole::kPrimary, &s.target);
+  if (top.Has("targets")) ReadTargetList(top, origin, &s.other_targets);
 
   if (top.Has("estimator"))
     ReadEstimatorBlock(top.Child("estimator", EstimatorKeys()), &s.estimator);

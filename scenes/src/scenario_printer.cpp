@@ -78,6 +78,34 @@ void Point(Writer& w, const Eigen::Vector3d& p) {
   w.Number("down_m", p.z(), "m, NED");
 }
 
+// A target's keys; the primary's block has no role (it is the primary).
+void TargetFields(Writer& w, const TargetSpec& t) {
+  w.Value("name", Quoted(t.name));
+  if (t.role != TargetRole::kPrimary) w.Value("role", TargetRoleName(t.role));
+  if (t.tag_id >= 0) {
+    w.Integer("tag_id", t.tag_id, "the world tag (role: target) that marks it");
+  } else {
+    w.Comment("tag_id: not set: the one world tag with role: target marks it");
+  }
+  if (t.track) {
+    w.Open("track", "moves; starts at the first point");
+    w.Number("speed_mps", t.track->speed_mps, "m/s along the points");
+    w.Number("start_time_s", t.track->start_time_s, "s; waits at the first point until then");
+    w.Open("points");
+    for (const Eigen::Vector3d& p : t.track->points_in_nav) {
+      w.Item();
+      Point(w, p);
+    }
+    w.Close();
+    w.Close();
+  } else {
+    Point(w, t.p_in_nav);
+  }
+  if (t.role != TargetRole::kDecoy) {
+    w.Number("shot_time_s", t.shot_time_s, "s; snaps to the nearest frame");
+  }
+}
+
 // camera.mount and the keys that go with it (docs/scenario-format.md): only
 // those the loader accepts for that mount, so the print loads back.
 void PrintMount(Writer& w, const CameraSpec& c) {
@@ -276,10 +304,17 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Open("goi");
   Point(w, s.goi.p_in_nav);
   w.Close();
-  w.Open("target");
-  Point(w, s.target.p_in_nav);
-  w.Number("shot_time_s", s.target.shot_time_s, "s; snaps to the nearest frame");
+  w.Open("target", "the primary target: Tables II-V, Monte Carlo, sweeps");
+  TargetFields(w, s.target);
   w.Close();
+  if (!s.other_targets.empty()) {
+    w.Open("targets", "geolocated (secondary) or only detected (decoy), each scored per frame");
+    for (const TargetSpec& t : s.other_targets) {
+      w.Item();
+      TargetFields(w, t);
+    }
+    w.Close();
+  }
 
   const EstimatorSpec& e = s.estimator;
   w.Open("estimator");

@@ -30,6 +30,17 @@ struct TruthKnown {
   bool h = true;            // h (h_error_m)
 };
 
+// The bearings of one of scenario.other_targets over a run.
+struct OtherTargetBearings {
+  std::vector<estimator::Bearing> bearings;  // every frame it is detected
+  std::vector<int> frames;                   // their frame indices
+  int frames_in_view = 0;                    // truth: frames it projects into the image
+  int shot_frame = 0;                        // the frame nearest its shot_time_s
+  bool in_view_at_shot = false;              // detected at shot_frame
+  estimator::Bearing shot_bearing;           // at shot_frame
+  double shot_time_s = 0.0;                  // shot_frame's time
+};
+
 // The bearings and truth of one run, before any estimation.
 struct Observations {
   std::vector<FrameObservation> frames;             // every frame, in order
@@ -39,6 +50,8 @@ struct Observations {
   bool target_in_view = false;                      // at the shot frame
   estimator::Bearing target_bearing;                // at the shot frame
   double target_shot_time_s = 0.0;                  // frame time nearest to target.shot_time_s
+  std::vector<int> target_bearing_frames;           // the frame of each target bearing
+  std::vector<OtherTargetBearings> other_targets;   // per scenario.other_targets item
   TruthKnown truth_known;                           // what the scoring may use
 };
 
@@ -49,9 +62,15 @@ Observations CollectObservations(
     const std::function<void(const FrameObservation&)>& on_frame = nullptr);
 // The same for any frame timing: `shot_frame` is the single-shot frame's
 // index (the scenario's is the frame nearest target.shot_time_s).
+// `other_shot_frames` are the other targets' (one per frame's other_targets
+// sighting; missing ones are frame 0).
 Observations CollectObservations(
     const scenes::CameraIntrinsics& camera, int shot_frame, ObservationSource& source,
-    const std::function<void(const FrameObservation&)>& on_frame = nullptr);
+    const std::function<void(const FrameObservation&)>& on_frame = nullptr,
+    const std::vector<int>& other_shot_frames = {});
+
+// The frame nearest a shot time (target.shot_time_s snaps to it).
+int ShotFrame(const scenes::Scenario& scenario, double shot_time_s);
 
 // What one estimator made of one run, scored against the truth.
 struct MethodResult {
@@ -83,6 +102,52 @@ struct MethodResult {
   double yaw_bias_error_deg = 0.0;  // delta psi hat - delta psi (calibrating methods)
 };
 
+// The joint ML calibration of a run (Sec. III's unknowns by Ceres), shared
+// by every target: the "joint" and "joint_fused" methods locate each with it.
+struct JointCalibrationState {
+  bool ok = false;
+  std::string reason, message;  // why not ok
+  estimator::GoiCalibration calibration;
+  Eigen::Matrix2d calibration_cov = Eigen::Matrix2d::Zero();  // [delta psi, GOI down]
+  double calibration_nees = 0.0;                              // [GOI, delta psi], 4 dof
+  bool capped = false;  // the solve stopped at its iteration cap
+  std::string capped_message;
+};
+
+// One single-frame fix of a target by one method (TargetResult::frames).
+struct TargetFrameFix {
+  std::string method;  // "usual", "terrain", "paper", "joint"
+  bool ok = false;
+  std::string reason;                                     // snake_case cause when not ok
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();     // the estimate, NED metres
+  Eigen::Vector3d error_ned_m = Eigen::Vector3d::Zero();  // estimate - truth at the frame
+};
+
+// A target located from one frame, for every frame that detects it: how a
+// moving target is scored (its truth is PositionAt the frame's time), and
+// the per-frame track a tracking estimator would start from.
+struct TargetFrameResult {
+  int frame = 0;
+  double time_s = 0.0;
+  Eigen::Vector3d truth_in_nav = Eigen::Vector3d::Zero();  // the target at time_s, NED metres
+  std::vector<TargetFrameFix> fixes;                       // per single-frame method, in order
+};
+
+// What a run made of one target (RunResult::targets).
+struct TargetResult {
+  std::string name;
+  scenes::TargetRole role = scenes::TargetRole::kPrimary;
+  bool moves = false;
+  int frames_in_view = -1;  // truth (-1 when the run knows no camera pose)
+  int frames_detected = 0;
+  // At its shot frame, every method as RunResult::methods: filled for a
+  // secondary target; the primary's are RunResult::methods; a decoy has none.
+  std::vector<MethodResult> shot;
+  double shot_time_s = 0.0;  // the shot frame's time (not for a decoy)
+  // Every frame that detects it (not for a decoy), in frame order.
+  std::vector<TargetFrameResult> frames;
+};
+
 struct RunResult {
   std::uint64_t run_index = 0;
   int goi_bearings = 0;
@@ -90,6 +155,14 @@ struct RunResult {
   std::vector<MethodResult> methods;         // in a fixed order: usual, paper, ...
   estimator::CalibrationResult calibration;  // the paper's, with the eq (16) trace
   TruthKnown truth_known;                    // Observations::truth_known: what was scored
+  // The calibrations every target shares: the paper's outcome (name
+  // "paper": ok, or why it failed) and the joint one.
+  MethodResult paper_calibration;
+  JointCalibrationState joint;
+  // Every target, the primary first (scenario.AllTargets() order): its
+  // single-frame fixes over the frames, and a secondary's shot results.
+  // Filled by ScoreTargets (geoloc run and estimate), not by EstimateAndScore.
+  std::vector<TargetResult> targets;
   const MethodResult* Find(const std::string& name) const;
 };
 
@@ -106,6 +179,15 @@ struct JointMethodOptions {
 // that fails is a method's outcome (MethodResult::reason), never a throw.
 RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations& observations,
                            std::uint64_t run_index, const JointMethodOptions& joint_options = {});
+
+// Fills result.targets: for every target of the scenario (the primary
+// first) each frame that detects it located by every selected single-frame
+// method (usual, terrain, paper, joint) and scored against the target's
+// position at that frame's time; for each secondary target, every selected
+// method at its own shot frame, as result.methods is for the primary. Uses
+// the calibrations EstimateAndScore left in `result`.
+void ScoreTargets(const scenes::Scenario& scenario, const Observations& observations,
+                  RunResult& result, const JointMethodOptions& joint_options = {});
 
 // The truth of the relative altitude h = down_v - down_goi (paper sign) that
 // a calibration is scored against. On a level flight it is the flight's one

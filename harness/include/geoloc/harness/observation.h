@@ -8,6 +8,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geoloc/estimator/bearing.h"
 #include "geoloc/scenes/scenario.h"
@@ -44,7 +45,10 @@ struct FrameObservation {
   std::optional<scenes::GimbalAngles> gimbal_truth;
   std::optional<scenes::GimbalAngles> gimbal_reported;
   PointSighting goi;
-  PointSighting target;
+  PointSighting target;  // the primary target (scenario.target)
+  // scenario.other_targets[j], in order (secondary and decoy targets): where
+  // a moving one projects at this frame's time.
+  std::vector<PointSighting> other_targets;
 };
 
 class ObservationSource {

@@ -9,6 +9,7 @@
 #include <future>
 #include <map>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "geoloc/harness/apriltag_detector.h"
@@ -84,6 +85,7 @@ class RenderedObservationSource : public ObservationSource {
   int frame_count_ = 0;
   int goi_tag_ = -1;
   int target_tag_ = -1;
+  std::vector<int> other_tags_;  // world.tags index of each scenario.other_targets item
   std::unique_ptr<renderer::RenderedFrame> last_frame_;
   std::future<renderer::RenderedFrame> pending_;  // the prefetched next frame
   int pending_index_ = -1;

@@ -16,6 +16,10 @@ namespace geoloc::harness {
 struct RunOutputs {
   std::string detections_csv;    // one line per frame and object: truth vs detected pixel
   std::string measurements_csv;  // one line per frame: measured nav and the pixels used
+  // One line per target, frame that detects it and single-frame method: the
+  // estimate and its error against the target's position at that frame
+  // (RunResult::targets; a decoy has none). Empty when result.targets is.
+  std::string targets_csv;
   std::string estimate_json;     // per method: delta psi, h, target (NED and WGS84), errors;
                                  // empty for a failed run
   std::string report_md;         // summary table for people

@@ -33,6 +33,10 @@ enum class NoiseStream : std::uint64_t {
   // Gimbal angle report of frame k: stream kGimbalFrame0 + k (k < kMaxFrames
   // < 2^20), pan then tilt, so a frame's report depends on (seed, run, k) alone.
   kGimbalFrame0 = 0x4E4F495300100000ull,
+  // Detection noise of scenario.other_targets[j]: stream kOtherTarget0 + j
+  // (j < kMaxTargets), u then v every frame, so adding a target changes no
+  // other target's draws.
+  kOtherTarget0 = 0x4E4F495300200000ull,
 };
 
 // The generator of stream `stream` of run `run_index` of seed `seed`.
@@ -64,7 +68,8 @@ scenes::GimbalAngles ReportedGimbalAngles(const scenes::GimbalReportSpec& report
 // Per-frame detection noise, N(0, sigma_px^2) on each pixel axis.
 class PixelNoise {
  public:
-  PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index);
+  PixelNoise(double sigma_px, std::uint64_t seed, std::uint64_t run_index,
+             NoiseStream stream = NoiseStream::kPixel);
   Eigen::Vector2d Draw();
 
  private:

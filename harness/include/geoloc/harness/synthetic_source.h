@@ -29,8 +29,11 @@ class SyntheticObservationSource : public ObservationSource {
   int frame_count_ = 0;
   std::vector<scenes::TruthPose> truth_;            // per frame
   std::vector<scenes::GimbalAngles> gimbal_truth_;  // per frame, camera.mount: gimbal only
-  // Per frame, the GOI's then the target's truth pixel; empty out of view.
+  // Per frame, the GOI's, the target's, then each other target's truth
+  // pixel (points_per_frame_ a frame); empty out of view.
   std::vector<std::optional<Eigen::Vector2d>> truth_px_;
+  std::size_t points_per_frame_ = 2;
+  std::vector<PixelNoise> other_noise_;  // per other target, its own stream
 };
 
 // The analytic pixel of `p_in_nav` seen from a truth pose (OpenCV

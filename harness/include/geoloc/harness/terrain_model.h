@@ -24,6 +24,10 @@ std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& s
 // (ScenarioTerrain) where it has one, else the flat ground through the
 // target (the baseline's model before terrains, exact for a flat world).
 estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario);
+// The same with the flat ground at `flat_down_m` (a target's down at its
+// frame: each target's own flat ground, as the primary's is its own).
+estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario,
+                                               double flat_down_m);
 
 // The paper method assumes the target lies on the GOI's ground plane (eqs
 // (17)-(18)). For a target `target_above_goi_m` above that plane (GOI down -

@@ -149,9 +149,42 @@ struct PointSpec {
   Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres
 };
 
+// What a target is for (`targets[i].role`; docs/scenario-format.md, "targets").
+// primary: the `target:` block, the one of Tables II-V, Monte Carlo and sweeps;
+// secondary: geolocated and scored like the primary, reported per target;
+// decoy: drawn, detected and reported, never geolocated (a distractor that a
+// stack must not take for a target).
+enum class TargetRole { kPrimary, kSecondary, kDecoy };
+const char* TargetRoleName(TargetRole role);  // "primary", "secondary", "decoy"
+
+// A target that moves (`track:`): along the polyline through `points` at a
+// constant ground speed, starting at start_time_s; before that it waits at
+// the first point, after the last point it stays there. Position is linear
+// in time along each segment (target_track.cpp), so a frame's truth is exact.
+struct TargetTrack {
+  std::vector<Eigen::Vector3d> points_in_nav;  // NED metres, at least 2, at most kMaxTrackPoints
+  double speed_mps = 1.0;                      // along the polyline (3-D length), m/s, > 0
+  double start_time_s = 0.0;                   // when it sets off, seconds from the start, >= 0
+};
+
+inline constexpr size_t kMaxTrackPoints = 1000;  // targets[i].track.points
+inline constexpr size_t kMaxTargets = 64;        // targets: items, the primary not counted
+
 struct TargetSpec {
-  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // NED metres
-  double shot_time_s = 0.0;  // time of the single-shot frame, seconds from the start
+  std::string name = "target";  // unique among the targets; [A-Za-z0-9_-], at most 64
+  TargetRole role = TargetRole::kPrimary;
+  int tag_id = -1;  // the world tag (role: target) that marks it; -1 = the only such tag
+  Eigen::Vector3d p_in_nav = Eigen::Vector3d::Zero();  // static position, or track start, NED m
+  double shot_time_s = 0.0;          // time of the single-shot frame, seconds from the start
+  std::optional<TargetTrack> track;  // unset: static at p_in_nav
+
+  bool moves() const { return track.has_value(); }
+  // Where the target is at time t_s (p_in_nav when static).
+  Eigen::Vector3d PositionAt(double t_s) const;
+  // Its ground velocity at t_s, NED m/s (zero when static, waiting or arrived).
+  Eigen::Vector3d VelocityAt(double t_s) const;
+  // Seconds from start_time_s to the last point (0 when static).
+  double TravelTimeS() const;
 };
 
 // The noise the estimators assume (`estimator.noise_model`): the sigmas of
@@ -318,7 +351,9 @@ struct Scenario {
   FlightSpec flight;
   SensorSpec sensors;
   PointSpec goi;
-  TargetSpec target;
+  TargetSpec target;  // the primary target (`target:`)
+  // Every other target (`targets:`), role secondary or decoy, in file order.
+  std::vector<TargetSpec> other_targets;
   EstimatorSpec estimator;
   bool has_world = false;  // the file has a `world:` block
   WorldSpec world;
@@ -329,6 +364,14 @@ struct Scenario {
 
   // Empty when valid; otherwise which field is wrong and how to fix it.
   std::string Check() const;
+  // The primary target, then other_targets, in order: index 0 is `target`.
+  std::vector<const TargetSpec*> AllTargets() const;
+  // The key a target's fields are read from: "target" or "targets[i]".
+  std::string TargetKey(size_t index_in_all) const;
+  // The world.tags index of the tag that marks target `index_in_all` (of
+  // AllTargets): the role: target tag with its tag_id, or, for a lone target
+  // without one, the only role: target tag. -1 when none.
+  int TagOfTarget(size_t index_in_all) const;
 };
 
 }  // namespace geoloc::scenes
