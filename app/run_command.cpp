@@ -136,6 +136,13 @@ int Run(const RunArgs& a) {
           << "geoloc run: --export-dataset needs the rendered mode (a dataset holds frames)\n";
       return kExitBadInput;
     }
+    if (scenario.target.moves()) {
+      std::cerr << "geoloc run: --export-dataset: " << scenario.source_path
+                << ": the primary target moves (target.track), and a dataset's truth has one "
+                   "target position (docs/dataset-format.md); export a scenario whose target "
+                   "is static\n";
+      return kExitBadInput;
+    }
     harness::RefuseDirectoryHoldingInputs(a.export_dir, inputs, "--export-dataset");
     if (harness::PathWithin(a.export_dir, a.out_dir) ||
         harness::PathWithin(a.out_dir, a.export_dir)) {
@@ -255,7 +262,8 @@ int Run(const RunArgs& a) {
     return kExitEstimation;  // before kExitExpectation: the more basic failure
   }
   std::cout << "wrote " << a.out_dir
-            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,estimate.kml,"
+            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,"
+               "estimate.kml,"
                "target.cot.xml,report.md,report.html"
             << frames << "}" << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {

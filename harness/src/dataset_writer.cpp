@@ -204,9 +204,16 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
      << ", decode_sharpening: " << Exact(d.decode_sharpening) << ", max_hamming: " << d.max_hamming
      << ", threads: " << d.threads << "}\n";
   os << "tags:\n";
-  for (const scenes::TagSpec& t : s.world.tags) {
+  // A dataset has one target (docs/dataset-format.md): the primary's tag is
+  // its role: target; the other targets' tags are written as clutter.
+  const int primary_tag = s.TagOfTarget(0);
+  for (std::size_t k = 0; k < s.world.tags.size(); ++k) {
+    const scenes::TagSpec& t = s.world.tags[k];
+    const bool other_target =
+        t.role == scenes::TagRole::kTarget && static_cast<int>(k) != primary_tag;
     os << "  - {family: " << Quoted(t.family) << ", id: " << t.id << ", size_m: " << Exact(t.size_m)
-       << ", role: " << RoleName(t.role) << "}\n";
+       << ", role: " << (other_target ? "clutter" : RoleName(t.role)) << "}"
+       << (other_target ? "  # a targets: item's tag (a dataset has one target)" : "") << "\n";
   }
   auto point = [](const Eigen::Vector3d& p) {
     return "{north_m: " + Exact(p.x()) + ", east_m: " + Exact(p.y()) + ", down_m: " + Exact(p.z()) +

@@ -614,7 +614,7 @@ std::vector<TargetFrameResult> FrameFixes(const scenes::Scenario& scenario,
 }  // namespace
 
 void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, RunResult& r,
-                  const JointMethodOptions& joint_options) {
+                  const JointMethodOptions& joint_options, bool per_frame) {
   const Eigen::Matrix3d R_body_from_camera = FixedMountOrChecked(scenario, obs);
   r.targets.clear();
   {
@@ -628,8 +628,10 @@ void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, Run
     }
     t.frames_detected = static_cast<int>(obs.target_bearings.size());
     t.shot_time_s = obs.target_shot_time_s;
-    t.frames = FrameFixes(scenario, scenario.target, obs.target_bearings, obs.target_bearing_frames,
-                          R_body_from_camera, r);
+    if (per_frame) {
+      t.frames = FrameFixes(scenario, scenario.target, obs.target_bearings,
+                            obs.target_bearing_frames, R_body_from_camera, r);
+    }
     r.targets.push_back(std::move(t));
   }
   for (std::size_t j = 0; j < scenario.other_targets.size() && j < obs.other_targets.size(); ++j) {
@@ -646,7 +648,8 @@ void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, Run
       t.shot = MethodsForTarget(scenario, OtherView(scenario, obs, j), R_body_from_camera,
                                 r.calibration, r.paper_calibration, r.joint, joint_options,
                                 obs.truth_known.camera_pose);
-      t.frames = FrameFixes(scenario, spec, o.bearings, o.frames, R_body_from_camera, r);
+      if (per_frame)
+        t.frames = FrameFixes(scenario, spec, o.bearings, o.frames, R_body_from_camera, r);
     }
     r.targets.push_back(std::move(t));
   }

@@ -79,10 +79,13 @@ std::array<Eigen::Vector3d, 4> TagCorners(const scenes::TagSpec& tag) {
   return corners;
 }
 
-// Sees one object over every frame; `tag` is null for a point.
+// Sees one object over every frame; `tag` is null for a point. `follows`:
+// the moving target the object rides with (a moving target or its tag),
+// translated by where that target is at each frame; null for a static one.
 ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen::Vector3d& p_in_nav,
                           const scenes::TagSpec* tag, const FeasibilityOptions& options,
-                          std::vector<int>* usable_frames) {
+                          std::vector<int>* usable_frames,
+                          const scenes::TargetSpec* follows = nullptr) {
   ObjectFeasibility o;
   o.name = name;
   o.p_in_nav = p_in_nav;
@@ -97,14 +100,21 @@ ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen:
     o.floor_size_px = options.floor_px_per_cell * TagBorderCells(tag->family);
     corners = TagCorners(*tag);
   }
+  const std::array<Eigen::Vector3d, 4> start_corners = corners;
   for (int k = 0; k < static_cast<int>(f.poses.size()); ++k) {
+    Eigen::Vector3d p_at_k = p_in_nav;
+    if (follows && follows->moves()) {
+      const Eigen::Vector3d shift = follows->PositionAt(f.poses[k].time_s) - follows->p_in_nav;
+      p_at_k += shift;
+      for (int c = 0; c < 4; ++c) corners[c] = start_corners[c] + shift;
+    }
     const std::optional<Eigen::Vector2d> centre =
-        scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], p_in_nav);
+        scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], p_at_k);
     if (!centre || !f.camera.InImage(*centre)) continue;
     ++o.frames_in_view;
     if (o.first_frame < 0) o.first_frame = k;
     o.last_frame = k;
-    const double range_m = (p_in_nav - f.poses[k].p_in_nav).norm();
+    const double range_m = (p_at_k - f.poses[k].p_in_nav).norm();
     // The size across, f * size / range: the tag's edge as it would be
     // seen face-on at that range (the foreshortened axis is shorter; the
     // detector tolerates that, docs/scenario-format.md "scenario check").
@@ -302,19 +312,33 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
   std::vector<int> goi_frames, target_frames;
   r.goi = Observe(f, "goi", s.goi.p_in_nav, nullptr, options, rendered ? nullptr : &goi_frames);
   r.target = Observe(f, "target", s.target.p_in_nav, nullptr, options,
-                     rendered ? nullptr : &target_frames);
+                     rendered ? nullptr : &target_frames, &s.target);
+  // The other targets, each with the frames that would measure it.
+  std::vector<std::vector<int>> other_frames(s.other_targets.size());
+  for (size_t j = 0; j < s.other_targets.size(); ++j) {
+    const scenes::TargetSpec& t = s.other_targets[j];
+    r.other_targets.push_back(Observe(f, s.TargetKey(j + 1) + " " + t.name, t.p_in_nav, nullptr,
+                                      options, rendered ? nullptr : &other_frames[j], &t));
+  }
   int goi_tag = -1, target_tag = -1;
   if (s.has_world) {
     TagWithRole(s, scenes::TagRole::kGoi, &goi_tag);
-    TagWithRole(s, scenes::TagRole::kTarget, &target_tag);
+    target_tag = s.TagOfTarget(0);
+    const std::vector<const scenes::TargetSpec*> all = s.AllTargets();
     for (size_t i = 0; i < s.world.tags.size(); ++i) {
       const int index = static_cast<int>(i);
       std::vector<int>* frames = !rendered             ? nullptr
                                  : index == goi_tag    ? &goi_frames
                                  : index == target_tag ? &target_frames
                                                        : nullptr;
-      r.tags.push_back(
-          Observe(f, TagName(index), s.world.tags[i].p_in_nav, &s.world.tags[i], options, frames));
+      const scenes::TargetSpec* follows = nullptr;  // the target this tag marks
+      for (size_t t = 0; t < all.size(); ++t) {
+        if (s.TagOfTarget(t) != index) continue;
+        follows = all[t];
+        if (t > 0 && rendered) frames = &other_frames[t - 1];
+      }
+      r.tags.push_back(Observe(f, TagName(index), s.world.tags[i].p_in_nav, &s.world.tags[i],
+                               options, frames, follows));
       if (rendered && TagBorderCells(s.world.tags[i].family) == 0) {
         warn(true, TagName(index),
              TagName(index) + ".family '" + s.world.tags[i].family +
@@ -402,6 +426,39 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
              Num(scenes::FrameTime(s, nearest), 10) + " (the nearest)");
   }
 
+  // The secondary targets: each needs its shot frame, but the primary's
+  // run does not need them, so these are warnings (decoys need nothing).
+  for (size_t j = 0; j < s.other_targets.size(); ++j) {
+    const scenes::TargetSpec& t = s.other_targets[j];
+    if (t.role != scenes::TargetRole::kSecondary) continue;
+    const std::string key = s.TargetKey(j + 1);
+    const std::vector<int>& frames = other_frames[j];
+    const int shot =
+        std::clamp(static_cast<int>(std::lround(t.shot_time_s * s.camera.frame_rate_hz)), 0,
+                   r.frame_count - 1);
+    if (frames.empty()) {
+      warn(false, key,
+           key + " (\"" + t.name + "\") is " +
+               (r.other_targets[j].frames_in_view == 0
+                    ? std::string("in view in 0 frames")
+                    : "in view in " + std::to_string(r.other_targets[j].frames_in_view) +
+                          " frames but " + (rendered ? "detectable" : "measured") + " in 0") +
+               ", so it is never located; move it into the camera's view (or its tag, " + key +
+               ".tag_id, large enough)");
+    } else if (std::find(frames.begin(), frames.end(), shot) == frames.end()) {
+      int nearest = frames.front();
+      for (const int k : frames) {
+        if (std::abs(k - shot) < std::abs(nearest - shot)) nearest = k;
+      }
+      warn(false, key,
+           key + ".shot_time_s " + Num(t.shot_time_s, 10) + " s snaps to frame " +
+               std::to_string(shot) + ", where \"" + t.name + "\" is not " +
+               (rendered ? "detectable" : "in view") + "; it is in " +
+               std::to_string(frames.size()) + " frames; set " + key +
+               ".shot_time_s: " + Num(scenes::FrameTime(s, nearest), 10) + " (the nearest)");
+    }
+  }
+
   // The GOI's and the target's tags under the guide size but over the
   // floor: the detector may or may not find them (the bundled loiter's
   // 1.5 m tags at 86 m are 21 px and are detected in every frame).
@@ -423,6 +480,7 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
     for (size_t i = 0; i < r.tags.size(); ++i) {
       const int index = static_cast<int>(i);
       if (index == goi_tag || index == target_tag) continue;
+      if (s.world.tags[i].role == scenes::TagRole::kTarget) continue;  // another target's
       const ObjectFeasibility& t = r.tags[i];
       if (t.frames_in_view > 0 && !TagSizeNote(t).empty()) {
         warn(false, t.name,
@@ -473,6 +531,7 @@ std::string FormatFeasibility(const FeasibilityReport& r) {
   };
   row(r.goi);
   row(r.target);
+  for (const ObjectFeasibility& t : r.other_targets) row(t);
   for (const ObjectFeasibility& t : r.tags) row(t);
   out << "\nGOI bearings: " << r.goi_bearings
       << "; stereo pairs over the baseline: " << r.stereo_pairs;

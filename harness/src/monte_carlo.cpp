@@ -140,6 +140,56 @@ nlohmann::json MethodJson(const MethodStats& m) {
   return j;
 }
 
+// Every run's method results (one list per run, in run order) as the
+// statistics of each method, in the runs' method order.
+std::vector<MethodStats> AggregateMethods(
+    const std::vector<const std::vector<MethodResult>*>& runs) {
+  std::vector<MethodStats> out;
+  std::vector<Samples> samples;
+  for (const std::vector<MethodResult>* methods : runs) {
+    for (size_t k = 0; k < methods->size(); ++k) {
+      const MethodResult& m = (*methods)[k];
+      if (k == out.size()) {
+        out.push_back({});
+        out.back().name = m.name;
+        out.back().calibrates = m.calibrates;
+        samples.emplace_back();
+      }
+      MethodStats& stats = out[k];
+      if (!m.ok) {
+        ++stats.failures[m.reason];
+        continue;
+      }
+      ++stats.succeeded;
+      stats.capped += m.capped;
+      Samples& s = samples[k];
+      s.north.push_back(m.target_error_ned_m.x());
+      s.east.push_back(m.target_error_ned_m.y());
+      s.up.push_back(-m.target_error_ned_m.z());
+      if (m.calibrates) {
+        s.h.push_back(m.h_error_m);
+        s.yaw.push_back(m.yaw_bias_error_deg);
+      }
+      if (m.nees_dof > 0) {
+        s.nees.push_back(m.nees);
+        s.nees_dof = m.nees_dof;
+      }
+    }
+  }
+  for (size_t k = 0; k < out.size(); ++k) {
+    MethodStats& m = out[k];
+    m.north_m = Summarize(samples[k].north);
+    m.east_m = Summarize(samples[k].east);
+    m.up_m = Summarize(samples[k].up);
+    m.h_m = Summarize(samples[k].h);
+    m.yaw_bias_deg = Summarize(samples[k].yaw);
+    if (samples[k].nees_dof > 0) {
+      m.nees = estimator::SummarizeNees(samples[k].nees, samples[k].nees_dof);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 const MethodStats* MonteCarloResult::Find(const std::string& name) const {
@@ -290,40 +340,13 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   }
 
   // Gather in run order, so the statistics do not depend on scheduling.
-  std::vector<Samples> samples;
   double goi_bearings = 0.0, target_bearings = 0.0;
   bool have_trace = false;
+  std::vector<const std::vector<MethodResult>*> primary;
   for (const RunResult& r : runs) {
     goi_bearings += r.goi_bearings;
     target_bearings += r.target_bearings;
-    for (size_t k = 0; k < r.methods.size(); ++k) {
-      const MethodResult& m = r.methods[k];
-      if (k == out.methods.size()) {
-        out.methods.push_back({});
-        out.methods.back().name = m.name;
-        out.methods.back().calibrates = m.calibrates;
-        samples.emplace_back();
-      }
-      MethodStats& stats = out.methods[k];
-      if (!m.ok) {
-        ++stats.failures[m.reason];
-        continue;
-      }
-      ++stats.succeeded;
-      stats.capped += m.capped;
-      Samples& s = samples[k];
-      s.north.push_back(m.target_error_ned_m.x());
-      s.east.push_back(m.target_error_ned_m.y());
-      s.up.push_back(-m.target_error_ned_m.z());
-      if (m.calibrates) {
-        s.h.push_back(m.h_error_m);
-        s.yaw.push_back(m.yaw_bias_error_deg);
-      }
-      if (m.nees_dof > 0) {
-        s.nees.push_back(m.nees);
-        s.nees_dof = m.nees_dof;
-      }
-    }
+    primary.push_back(&r.methods);
     const MethodResult* paper = r.Find("paper");
     if (!have_trace && paper && paper->ok) {
       have_trace = true;
@@ -334,16 +357,17 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
       out.h_trace_m = r.calibration.h_trace_m;
     }
   }
-  for (size_t k = 0; k < out.methods.size(); ++k) {
-    MethodStats& m = out.methods[k];
-    m.north_m = Summarize(samples[k].north);
-    m.east_m = Summarize(samples[k].east);
-    m.up_m = Summarize(samples[k].up);
-    m.h_m = Summarize(samples[k].h);
-    m.yaw_bias_deg = Summarize(samples[k].yaw);
-    if (samples[k].nees_dof > 0) {
-      m.nees = estimator::SummarizeNees(samples[k].nees, samples[k].nees_dof);
+  out.methods = AggregateMethods(primary);
+  // Each secondary target's shot, over the runs, as the primary's.
+  for (const scenes::TargetSpec& t : scenario.other_targets) {
+    if (t.role != scenes::TargetRole::kSecondary) continue;
+    std::vector<const std::vector<MethodResult>*> shots;
+    for (const RunResult& r : runs) {
+      for (const TargetResult& x : r.targets) {
+        if (x.name == t.name) shots.push_back(&x.shot);
+      }
     }
+    out.targets.push_back({t.name, AggregateMethods(shots)});
   }
   try {
     out.crlb = ComputeCrlb(scenario);
@@ -420,6 +444,17 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
           r.crlb.target_sigma_ned_m.z()}}};
   } else {
     j["crlb"] = {{"error", r.crlb.message}};
+  }
+  // The secondary targets (targets: in the scenario), each as the methods
+  // above at its own shot; absent for a one-target scenario.
+  for (const TargetStudyStats& t : r.targets) {
+    nlohmann::json b;
+    b["methods"] = nlohmann::json::array();
+    for (const MethodStats& m : t.methods) {
+      b["methods"].push_back(m.name);
+      b[m.name] = MethodJson(m);
+    }
+    j["targets"][t.name] = b;
   }
   j["iteration_trace"] = {
       {"run", r.trace_run}, {"yaw_bias_deg", r.yaw_bias_trace_deg}, {"h_m", r.h_trace_m}};

@@ -37,6 +37,15 @@ RunRecord MonteCarloRun::operator()(int i) const {
       const Observations obs = CollectObservations(scenario_, *source);
       r.detection = SummarizeDetections(obs);
       r.result = EstimateAndScore(scenario_, obs, r.run_index, options_.joint_methods);
+      if (!scenario_.other_targets.empty()) {
+        ScoreTargets(scenario_, obs, r.result, options_.joint_methods, /*per_frame=*/false);
+      }
+    } else if (!scenario_.other_targets.empty()) {
+      // The secondary targets' shots too (MonteCarloResult::targets).
+      SyntheticObservationSource source(scenario_, options_.seed, r.run_index);
+      const Observations obs = CollectObservations(scenario_, source);
+      r.result = EstimateAndScore(scenario_, obs, r.run_index, options_.joint_methods);
+      ScoreTargets(scenario_, obs, r.result, options_.joint_methods, /*per_frame=*/false);
     } else {
       r.result = RunSynthetic(scenario_, options_.seed, r.run_index, options_.joint_methods);
     }

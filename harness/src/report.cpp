@@ -121,6 +121,16 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
     os << "\n";
   }
 
+  // The secondary targets (targets:), each at its own shot frame.
+  for (const TargetStudyStats& t : r.targets) {
+    for (const MethodStats& m : t.methods) {
+      os << "Table V   target \"" << t.name << "\", " << Title(m) << ", " << m.succeeded
+         << " runs\n"
+         << kHeader << Row("north, m", m.north_m) << Row("east, m", m.east_m);
+      if (m.calibrates) os << Row("up, m", m.up_m);
+      os << "\n";
+    }
+  }
   for (const MethodStats& m : r.methods) Failures(os, m, n);
   for (const MethodStats& m : r.methods) Capped(os, m, n);
   if (r.options.mode == "rendered") {

@@ -169,6 +169,16 @@ json ToJson(const RunRecord& r) {
                       {"yaw_bias_trace_rad", Doubles(x.calibration.yaw_bias_trace_rad)},
                       {"h_trace_m", Doubles(x.calibration.h_trace_m)}};
   j["detection"] = Detection(r.detection);
+  // The secondary targets' shots (a scenario with targets: only, so a
+  // one-target study's records are as before).
+  json targets = json::array();
+  for (const TargetResult& t : x.targets) {
+    if (t.role != scenes::TargetRole::kSecondary) continue;
+    json shot = json::array();
+    for (const MethodResult& m : t.shot) shot.push_back(Method(m));
+    targets.push_back({{"name", t.name}, {"methods", shot}});
+  }
+  if (!targets.empty()) j["targets"] = targets;
   return j;
 }
 
@@ -192,6 +202,15 @@ RunRecord RunRecordFromJson(const json& j) {
     x.calibration.yaw_bias_trace_rad = FromDoubles(c.at("yaw_bias_trace_rad"));
     x.calibration.h_trace_m = FromDoubles(c.at("h_trace_m"));
     r.detection = FromDetection(j.at("detection"));
+    if (j.contains("targets")) {
+      for (const json& t : j.at("targets")) {
+        TargetResult target;
+        target.name = t.at("name").get<std::string>();
+        target.role = scenes::TargetRole::kSecondary;
+        for (const json& m : t.at("methods")) target.shot.push_back(FromMethod(m));
+        x.targets.push_back(std::move(target));
+      }
+    }
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("malformed run record: ") + e.what());
   }

@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/feasibility.h"
+#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/run_journal.h"
 #include "geoloc/harness/run_outputs.h"
 #include "geoloc/harness/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
@@ -174,6 +177,86 @@ TEST(Targets, TheRunsOutputsHoldEveryTargetsFixes) {
             static_cast<int>(r.targets[1].frames.size()));
   EXPECT_FALSE(j["targets"]["van"].contains("per_frame"));
   EXPECT_NE(out.report_md.find("| shed | secondary | no |"), std::string::npos) << out.report_md;
+}
+
+TEST(Targets, MonteCarloScoresEachSecondaryTargetAndLeavesThePrimarysBlocksAsTheyWere) {
+  const scenes::Scenario one = scenes::LoadScenarioFromString(kOneTarget, "t.yaml");
+  const scenes::Scenario three = scenes::LoadScenarioFromString(kOneTarget + kMore, "t.yaml");
+  MonteCarloOptions o;
+  o.runs = 12;
+  o.threads = 2;
+  const MonteCarloResult a = RunMonteCarlo(one, o);
+  const MonteCarloResult b = RunMonteCarlo(three, o);
+  nlohmann::json ja = ToJson(a, one), jb = ToJson(b, three);
+  ASSERT_TRUE(jb.contains("targets"));
+  EXPECT_FALSE(ja.contains("targets"));
+  // Only the secondary target is scored; the decoy is not.
+  ASSERT_EQ(b.targets.size(), 1u);
+  EXPECT_EQ(b.targets[0].name, "shed");
+  const MethodStats* paper = nullptr;
+  for (const MethodStats& m : b.targets[0].methods) paper = m.name == "paper" ? &m : paper;
+  ASSERT_TRUE(paper);
+  EXPECT_GT(paper->succeeded, 6);
+  EXPECT_GT(paper->north_m.rms, 0.0);
+  // The shed's per-run errors are the runs' own shots (recomputed here).
+  for (const RunResult& r : b.runs) {
+    ASSERT_EQ(r.targets.size(), 3u);
+    EXPECT_TRUE(r.targets[1].frames.empty());  // no per-frame fixes in a study
+  }
+  jb.erase("targets");
+  ja.erase("source");
+  jb.erase("source");
+  EXPECT_EQ(ja.dump(), jb.dump());  // the primary's blocks, byte for byte
+  // A journal record carries the secondary's shot and reads back the same.
+  RunRecord record;
+  record.result = b.runs[0];
+  const RunRecord back = RunRecordFromJson(ToJson(record));
+  ASSERT_EQ(back.result.targets.size(), 1u);
+  EXPECT_EQ(back.result.targets[0].name, "shed");
+  ASSERT_EQ(back.result.targets[0].shot.size(), b.runs[0].targets[1].shot.size());
+  for (size_t k = 0; k < back.result.targets[0].shot.size(); ++k) {
+    EXPECT_EQ(back.result.targets[0].shot[k].target_error_ned_m,
+              b.runs[0].targets[1].shot[k].target_error_ned_m);
+  }
+}
+
+TEST(Targets, FeasibilitySeesAMovingTargetWhereItIsAndWarnsOfASecondaryOffItsShot) {
+  // The van drives from 60 m east of the track (never in the 30 deg view)
+  // onto it: the frames in view are those after it arrives, which the
+  // camera's footprint gives (it sees ~30 to ~67 m ahead, +-17 m across).
+  const std::string yaml = kOneTarget + R"(
+targets:
+  - {name: shed, north_m: 40, east_m: -6, shot_time_s: 2}
+  - name: van
+    role: decoy
+    track: {speed_mps: 10, points: [{north_m: 30, east_m: 60}, {north_m: 30, east_m: 0}]}
+)";
+  const scenes::Scenario s = scenes::LoadScenarioFromString(yaml, "t.yaml");
+  const FeasibilityReport r = AnalyzeFeasibility(s, false);
+  ASSERT_EQ(r.other_targets.size(), 2u);
+  EXPECT_EQ(r.other_targets[0].name, "targets[0] shed");
+  const ObjectFeasibility& van = r.other_targets[1];
+  EXPECT_GT(van.frames_in_view, 0);
+  // At 10 m/s it is on the track at t = 6 s (frame 24): no frame before it
+  // is in view, as the static start 60 m off the track never is.
+  EXPECT_GT(van.first_frame, 8);
+  scenes::Scenario parked = s;
+  parked.other_targets[1].track.reset();
+  EXPECT_EQ(AnalyzeFeasibility(parked, false).other_targets[1].frames_in_view, 0);
+  // The shed is not in view at its shot (t = 2 s): a warning naming the
+  // key and the nearest frame that sees it; the run stays feasible.
+  bool warned = false;
+  for (const FeasibilityWarning& w : r.warnings) {
+    if (w.subject != "targets[0]") continue;
+    warned = true;
+    EXPECT_FALSE(w.fatal);
+    EXPECT_NE(w.message.find("targets[0].shot_time_s 2 s snaps to frame 8"), std::string::npos)
+        << w.message;
+    EXPECT_NE(w.message.find("set targets[0].shot_time_s: "), std::string::npos) << w.message;
+  }
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(r.Feasible());
+  EXPECT_NE(FormatFeasibility(r).find("targets[1] van"), std::string::npos);
 }
 
 }  // namespace

@@ -186,8 +186,11 @@ RunResult EstimateAndScore(const scenes::Scenario& scenario, const Observations&
 // position at that frame's time; for each secondary target, every selected
 // method at its own shot frame, as result.methods is for the primary. Uses
 // the calibrations EstimateAndScore left in `result`.
+// `per_frame` false: the secondary targets' shots only (what a Monte Carlo
+// study aggregates), no TargetResult::frames.
 void ScoreTargets(const scenes::Scenario& scenario, const Observations& observations,
-                  RunResult& result, const JointMethodOptions& joint_options = {});
+                  RunResult& result, const JointMethodOptions& joint_options = {},
+                  bool per_frame = true);
 
 // The truth of the relative altitude h = down_v - down_goi (paper sign) that
 // a calibration is scored against. On a level flight it is the flight's one

@@ -84,6 +84,9 @@ struct FeasibilityReport {
   double shot_frame_time_s = 0.0;
   ObjectFeasibility goi;
   ObjectFeasibility target;
+  // scenario.other_targets, in order ("targets[0] shed"); a moving one at its
+  // position at each frame, as the target (and each target's tag) is.
+  std::vector<ObjectFeasibility> other_targets;
   std::vector<ObjectFeasibility> tags;  // world.tags, in order
   // The GOI's bearings: its frames_usable, or in rendered mode those of its
   // tag (world.tags with role goi).

@@ -86,11 +86,19 @@ struct CramerRaoFigures {
   Eigen::Vector3d target_sigma_ned_m = Eigen::Vector3d::Zero();
 };
 
+// One secondary target's shot over the runs (MonteCarloResult::targets).
+struct TargetStudyStats {
+  std::string name;
+  std::vector<MethodStats> methods;  // as MonteCarloResult::methods, at its own shot frame
+};
+
 struct MonteCarloResult {
   std::string scenario_name;
   scenes::Maneuver maneuver = scenes::Maneuver::kOverflight;
   MonteCarloOptions options;
   std::vector<MethodStats> methods;  // in the runs' method order
+  // scenario.other_targets' secondary targets, in order (empty without).
+  std::vector<TargetStudyStats> targets;
   CramerRaoFigures crlb;
   double mean_goi_bearings = 0.0;
   double mean_target_bearings = 0.0;

@@ -9,8 +9,8 @@
 #include <future>
 #include <map>
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "geoloc/harness/apriltag_detector.h"
 #include "geoloc/harness/frame_pipeline.h"

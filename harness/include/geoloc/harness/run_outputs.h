@@ -20,9 +20,9 @@ struct RunOutputs {
   // estimate and its error against the target's position at that frame
   // (RunResult::targets; a decoy has none). Empty when result.targets is.
   std::string targets_csv;
-  std::string estimate_json;     // per method: delta psi, h, target (NED and WGS84), errors;
-                                 // empty for a failed run
-  std::string report_md;         // summary table for people
+  std::string estimate_json;  // per method: delta psi, h, target (NED and WGS84), errors;
+                              // empty for a failed run
+  std::string report_md;      // summary table for people
   // report.html (run_report_html.h): the caller fills it (it needs the
   // rendered frames); empty = not written.
   std::string report_html;
