@@ -43,12 +43,20 @@ HeightSamples ReadHeightSamples(const std::string& path) {
   std::call_once(registered, [] { GDALAllRegister(); });
   const QuietGdal quiet;
   CPLErrorReset();
-  const std::unique_ptr<GDALDataset, DatasetCloser> data(
-      static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_ReadOnly)));
+  // Only the documented formats: GDAL's other drivers would read any of
+  // some 200 formats, among them a VRT, whose XML names other files (any
+  // path on the machine, or a URL through /vsicurl/) that GDAL would then
+  // read as the heights, and an ASCII grid or netCDF the docs never promise.
+  const char* const kDrivers[] = {"PNG", "GTiff", nullptr};
+  const std::unique_ptr<GDALDataset, DatasetCloser> data(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kDrivers, nullptr, nullptr)));
   if (!data) {
-    throw InputError(Fail(path, std::string("GDAL cannot read it as an image (") +
+    // No format guess here: identifying with every driver would run the
+    // parsers the allow-list keeps out.
+    throw InputError(Fail(path, std::string("GDAL cannot read it as a PNG or TIFF (") +
                                     CPLGetLastErrorMsg() +
-                                    "); give a 16-bit greyscale PNG or TIFF, or a GeoTIFF"));
+                                    "); give a 16-bit greyscale PNG or TIFF, or a GeoTIFF "
+                                    "(convert another format with gdal_translate -of GTiff)"));
   }
   if (data->GetRasterCount() != 1) {
     throw InputError(Fail(path, "it has " + std::to_string(data->GetRasterCount()) +
@@ -80,13 +88,30 @@ HeightSamples ReadHeightSamples(const std::string& path) {
                        " along each side and at most " + std::to_string(kMaxHeightmapSamples) +
                        " in all: resample it (gdal_translate -outsize)"));
   }
+  // GDAL reads a TIFF a whole block (tile or strip) at a time, allocated at
+  // the size the header declares, however small the raster: a 2 x 2 map
+  // declaring 16 x 67108880 tiles made it allocate 8.6 GB (heightmap_fuzz).
+  // A block of an in-bounds map needs no more samples than the map may have.
+  int block_cols = 0, block_rows = 0;
+  band->GetBlockSize(&block_cols, &block_rows);
+  if (block_cols < 1 || block_rows < 1 ||
+      static_cast<long long>(block_cols) * block_rows > kMaxHeightmapSamples) {
+    throw InputError(Fail(path, "its blocks (tiles or strips) are " + std::to_string(block_cols) +
+                                    " x " + std::to_string(block_rows) +
+                                    " samples, more than the " +
+                                    std::to_string(kMaxHeightmapSamples) +
+                                    " a whole heightmap may have; rewrite it with smaller blocks "
+                                    "(gdal_translate -co TILED=YES)"));
+  }
   HeightSamples s;
   s.rows = rows;
   s.cols = cols;
   double gt[6];
   if (data->GetGeoTransform(gt) == CE_None) {
-    if (gt[2] != 0.0 || gt[4] != 0.0 || !(gt[1] > 0.0) || !(gt[5] < 0.0) ||
-        std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) {
+    // !(a <= b) refuses NaN; an infinite pixel size would pass the
+    // squareness test (inf - inf is NaN) and is refused by name here.
+    if (gt[2] != 0.0 || gt[4] != 0.0 || !(gt[1] > 0.0) || !(gt[5] < 0.0) || !std::isfinite(gt[1]) ||
+        !std::isfinite(gt[5]) || !(std::abs(gt[1] + gt[5]) <= 1e-9 * gt[1])) {
       throw InputError(Fail(path, "its geotransform is not north-up with square pixels (pixel " +
                                       std::to_string(gt[1]) + " x " + std::to_string(gt[5]) +
                                       ", rotation " + std::to_string(gt[2]) + ", " +

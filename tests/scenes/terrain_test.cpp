@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -311,6 +312,68 @@ TEST(HeightmapReader, BadFilesAreRefusedNamingTheFileAndTheFix) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("give world.ground.resolution_m"));
   }
+}
+
+// Found writing fuzz/heightmap_fuzz.cpp: GDALOpen tried every driver, so a
+// "heightmap" could be any of GDAL's formats, among them a VRT naming another
+// file, whose bytes were then read as the heights (any file the user can
+// read, or a URL through /vsicurl/). Only PNG and TIFF are opened now.
+TEST(HeightmapReader, OnlyPngAndTiffAreOpenedNotFilesTheyName) {
+  const std::string secret = Scratch("secret.bin");
+  {
+    std::ofstream out(secret, std::ios::binary);
+    out << "0123456789abcdef";  // 8 uint16 samples, were the VRT followed
+  }
+  const std::string vrt = Scratch("vrt_terrain.png");
+  {
+    std::ofstream out(vrt, std::ios::binary);
+    out << "<VRTDataset rasterXSize=\"4\" rasterYSize=\"2\"><VRTRasterBand dataType=\"UInt16\" "
+           "band=\"1\" subClass=\"VRTRawRasterBand\"><SourceFilename relativetoVRT=\"0\">"
+        << secret << "</SourceFilename></VRTRasterBand></VRTDataset>\n";
+  }
+  EXPECT_THAT(ReadError(vrt), AllOf(HasSubstr("vrt_terrain.png: world.ground.file"),
+                                    HasSubstr("cannot read it as a PNG or TIFF"),
+                                    HasSubstr("gdal_translate -of GTiff")));
+  // An ESRI ASCII grid, which GDAL's AAIGrid driver reads as Int32 samples.
+  const std::string grid = Scratch("ascii_grid.tif");
+  {
+    std::ofstream out(grid, std::ios::binary);
+    out << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n3 4\n";
+  }
+  EXPECT_THAT(ReadError(grid), AllOf(HasSubstr("ascii_grid.tif: world.ground.file"),
+                                     HasSubstr("cannot read it as a PNG or TIFF")));
+  // The documented formats still read, whatever their extension says.
+  test::HeightImage im;
+  im.rows = 2;
+  im.cols = 2;
+  im.values = {1, 2, 3, 4};
+  const std::string tif_named_png = Scratch("tiff_named.png");
+  test::WriteHeightImage(tif_named_png, im, "GTiff");
+  EXPECT_EQ(ReadHeightSamples(tif_named_png).values, im.values);
+}
+
+// Found by heightmap_fuzz: a 20 x 1031 float64 TIFF declaring 16 x 67108880
+// tiles, for which GDAL allocated one 8.6 GB block before reading a sample.
+// Blocks are bounded like the map now; ordinary tiles and strips still read.
+TEST(HeightmapReader, BlocksLargerThanAnyMapAreRefusedBeforeGdalAllocatesThem) {
+  const std::string oom =
+      std::string(GEOLOC_SOURCE_DIR) + "/tests/scenes/data/heightmap_tile_oom.tif";
+  EXPECT_THAT(ReadError(oom), AllOf(HasSubstr("heightmap_tile_oom.tif: world.ground.file"),
+                                    HasSubstr("blocks (tiles or strips) are 16 x 67108880"),
+                                    HasSubstr("gdal_translate -co TILED=YES")));
+  test::HeightImage im;
+  im.rows = 3;
+  im.cols = 20;
+  im.type = GDT_Float64;
+  for (int i = 0; i < im.rows * im.cols; ++i) im.values.push_back(0.5 * i - 7.0);
+  im.creation_options = {"TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256"};  // tiles > the map
+  const std::string tiled = Scratch("tiled.tif");
+  test::WriteHeightImage(tiled, im, "GTiff");
+  EXPECT_EQ(ReadHeightSamples(tiled).values, im.values);
+  im.creation_options = {"BLOCKYSIZE=1"};  // one strip per row
+  const std::string strips = Scratch("strips.tif");
+  test::WriteHeightImage(strips, im, "GTiff");
+  EXPECT_EQ(ReadHeightSamples(strips).values, im.values);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ struct HeightImage {
   int epsg = 0;
   bool has_nodata = false;
   double nodata = 0.0;
+  std::vector<std::string> creation_options;  // the driver's, "TILED=YES", "BLOCKXSIZE=256"
 };
 
 // Writes `image` as `driver` ("PNG", "GTiff") to `path`; throws on failure.
@@ -48,7 +49,11 @@ inline void WriteHeightImage(const std::string& path, const HeightImage& image,
     d->SetSpatialRef(&srs);
   }
   if (image.has_nodata) d->GetRasterBand(1)->SetNoDataValue(image.nodata);
-  GDALDataset* f = out->CreateCopy(path.c_str(), d, FALSE, nullptr, nullptr, nullptr);
+  std::vector<char*> options;
+  for (const std::string& o : image.creation_options)
+    options.push_back(const_cast<char*>(o.c_str()));
+  options.push_back(nullptr);
+  GDALDataset* f = out->CreateCopy(path.c_str(), d, FALSE, options.data(), nullptr, nullptr);
   GDALClose(d);
   if (!f) throw std::runtime_error("GDAL could not write " + path);
   GDALClose(f);

@@ -2,7 +2,8 @@
 // Reads a heightmap terrain file (world.ground.file) with GDAL: a
 // single-band 16-bit PNG or TIFF (unsigned or signed), or a GeoTIFF of
 // 16-bit, 32-bit or float samples. One reader for every format (GDAL reads
-// PNG and TIFF as well as GeoTIFF), in its own library (geoloc_heightmap_io)
+// PNG and TIFF as well as GeoTIFF; its other drivers are not used, so a VRT
+// cannot make it read another file), in its own library (geoloc_heightmap_io)
 // so that only the commands that read a heightmap link GDAL (the image
 // module, which has it through OpenImageIO anyway).
 //
