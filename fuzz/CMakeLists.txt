@@ -16,7 +16,7 @@ foreach(lib geoloc_estimator geoloc_scenes geoloc_heightmap_io geoloc_renderer g
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
-# The temporary-file helper, compiled once for the three targets.
+# The temporary-file and PNG CRC helpers, compiled once for the targets.
 add_library(geoloc_fuzz_util OBJECT fuzz_util.cpp)
 target_compile_options(geoloc_fuzz_util PRIVATE -fsanitize=fuzzer-no-link -Werror)
 target_link_libraries(geoloc_fuzz_util PRIVATE geoloc_warnings)
@@ -31,8 +31,11 @@ endfunction()
 geoloc_fuzz_target(scenario_loader_fuzz geoloc_scenes)
 geoloc_fuzz_target(gltf_fuzz geoloc_renderer geoloc_scenes)
 geoloc_fuzz_target(texture_fuzz geoloc_renderer geoloc_scenes)
+# The heightmap reader (GDAL), as a scenario's world.ground.file is read.
+geoloc_fuzz_target(heightmap_fuzz geoloc_heightmap_io geoloc_scenes)
 # ReadDataset lives in the image half of the harness (harness/CMakeLists.txt).
 geoloc_fuzz_target(dataset_fuzz geoloc_harness_imaging geoloc_harness geoloc_renderer geoloc_scenes)
 
-# Builds the four and nothing else (scripts/fuzz.sh).
-add_custom_target(geoloc_fuzz DEPENDS scenario_loader_fuzz gltf_fuzz texture_fuzz dataset_fuzz)
+# Builds the five and nothing else (scripts/fuzz.sh).
+add_custom_target(geoloc_fuzz DEPENDS scenario_loader_fuzz gltf_fuzz texture_fuzz heightmap_fuzz
+                                      dataset_fuzz)

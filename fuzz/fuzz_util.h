@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the fuzz targets: a private temporary file per process for the
-// readers that take a path, and the rule for which exceptions are expected.
+// readers that take a path, the rule for which exceptions are expected, and
+// the PNG CRC repair of the image targets' mutators.
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -20,5 +21,12 @@ std::string WriteTempFile(const std::uint8_t* data, std::size_t size, const std:
 // "accepted" for an input the reader took (Accepted()).
 void Rejected(const std::exception& e);
 void Accepted();
+
+// Rewrites the CRC of each complete chunk of a PNG in place (nothing when
+// `data` is not a PNG). libpng checks every chunk's CRC, so nearly every
+// mutation of a PNG would die at the first chunk; the PNG-reading targets
+// call this from their custom mutator so that mutated headers (sizes, bit
+// depths, colour types) reach the decoder and our checks.
+void FixPngCrcs(std::uint8_t* data, std::size_t size);
 
 }  // namespace geoloc::fuzz

@@ -5,7 +5,7 @@
 
 Deterministic; the output is committed. Needs only the standard library, and
 oiiotool (openimageio-tools) for the JPEG and EXR seeds. Keep every corpus
-small (all three together well under 1 MB): seeds are starting points, the
+small (all of them together well under 1 MB): seeds are starting points, the
 fuzzer finds the rest.
 """
 import base64
@@ -223,6 +223,133 @@ def texture_seeds():
             subprocess.run(["oiiotool", src] + args + ["-o", out], check=True)
             with open(out, "rb") as f:
                 write("texture", name, f.read())
+    # A finding, kept as a seed (tests/renderer/data/README.md).
+    with open(os.path.join(ROOT, "tests", "renderer", "data", "exr_string_attribute_oom.exr"),
+              "rb") as f:
+        write("texture", "exr_string_attribute_oom.exr", f.read())
+
+# --- heightmap -----------------------------------------------------------------
+# Plain files (heightmap_fuzz.cpp names them by their magic bytes). The TIFFs
+# are written here, not by GDAL, so that the script needs no GDAL bindings.
+TIFF_SHORT, TIFF_LONG, TIFF_ASCII, TIFF_DOUBLE = 3, 4, 2, 12
+
+
+def tiff(width, height, bits, sample_format, pixel, big_endian=False, deflate=False, spp=1,
+         tile=0, tags=None):
+    """A baseline TIFF of `pixel(x, y) -> tuple of spp samples`, one strip (or,
+    with tile > 0, tiles of tile x tile), optionally deflate-compressed, with
+    extra `tags`: {tag: (type, [values])}. sample_format: 1 unsigned, 2
+    signed, 3 float."""
+    e = ">" if big_endian else "<"
+    code = {(8, 1): "B", (8, 2): "b", (16, 1): "H", (16, 2): "h", (32, 1): "I", (32, 2): "i",
+            (32, 3): "f", (64, 3): "d"}[(bits, sample_format)]
+
+    def block(x0, y0, w, h):
+        out = bytearray()
+        for y in range(y0, y0 + h):
+            for x in range(x0, x0 + w):
+                vals = pixel(x, y) if x < width and y < height else (0,) * spp
+                out += struct.pack(e + code * spp, *vals)
+        data = bytes(out)
+        return zlib.compress(data, 9) if deflate else data
+
+    if tile:
+        blocks = [block(tx, ty, tile, tile) for ty in range(0, height, tile)
+                  for tx in range(0, width, tile)]
+    else:
+        blocks = [block(0, 0, width, height)]
+    entries = {256: (TIFF_LONG, [width]), 257: (TIFF_LONG, [height]),
+               258: (TIFF_SHORT, [bits] * spp), 259: (TIFF_SHORT, [8 if deflate else 1]),
+               262: (TIFF_SHORT, [1]), 277: (TIFF_SHORT, [spp]), 284: (TIFF_SHORT, [1]),
+               339: (TIFF_SHORT, [sample_format] * spp)}
+    if spp == 2:
+        entries[338] = (TIFF_SHORT, [0])  # ExtraSamples: unspecified
+    entries.update(tags or {})
+    # Layout: header, the blocks, out-of-line tag values, then the IFD.
+    body = bytearray(struct.pack(e + "2sHI", b"MM" if big_endian else b"II", 42, 0))
+    offsets = []
+    for b in blocks:
+        offsets.append(len(body))
+        body += b
+        body += b"\0" * (len(body) % 2)
+    if tile:
+        entries[322] = (TIFF_LONG, [tile])
+        entries[323] = (TIFF_LONG, [tile])
+        entries[324] = (TIFF_LONG, offsets)
+        entries[325] = (TIFF_LONG, [len(b) for b in blocks])
+    else:
+        entries[273] = (TIFF_LONG, offsets)
+        entries[278] = (TIFF_LONG, [height])
+        entries[279] = (TIFF_LONG, [len(b) for b in blocks])
+    fmt = {TIFF_SHORT: "H", TIFF_LONG: "I", TIFF_ASCII: "B", TIFF_DOUBLE: "d"}
+    packed = {}
+    for tag, (typ, vals) in entries.items():
+        raw = struct.pack(e + fmt[typ] * len(vals), *vals)
+        if len(raw) > 4:
+            packed[tag] = (typ, len(vals), len(body), True)
+            body += raw
+            body += b"\0" * (len(body) % 2)
+        else:
+            packed[tag] = (typ, len(vals), raw + b"\0" * (4 - len(raw)), False)
+    ifd = len(body)
+    body[4:8] = struct.pack(e + "I", ifd)
+    body += struct.pack(e + "H", len(packed))
+    for tag in sorted(packed):
+        typ, count, value, out_of_line = packed[tag]
+        body += struct.pack(e + "HHI", tag, typ, count)
+        body += struct.pack(e + "I", value) if out_of_line else value
+    body += struct.pack(e + "I", 0)
+    return bytes(body)
+
+
+def geotiff_tags(pixel_m=2.0, epsg=32648, geographic=False):
+    keys = [1, 1, 0, 3, 1024, 0, 1, 2 if geographic else 1, 1025, 0, 1, 1,
+            2048 if geographic else 3072, 0, 1, epsg]
+    return {33550: (TIFF_DOUBLE, [pixel_m, pixel_m, 0.0]),
+            33922: (TIFF_DOUBLE, [0.0, 0.0, 0.0, 500000.0, 150000.0, 0.0]),
+            34735: (TIFF_SHORT, keys)}
+
+
+def heightmap_seeds():
+    ramp = lambda x, y: (1000 * x + 37 * y,)
+    write("heightmap", "grey16_4x3.png", png(4, 3, 1, 16, ramp))
+    write("heightmap", "grey16_2x2.png", png(2, 2, 1, 16, lambda x, y: (65535 * x,)))
+    write("heightmap", "grey16_9x9.png", png(9, 9, 1, 16, lambda x, y: ((x - 4) ** 2 + y * 300,)))
+    write("heightmap", "grey8_4x4.png", png(4, 4, 1, 8, lambda x, y: (x * 60,)))  # refused: 8-bit
+    write("heightmap", "grey_alpha16_2x2.png", png(2, 2, 2, 16, lambda x, y: (x, 65535)))  # 2 bands
+    write("heightmap", "rgb16_2x2.png", png(2, 2, 3, 16, lambda x, y: (x, y, 7)))  # 3 bands
+    write("heightmap", "grey16_1x4.png", png(1, 4, 1, 16, lambda x, y: (y,)))  # one column
+    write("heightmap", "u16_4x3.tif", tiff(4, 3, 16, 1, ramp))
+    write("heightmap", "i16_be_3x3.tif", tiff(3, 3, 16, 2, lambda x, y: (x * 100 - y * 300,),
+                                              big_endian=True))
+    write("heightmap", "u32_deflate_5x4.tif", tiff(5, 4, 32, 1, lambda x, y: (x * y * 1000,),
+                                                   deflate=True))
+    write("heightmap", "f64_tiled_20x3.tif", tiff(20, 3, 64, 3, lambda x, y: (x * 0.5 - y,),
+                                                  tile=16, deflate=True))
+    write("heightmap", "geotiff_f32_utm.tif",
+          tiff(4, 3, 32, 3, lambda x, y: (0.25 * x - 3 * y,), tags=geotiff_tags()))
+    write("heightmap", "geotiff_i32_nodata.tif",
+          tiff(3, 2, 32, 2, lambda x, y: (-9999 if (x, y) == (1, 1) else x,),
+               tags={**geotiff_tags(), 42113: (TIFF_ASCII, list(b"-9999\0"))}))
+    write("heightmap", "geotiff_geographic.tif",
+          tiff(2, 2, 16, 1, ramp, tags=geotiff_tags(0.0001, 4326, geographic=True)))
+    write("heightmap", "geotiff_rotated.tif",
+          tiff(2, 2, 16, 1, ramp, tags={34264: (TIFF_DOUBLE, [1, 0.5, 0, 500000, 0.5, -1, 0, 150000,
+                                                             0, 0, 1, 0, 0, 0, 0, 1])}))
+    write("heightmap", "u8_2x2.tif", tiff(2, 2, 8, 1, lambda x, y: (x,)))  # refused: 8-bit
+    write("heightmap", "u16_2spp.tif", tiff(2, 2, 16, 1, lambda x, y: (x, y), spp=2))
+    # Neither PNG nor TIFF, which GDAL's other drivers would read: an ASCII
+    # grid, and a VRT that names another file. The reader refuses both.
+    write("heightmap", "ascii_grid.bin",
+          b"ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n3 4\n")
+    # A finding, kept as a seed (tests/scenes/data/README.md).
+    with open(os.path.join(ROOT, "tests", "scenes", "data", "heightmap_tile_oom.tif"), "rb") as f:
+        write("heightmap", "tile_oom.tif", f.read())
+    write("heightmap", "vrt.bin",
+          b'<VRTDataset rasterXSize="4" rasterYSize="2"><VRTRasterBand dataType="UInt16" band="1">'
+          b"<SimpleSource><SourceFilename>/etc/hostname</SourceFilename></SimpleSource>"
+          b"</VRTRasterBand></VRTDataset>")
+
 
 # --- dataset: the example dataset's four text files, then variants ---------
 # Input layout (dataset_fuzz.cpp): dataset.yaml, frames.csv, navigation.csv,
@@ -278,11 +405,12 @@ def dataset_seeds():
 
 
 if __name__ == "__main__":
-    for kind in ("scenario", "gltf", "texture", "dataset"):
+    for kind in ("scenario", "gltf", "texture", "heightmap", "dataset"):
         shutil.rmtree(os.path.join(CORPUS, kind), ignore_errors=True)
     scenario_seeds()
     gltf_seeds()
     texture_seeds()
+    heightmap_seeds()
     dataset_seeds()
     total = sum(os.path.getsize(os.path.join(d, f)) for d, _, fs in os.walk(CORPUS) for f in fs)
     print("fuzz/make_seeds.py: %d bytes of seeds under %s" % (total, CORPUS))

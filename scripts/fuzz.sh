@@ -23,7 +23,7 @@ fi
 bash scripts/install-deps.sh
 build_start=$(date +%s)
 cmake --preset asan >/dev/null
-cmake --build --preset asan --target geoloc_fuzz   # the four targets and the libraries they link, -j2
+cmake --build --preset asan --target geoloc_fuzz   # the five targets and the libraries they link, -j2
 echo "fuzz: built in $(( $(date +%s) - build_start )) s"
 
 BIN=build/asan/fuzz
@@ -31,7 +31,7 @@ WORK=build/fuzz/corpus        # working corpora (seeds + what the fuzzer adds)
 ARTIFACTS=build/fuzz/artifacts
 LOGS=build/fuzz/logs
 mkdir -p "$WORK" "$ARTIFACTS" "$LOGS"
-# The gltf and texture targets write their input to a private temporary file
+# The gltf, texture and heightmap targets write their input to a private temporary file
 # under $TMPDIR (fuzz/fuzz_util.cpp); keep those out of /tmp.
 export TMPDIR="$PWD/build/fuzz/tmp"
 rm -rf "$TMPDIR"
@@ -47,6 +47,7 @@ TARGETS=(
   "scenario_loader_fuzz scenario yaml.dict 8192 -"
   "gltf_fuzz gltf gltf.dict 8192 fast_unwind_on_malloc=0"
   "texture_fuzz texture texture.dict 4096 fast_unwind_on_malloc=0"
+  "heightmap_fuzz heightmap heightmap.dict 8192 -"
   "dataset_fuzz dataset dataset.dict 16384 -"
 )
 
