@@ -20,6 +20,7 @@ add_library(geoloc_scenes
   src/scenario_path.cpp
   src/scenario_printer.cpp
   src/terrain.cpp
+  src/terrain_line_of_sight.cpp
   src/trajectory.cpp
   src/waypoint_path.cpp
 )

@@ -11,6 +11,7 @@
 #include "geoloc/estimator/relative_altitude.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/estimator_config.h"
+#include "geoloc/harness/terrain_model.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
@@ -79,10 +80,11 @@ std::array<Eigen::Vector3d, 4> TagCorners(const scenes::TagSpec& tag) {
   return corners;
 }
 
-// Sees one object over every frame; `tag` is null for a point.
+// Sees one object over every frame; `tag` is null for a point; `terrain`
+// (null: none) hides what it stands in front of.
 ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen::Vector3d& p_in_nav,
                           const scenes::TagSpec* tag, const FeasibilityOptions& options,
-                          std::vector<int>* usable_frames) {
+                          const scenes::Terrain* terrain, std::vector<int>* usable_frames) {
   ObjectFeasibility o;
   o.name = name;
   o.p_in_nav = p_in_nav;
@@ -101,6 +103,16 @@ ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen:
     const std::optional<Eigen::Vector2d> centre =
         scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], p_in_nav);
     if (!centre || !f.camera.InImage(*centre)) continue;
+    const Eigen::Vector3d& eye = f.nav_from_camera[k].translation;
+    if (terrain) {
+      if (const auto block = scenes::TerrainObstructs(*terrain, eye, p_in_nav)) {
+        if (o.frames_hidden++ == 0) {
+          o.first_hidden_frame = k;
+          o.first_obstruction = *block;
+        }
+        continue;
+      }
+    }
     ++o.frames_in_view;
     if (o.first_frame < 0) o.first_frame = k;
     o.last_frame = k;
@@ -112,7 +124,8 @@ ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen:
     bool whole = true;  // every corner projects into the image
     for (int c = 0; tag && c < 4 && whole; ++c) {
       const auto p = scenes::ProjectFromNav(f.camera, f.nav_from_camera[k], corners[c]);
-      whole = p && f.camera.InImage(*p);
+      whole = p && f.camera.InImage(*p) &&
+              !(terrain && scenes::TerrainObstructs(*terrain, eye, corners[c]));  // behind a ridge
     }
     if (o.closest_frame < 0 || range_m < o.closest_range_m) {
       o.closest_frame = k;
@@ -235,6 +248,24 @@ const scenes::TagSpec* TagWithRole(const scenes::Scenario& s, scenes::TagRole ro
 
 std::string TagName(int index) { return "world.tags[" + std::to_string(index) + "]"; }
 
+// ", hidden by terrain in 30" ("" for an object the terrain never hides).
+std::string HiddenCount(const ObjectFeasibility& o) {
+  return o.frames_hidden > 0 ? ", hidden by terrain in " + std::to_string(o.frames_hidden) : "";
+}
+
+// Where the terrain first hid `o` and what to change, for the messages.
+std::string HiddenWhere(const Flight& f, const ObjectFeasibility& o, const std::string& what) {
+  const scenes::TerrainObstruction& b = o.first_obstruction;
+  return "the ground rises between the camera and the " + what + " (first at frame " +
+         std::to_string(o.first_hidden_frame) +
+         ", t = " + Num(f.poses[o.first_hidden_frame].time_s) + " s: at north " +
+         Fixed(b.ground_in_nav.x(), 1) + " m, east " + Fixed(b.ground_in_nav.y(), 1) +
+         " m it stands " + Fixed(b.above_sight_m, 2) +
+         " m above the line of sight); fly higher (flight.altitude_m) or where the hill is not "
+         "between the camera and the " +
+         what + ", or move the " + what;
+}
+
 }  // namespace
 
 std::string FeasibilityOptions::Check() const {
@@ -285,6 +316,14 @@ std::string TagSizeNote(const ObjectFeasibility& tag) {
 FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
                                      const FeasibilityOptions& options) {
   if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
+  const std::shared_ptr<const scenes::Terrain> terrain = ScenarioTerrain(s);
+  return AnalyzeFeasibility(s, rendered, options, terrain.get());
+}
+
+FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
+                                     const FeasibilityOptions& options,
+                                     const scenes::Terrain* terrain) {
+  if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
   const Flight f = FlyTruth(s);
   FeasibilityReport r;
   r.rendered = rendered;
@@ -300,8 +339,12 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
   };
 
   std::vector<int> goi_frames, target_frames;
-  r.goi = Observe(f, "goi", s.goi.p_in_nav, nullptr, options, rendered ? nullptr : &goi_frames);
-  r.target = Observe(f, "target", s.target.p_in_nav, nullptr, options,
+  // The synthetic source measures a point whenever it projects (no
+  // occlusion), so the terrain hides the GOI and target in the rendered mode only.
+  const scenes::Terrain* point_terrain = rendered ? terrain : nullptr;
+  r.goi = Observe(f, "goi", s.goi.p_in_nav, nullptr, options, point_terrain,
+                  rendered ? nullptr : &goi_frames);
+  r.target = Observe(f, "target", s.target.p_in_nav, nullptr, options, point_terrain,
                      rendered ? nullptr : &target_frames);
   int goi_tag = -1, target_tag = -1;
   if (s.has_world) {
@@ -313,8 +356,8 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
                                  : index == goi_tag    ? &goi_frames
                                  : index == target_tag ? &target_frames
                                                        : nullptr;
-      r.tags.push_back(
-          Observe(f, TagName(index), s.world.tags[i].p_in_nav, &s.world.tags[i], options, frames));
+      r.tags.push_back(Observe(f, TagName(index), s.world.tags[i].p_in_nav, &s.world.tags[i],
+                               options, terrain, frames));
       if (rendered && TagBorderCells(s.world.tags[i].family) == 0) {
         warn(true, TagName(index),
              TagName(index) + ".family '" + s.world.tags[i].family +
@@ -329,7 +372,11 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
       std::find(target_frames.begin(), target_frames.end(), r.shot_frame) != target_frames.end();
 
   // The GOI: the calibration needs its bearings (eqs (9)-(14)).
-  if (r.goi.frames_in_view == 0) {
+  if (r.goi.frames_in_view == 0 && r.goi.frames_hidden > 0) {
+    warn(true, "goi",
+         "the GOI is in view in 0 frames" + HiddenCount(r.goi) + ": " +
+             HiddenWhere(f, r.goi, "GOI"));
+  } else if (r.goi.frames_in_view == 0) {
     warn(true, "goi", WhyNeverInView(f, "GOI", s.goi.p_in_nav));
   } else if (rendered && goi_tag < 0) {
     warn(true, "goi",
@@ -337,8 +384,11 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
          "GOI with a tag (role: goi, at goi's north_m, east_m, down_m)");
   } else if (r.goi_bearings < options.min_goi_frames) {
     std::string message = "the GOI is in view in " + std::to_string(r.goi.frames_in_view) +
-                          " frames, detected in " + std::to_string(r.goi_bearings);
-    if (rendered) {
+                          " frames" + HiddenCount(r.goi) + ", detected in " +
+                          std::to_string(r.goi_bearings);
+    if (rendered && r.goi.frames_hidden > 0) {
+      message += ": " + HiddenWhere(f, r.goi, "GOI");
+    } else if (rendered) {
       message += ": " + WhyUndetected(r.tags[goi_tag]);
     } else {
       message += "; the calibration needs at least " + std::to_string(options.min_goi_frames) +
@@ -376,7 +426,11 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
   }
 
   // The target: the single shot needs it at the shot frame.
-  if (r.target.frames_in_view == 0) {
+  if (r.target.frames_in_view == 0 && r.target.frames_hidden > 0) {
+    warn(true, "target",
+         "the target is in view in 0 frames" + HiddenCount(r.target) + ": " +
+             HiddenWhere(f, r.target, "target"));
+  } else if (r.target.frames_in_view == 0) {
     warn(true, "target", WhyNeverInView(f, "target", s.target.p_in_nav));
   } else if (rendered && target_tag < 0) {
     warn(true, "target",
@@ -384,22 +438,48 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
          "mark it with a tag (role: target, at target's north_m, east_m, down_m)");
   } else if (target_frames.empty()) {
     warn(true, "target",
-         "the target is in view in " + std::to_string(r.target.frames_in_view) +
-             " frames, detected in 0: " + WhyUndetected(r.tags[target_tag]));
+         "the target is in view in " + std::to_string(r.target.frames_in_view) + " frames" +
+             HiddenCount(r.target) + ", detected in 0: " +
+             (r.target.frames_hidden > 0 ? HiddenWhere(f, r.target, "target")
+                                         : WhyUndetected(r.tags[target_tag])));
   } else if (!r.target_at_shot) {
     int nearest = target_frames.front();
     for (const int k : target_frames) {
       if (std::abs(k - r.shot_frame) < std::abs(nearest - r.shot_frame)) nearest = k;
     }
+    // Hidden at the shot frame: in view there but for the terrain.
+    bool shot_hidden = false;
+    if (point_terrain) {
+      const auto px =
+          scenes::ProjectFromNav(f.camera, f.nav_from_camera[r.shot_frame], s.target.p_in_nav);
+      shot_hidden =
+          px && f.camera.InImage(*px) &&
+          scenes::TerrainObstructs(*point_terrain, f.nav_from_camera[r.shot_frame].translation,
+                                   s.target.p_in_nav);
+    }
     warn(true, "target",
          "target.shot_time_s " + Num(s.target.shot_time_s, 10) + " s snaps to the nearest frame, " +
              std::to_string(r.shot_frame) + " (t = " + Num(r.shot_frame_time_s, 10) +
              " s), where the target is " + (rendered ? "not detectable" : "not in view") +
-             "; it is " + (rendered ? "detectable" : "in view") + " in " +
-             std::to_string(target_frames.size()) +
+             (shot_hidden ? " (hidden by terrain)" : "") + "; it is " +
+             (rendered ? "detectable" : "in view") + " in " + std::to_string(target_frames.size()) +
              " frames, from t = " + Num(scenes::FrameTime(s, target_frames.front()), 10) + " to " +
              Num(scenes::FrameTime(s, target_frames.back()), 10) + " s; set target.shot_time_s: " +
              Num(scenes::FrameTime(s, nearest), 10) + " (the nearest)");
+  }
+
+  // The GOI and the target hidden in some frames but not fatally: those
+  // frames give no measurement.
+  for (const ObjectFeasibility* o : {&r.goi, &r.target}) {
+    const std::string what = o == &r.goi ? "GOI" : "target";
+    const bool fatal_already =
+        std::any_of(r.warnings.begin(), r.warnings.end(),
+                    [&](const FeasibilityWarning& w) { return w.fatal && w.subject == o->name; });
+    if (o->frames_hidden > 0 && !fatal_already) {
+      warn(false, o->name,
+           "the " + what + " is in view in " + std::to_string(o->frames_in_view) + " frames" +
+               HiddenCount(*o) + ", which give no measurement: " + HiddenWhere(f, *o, what));
+    }
   }
 
   // The GOI's and the target's tags under the guide size but over the
@@ -444,7 +524,7 @@ std::string FormatFeasibility(const FeasibilityReport& r) {
                        "px per cell)"
                      : "synthetic (the GOI and target are measured whenever in view)")
       << "\n\n";
-  out << "object           in view  frames      closest             farthest            "
+  out << "object           in view  hidden  frames      closest             farthest            "
          "detect >=  usable\n";
   auto row = [&out](const ObjectFeasibility& o) {
     std::ostringstream line;
@@ -454,6 +534,7 @@ std::string FormatFeasibility(const FeasibilityReport& r) {
     };
     cell(o.name, 17);
     cell(std::to_string(o.frames_in_view), 9);
+    cell(std::to_string(o.frames_hidden), 8);
     cell(o.first_frame < 0 ? "-"
                            : std::to_string(o.first_frame) + ".." + std::to_string(o.last_frame),
          12);

@@ -58,11 +58,18 @@ double Terrain::DownAt(double north_m, double east_m) const {
   if (!(x >= 0.0 && y >= 0.0 && x <= g.cols - 1 && y <= g.rows - 1)) {
     return std::numeric_limits<double>::quiet_NaN();
   }
-  const int c = std::min(static_cast<int>(x), g.cols - 2);
-  const int r = std::min(static_cast<int>(y), g.rows - 2);
+  return g.DownAtGrid(x, y);
+}
+
+double HeightGrid::DownAtGrid(double x, double y) const {
+  if (std::isnan(x) || std::isnan(y)) return std::numeric_limits<double>::quiet_NaN();
+  x = std::clamp(x, 0.0, cols - 1.0);
+  y = std::clamp(y, 0.0, rows - 1.0);
+  const int c = std::min(static_cast<int>(x), cols - 2);
+  const int r = std::min(static_cast<int>(y), rows - 2);
   const double u = x - c, v = y - r;
-  const double ha = g.Down(r, c), hb = g.Down(r, c + 1);
-  const double hc = g.Down(r + 1, c), hd = g.Down(r + 1, c + 1);
+  const double ha = Down(r, c), hb = Down(r, c + 1);
+  const double hc = Down(r + 1, c), hd = Down(r + 1, c + 1);
   // The cell's two triangles, split on the diagonal a (r, c) - d (r+1, c+1),
   // as renderer/scene_mesh.cpp draws them: a-b-d above it (u >= v), a-c-d below.
   if (u >= v) return ha + u * (hb - ha) + v * (hd - hb);

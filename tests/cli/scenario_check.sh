@@ -4,7 +4,9 @@
 # the three failures of the issue (a side camera looking away from its
 # circle, the GOI never in view, tags too small to detect) exit 8 with a
 # message that says what to change, and `geoloc run` fails on them in the
-# same words; bad input exits 2; `new --out` stages its file.
+# same words; a ridge hiding the GOI is counted, warned about and, when it
+# hides every frame, an error in check and run alike; bad input exits 2;
+# `new --out` stages its file.
 #   scenario_check.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
 set -u
 geoloc="$1"; src="$2"; work="$3"
@@ -79,6 +81,18 @@ expect small_tags_synthetic $OK "feasible" -- \
   scenario check "$data/small_tags.yaml" --mode synthetic
 expect small_tags_run $ESTIMATION "detected in 0: 0.4 m tag is" "below ~24 px for tag36h11" -- \
   run "$data/small_tags.yaml" --out "$work/run_small"
+
+# --- terrain in the way: a ridge hides the GOI (tests/cli/data/ridge_hides_goi.yaml)
+ridge="$data/ridge_hides_goi.yaml"
+expect ridge_some_frames $OK "feasible" "in view  hidden" \
+  "the GOI is in view in 16 frames, hidden by terrain in 3" "at north -20.0 m, east 0.0 m" -- \
+  scenario check "$ridge"
+expect ridge_every_frame $INFEASIBLE "NOT feasible" \
+  "the GOI is in view in 0 frames, hidden by terrain in 19" "fly higher (flight.altitude_m)" -- \
+  scenario check "$ridge" --set world.ground.height_scale_m=0.0022
+expect ridge_every_frame_run $ESTIMATION \
+  "paper: FAILED (goi_never_in_view): the GOI is in view in 0 frames, hidden by terrain in 19" -- \
+  run "$ridge" --set world.ground.height_scale_m=0.0022 --out "$work/run_ridge"
 
 # --- bad input ---------------------------------------------------------------
 expect missing_file $BAD_INPUT "cannot read the scenario file" -- scenario check "$work/none.yaml"

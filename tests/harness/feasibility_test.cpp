@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <string>
 
+#include "geoloc/harness/imaging_module.h"
+#include "geoloc/harness/linked_imaging.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/scenes/terrain.h"
 
 namespace geoloc::harness {
 namespace {
@@ -191,6 +194,7 @@ TEST(Feasibility, ShotTimeSnapsToTheNearestFrameAndTheSuggestionWorks) {
 }
 
 TEST(Feasibility, BundledScenesAndTemplatesAreFeasible) {
+  ProvideImagingModule(&LinkedImagingModule());  // scenes/tags/terrain_tags.yaml's heightmap
   namespace fs = std::filesystem;
   int checked = 0;
   for (const char* dir : {"scenes/paper", "scenes/tags", "scenes/templates"}) {
@@ -217,6 +221,156 @@ TEST(Feasibility, OptionsAreChecked) {
   o.min_goi_frames = 1;
   EXPECT_THAT(o.Check(), HasSubstr("min_goi_frames"));
   EXPECT_THROW(AnalyzeFeasibility(Load(kOverflight), false, o), scenes::InputError);
+}
+
+// A heightmap ridge across the track, up(north) = max(0, H (1 - |north -
+// ridge| / 10)), 1 m between samples and its kinks on rows (held exactly),
+// level ground elsewhere at down 0.
+scenes::Terrain Ridge(double ridge_north_m, double height_m) {
+  scenes::HeightGrid g;
+  g.rows = 241;  // north 120 .. -120
+  g.cols = 21;   // east -10 .. 10
+  g.resolution_m = 1.0;
+  for (int r = 0; r < g.rows; ++r) {
+    const double up = std::max(0.0, height_m * (1.0 - std::abs(g.NorthOf(r) - ridge_north_m) / 10));
+    for (int c = 0; c < g.cols; ++c) g.down_m.push_back(-up);
+  }
+  return scenes::Terrain::FromGrid(std::move(g));
+}
+
+// The camera 45 m up at north n sees a ground point at north g over a ridge
+// of height H at north n_r (n < n_r < g) when the sight line clears the
+// peak, H <= 45 (n_r - g) / (n - g): hidden iff n < g + 45 (n_r - g) / H.
+double HiddenSouthOf(double g, double ridge_north_m, double height_m) {
+  return g + 45.0 * (ridge_north_m - g) / height_m;
+}
+
+TEST(Feasibility, ARidgeHidesTheGoiInTheFramesTheClosedFormSays) {
+  const scenes::Scenario s = Load(WithTags("1.5", "1.5"));
+  const scenes::Terrain ridge = Ridge(-20.0, 15.0);
+  const FeasibilityReport r = AnalyzeFeasibility(s, true, {}, &ridge);
+  const double hidden_south_of = HiddenSouthOf(0.0, -20.0, 15.0);  // -60
+  int in_view = 0, hidden = 0, first = -1, first_hidden = -1, usable = 0;
+  for (int k = 0; k < r.frame_count; ++k) {
+    const double n = -100.0 + k;
+    if (!GoiInViewByHand(n)) continue;
+    if (n < hidden_south_of) {
+      if (hidden++ == 0) first_hidden = k;
+      continue;
+    }
+    if (in_view++ == 0) first = k;
+    // The tag gives a bearing when its four corners (north +-0.75 m: the
+    // image row of a forward camera depends on north alone) are in the
+    // image and clear of the ridge, the nearest corner (north -0.75)
+    // binding; it is over 12 px (1.5 m at under 81 m) in every such frame.
+    usable += GoiInViewByHand(n - 0.75) && GoiInViewByHand(n + 0.75) &&
+              n >= HiddenSouthOf(-0.75, -20.0, 15.0);
+  }
+  ASSERT_GT(hidden, 3);
+  ASSERT_GT(in_view, 10);
+  EXPECT_EQ(r.goi.frames_hidden, hidden);
+  EXPECT_EQ(r.goi.frames_in_view, in_view);
+  EXPECT_EQ(r.goi.first_frame, first);
+  EXPECT_EQ(r.goi.first_hidden_frame, first_hidden);
+  // The ridge's peak, H - 45 n_r / n above the line from the first hidden frame.
+  const double n0 = -100.0 + first_hidden;
+  EXPECT_NEAR(r.goi.first_obstruction.ground_in_nav.x(), -20.0, 1e-9);
+  EXPECT_NEAR(r.goi.first_obstruction.above_sight_m, 15.0 - 45.0 * 20.0 / -n0, 1e-9);
+  // The GOI's tag is hidden alike (its centre is the GOI's) and gives the bearings.
+  EXPECT_EQ(r.tags[0].frames_hidden, hidden);
+  EXPECT_EQ(r.tags[0].frames_in_view, in_view);
+  EXPECT_EQ(r.goi_bearings, usable);
+  // Feasible, with a warning that says so; the table has the column.
+  EXPECT_TRUE(r.Feasible()) << FormatFeasibility(r);
+  bool warned = false;
+  for (const FeasibilityWarning& w : r.warnings) {
+    if (w.subject != "goi") continue;
+    warned = true;
+    EXPECT_FALSE(w.fatal);
+    EXPECT_THAT(w.message, HasSubstr("the GOI is in view in " + std::to_string(in_view) +
+                                     " frames, hidden by terrain in " + std::to_string(hidden)));
+    EXPECT_THAT(w.message, HasSubstr("at north -20.0 m, east 0.0 m"));
+  }
+  EXPECT_TRUE(warned) << FormatFeasibility(r);
+  EXPECT_THAT(FormatFeasibility(r), HasSubstr("in view  hidden"));
+  // The synthetic mode measures the points through it (its source projects
+  // only); the tags' rows still count the hidden frames.
+  const FeasibilityReport synthetic = AnalyzeFeasibility(s, false, {}, &ridge);
+  const FeasibilityReport bare = AnalyzeFeasibility(s, false, {}, nullptr);
+  EXPECT_EQ(synthetic.goi.frames_hidden, 0);
+  EXPECT_EQ(synthetic.goi.frames_in_view, bare.goi.frames_in_view);
+  EXPECT_EQ(synthetic.goi_bearings, bare.goi_bearings);
+  EXPECT_EQ(synthetic.tags[0].frames_hidden, hidden);
+}
+
+TEST(Feasibility, AGoiHiddenInEveryFrameIsAnErrorThatSaysWhereTheGroundRises) {
+  // 32 m high: hidden south of north -28.1, past the last frame that sees the GOI.
+  const scenes::Terrain ridge = Ridge(-20.0, 32.0);
+  const FeasibilityReport r = AnalyzeFeasibility(Load(WithTags("1.5", "1.5")), true, {}, &ridge);
+  EXPECT_EQ(r.goi.frames_in_view, 0);
+  ASSERT_GT(r.goi.frames_hidden, 10);
+  ASSERT_FALSE(r.Feasible());
+  EXPECT_EQ(r.warnings.front().subject, "goi");
+  EXPECT_TRUE(r.warnings.front().fatal);
+  EXPECT_THAT(r.warnings.front().message,
+              HasSubstr("the GOI is in view in 0 frames, hidden by terrain in " +
+                        std::to_string(r.goi.frames_hidden) +
+                        ": the ground rises between the camera and the GOI (first at frame " +
+                        std::to_string(r.goi.first_hidden_frame)));
+  EXPECT_THAT(r.warnings.front().message, HasSubstr("fly higher (flight.altitude_m)"));
+  // A ridge in front of the target (north 58) at the shot frame (t = 28 s,
+  // the camera at north 12): from there the target is hidden; the message
+  // says so and where it is seen.
+  const scenes::Terrain before_target = Ridge(40.0, 20.0);
+  const FeasibilityReport t =
+      AnalyzeFeasibility(Load(WithTags("1.5", "1.5")), true, {}, &before_target);
+  EXPECT_GT(t.target.frames_hidden, 0);
+  bool said = false;
+  for (const FeasibilityWarning& w : t.warnings) {
+    if (w.subject == "target" && w.fatal) {
+      said = true;
+      EXPECT_THAT(w.message, HasSubstr("hidden by terrain")) << w.message;
+    }
+  }
+  EXPECT_TRUE(said) << FormatFeasibility(t);
+}
+
+TEST(Feasibility, PlanesChangeNothingAndACameraUnderATiltedPlaneSeesNothing) {
+  for (const bool rendered : {false, true}) {
+    const scenes::Scenario s = Load(WithTags("1.5", "1.5"));
+    const std::string bare = FormatFeasibility(AnalyzeFeasibility(s, rendered, {}, nullptr));
+    scenes::GroundSpec plane;
+    const scenes::Terrain flat = scenes::Terrain::FromGround(plane);
+    EXPECT_EQ(FormatFeasibility(AnalyzeFeasibility(s, rendered, {}, &flat)), bare);
+    // The scenario's own loader path (ScenarioTerrain: nothing for a plane).
+    EXPECT_EQ(FormatFeasibility(AnalyzeFeasibility(s, rendered)), bare);
+    // A gentle slope falling to the north, through the GOI: the target (at
+    // down 0, north 58) stands 3 m above it, the camera far above.
+    scenes::GroundSpec gentle;
+    gentle.kind = scenes::GroundKind::kTiltedPlane;
+    gentle.slope_deg = 3.0;
+    gentle.aspect_deg = 0.0;
+    const scenes::Terrain slope = scenes::Terrain::FromGround(gentle);
+    const FeasibilityReport g = AnalyzeFeasibility(s, rendered, {}, &slope);
+    EXPECT_EQ(g.goi.frames_hidden + g.target.frames_hidden, 0);
+    EXPECT_EQ(g.tags[0].frames_hidden + g.tags[1].frames_hidden, 0);
+  }
+  // Down = 0.9 north: the plane passes through the GOI and rises above the
+  // 45 m flight south of north -50, where the camera is underground.
+  scenes::GroundSpec steep;
+  steep.kind = scenes::GroundKind::kTiltedPlane;
+  steep.slope_deg = std::atan(0.9) * 180.0 / kPi;
+  steep.aspect_deg = 0.0;
+  const scenes::Terrain under = scenes::Terrain::FromGround(steep);
+  const FeasibilityReport r = AnalyzeFeasibility(Load(kOverflight), true, {}, &under);
+  int hidden = 0, in_view = 0;
+  for (int k = 0; k < r.frame_count; ++k) {
+    const double n = -100.0 + k;
+    if (GoiInViewByHand(n)) (n < -50.0 ? hidden : in_view) += 1;
+  }
+  ASSERT_GT(hidden, 5);
+  EXPECT_EQ(r.goi.frames_hidden, hidden);
+  EXPECT_EQ(r.goi.frames_in_view, in_view);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/terrain.h"
+#include "geoloc/scenes/terrain_line_of_sight.h"
 
 namespace geoloc::harness {
 
@@ -54,8 +56,15 @@ struct ObjectFeasibility {
   std::string family;                                  // tags only
   int id = 0;                                          // tags only
   double size_m = 0.0;                                 // tags only: border square edge, metres
-  int frames_in_view = 0;                              // the centre projects inside the image
-  int first_frame = -1;                                // first and last frame in view (-1: none)
+  int frames_in_view = 0;  // the centre projects inside the image, the terrain not in the way
+  // Frames where the centre projects inside the image but the terrain hides
+  // it (scenes/terrain_line_of_sight.h); not counted in frames_in_view.
+  // Tags always; the GOI and the target in the rendered mode only (the
+  // synthetic source measures a point whenever it projects).
+  int frames_hidden = 0;
+  int first_hidden_frame = -1;                   // -1: none
+  scenes::TerrainObstruction first_obstruction;  // at first_hidden_frame
+  int first_frame = -1;                          // first and last frame in view (-1: none)
   int last_frame = -1;
   int closest_frame = -1;   // the in-view frame nearest the camera (-1: none)
   int farthest_frame = -1;  // the in-view frame farthest from it
@@ -100,10 +109,18 @@ struct FeasibilityReport {
 
 // `rendered`: judge the tags the detector must find (a scenario with a
 // world, in the rendered mode); otherwise the GOI and target are points that
-// are measured whenever they are in view. Throws scenes::InputError when
-// `options.Check()` fails; `scenario` must pass Scenario::Check().
+// are measured whenever they are in view. A frame where the scenario's
+// terrain (harness/terrain_model.h: ScenarioTerrain) stands between the
+// camera and an object's centre hides it (ObjectFeasibility::frames_hidden). Throws
+// scenes::InputError when `options.Check()` fails; `scenario` must pass Scenario::Check().
 FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& scenario, bool rendered,
                                      const FeasibilityOptions& options = {});
+// The same with the terrain given: `terrain` (tag pads pressed, as
+// ScenarioTerrain returns it, which the overload above reads) hides what it
+// stands in front of; null hides nothing.
+FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& scenario, bool rendered,
+                                     const FeasibilityOptions& options,
+                                     const scenes::Terrain* terrain);
 
 // "0.4 m tag is 9 px at its closest, below ~24 px for tag36h11" for a tag
 // never large enough ("" otherwise): the words of `scenario check` and of

@@ -48,6 +48,13 @@ struct HeightGrid {
   double NorthOf(int r) const { return centre_north_m + (0.5 * (rows - 1) - r) * resolution_m; }
   double EastOf(int c) const { return centre_east_m + (c - 0.5 * (cols - 1)) * resolution_m; }
   double Down(int r, int c) const { return down_m[static_cast<size_t>(r) * cols + c]; }
+  // The drawn surface at grid coordinates x (columns, east) and y (rows,
+  // south), each clamped into the grid: the two triangles of each cell
+  // split on its (r, c) - (r+1, c+1) diagonal. Terrain::DownAt is this at
+  // x = (east - EastOf(0)) / resolution_m, y = (NorthOf(0) - north) / resolution_m;
+  // the line of sight (terrain_line_of_sight.h) evaluates it in grid
+  // coordinates so that the grid's edges need no round trip through metres.
+  double DownAtGrid(double x, double y) const;
 };
 
 class Terrain {
