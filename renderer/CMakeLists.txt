@@ -21,6 +21,7 @@ add_library(geoloc_renderer
   src/osmesa_frame_renderer.cpp
   src/osmesa_passes.cpp
   src/osmesa_scene.cpp
+  src/occlusion_bvh.cpp
   src/osmesa_shadow_map.cpp
   src/scene_mesh.cpp
   src/sun_sky.cpp

@@ -7,6 +7,7 @@
 #include "geoloc/renderer/apriltag_family.h"
 #include "geoloc/renderer/gltf_model.h"
 #include "geoloc/scenes/heightmap_reader.h"
+#include "segment_triangle.h"
 
 namespace geoloc::renderer {
 namespace {
@@ -226,6 +227,7 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
     }
   }
 
+  mesh.BuildOcclusionIndex();
   return mesh;
 }
 
@@ -277,30 +279,24 @@ bool SceneMesh::any_shadow_caster() const {
 
 bool SceneMesh::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                          double t_max) const {
+  if (occlusion_index && occlusion_index->triangle_count() == triangle_count) {
+    return occlusion_index->Occluded(surfaces, origin, direction, t_max);
+  }
+  return OccludedBruteForce(origin, direction, t_max);
+}
+
+bool SceneMesh::OccludedBruteForce(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                   double t_max) const {
   for (const Surface& s : surfaces) {
     for (size_t f = 0; 3 * f + 2 < s.indices.size(); ++f) {
-      Eigen::Vector3d v[3];
-      for (int k = 0; k < 3; ++k) {
-        const float* q = &s.positions[3 * static_cast<size_t>(s.indices[3 * f + k])];
-        v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
-      }
-      // Moller-Trumbore: origin + t d = v0 + a e1 + b e2.
-      const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0];
-      const Eigen::Vector3d p = direction.cross(e2);
-      const double det = e1.dot(p);
-      if (std::abs(det) < 1e-300) continue;  // the segment lies in the triangle's plane
-      const double inv = 1.0 / det;
-      const Eigen::Vector3d s0 = origin - v[0];
-      const double a = s0.dot(p) * inv;
-      if (a < 0.0 || a > 1.0) continue;
-      const Eigen::Vector3d q = s0.cross(e1);
-      const double b = direction.dot(q) * inv;
-      if (b < 0.0 || a + b > 1.0) continue;
-      const double t = e2.dot(q) * inv;
-      if (t > 0.0 && t < t_max) return true;
+      if (internal::SegmentHitsTriangle(s, f, origin, direction, t_max)) return true;
     }
   }
   return false;
+}
+
+void SceneMesh::BuildOcclusionIndex() {
+  occlusion_index = std::make_shared<const OcclusionBvh>(surfaces);
 }
 
 }  // namespace geoloc::renderer

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "geoloc/renderer/embree_scene.h"
+#include "geoloc/scenes/scenario_loader.h"
 #include "renderer_test_support.h"
 
 namespace geoloc::renderer {
@@ -153,6 +155,57 @@ TEST(SceneMesh, LineOfSightAgreesWithEmbree) {
   EXPECT_GT(blocked, total / 10);
   EXPECT_LT(blocked, total);
   EXPECT_GE(agree, total - total / 200) << "of " << total;  // grazing edges at most
+}
+
+// The occlusion index (occlusion_bvh.h) answers as the brute force over
+// every triangle: the bundled terrain (a 121 x 181 heightmap, hills, tags
+// on pads) and the crate scene, on random segments from above the ground to
+// points on and under it, random segments through the scene's box, axis-
+// aligned and vertical ones, and various t_max.
+TEST(SceneMesh, OcclusionIndexAnswersAsTheBruteForceOnRandomSegments) {
+  const scenes::Scenario terrain =
+      scenes::LoadScenario(Source("scenes/tags/terrain_tags.yaml"), {"world.ground.texture=\"\""});
+  for (const scenes::Scenario& s : {terrain, Bundled()}) {
+    const SceneMesh mesh = BuildSceneMesh(s);
+    ASSERT_TRUE(mesh.occlusion_index);
+    ASSERT_EQ(mesh.occlusion_index->triangle_count(), mesh.triangle_count);
+    std::mt19937_64 rng(11);
+    const bool map = s.world.ground.kind == scenes::GroundKind::kHeightmap;
+    const double half = map ? 55.0 : 40.0;  // the map spans north -55 .. 65, east -90 .. 90
+    std::uniform_real_distribution<double> n(-half + (map ? 5.0 : 0.0), half + (map ? 5.0 : 0.0));
+    std::uniform_real_distribution<double> e(-half, half), up(0.5, 60.0), below(-2.0, 1.0);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int blocked = 0, total = 0;
+    const auto check = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& d, double t_max) {
+      const bool fast = mesh.Occluded(from, d, t_max);
+      const bool slow = mesh.OccludedBruteForce(from, d, t_max);
+      ASSERT_EQ(fast, slow) << "from " << from.transpose() << " d " << d.transpose() << " t_max "
+                            << t_max;
+      blocked += fast;
+      ++total;
+    };
+    const auto ground = [&](double north, double east) {
+      const double d = mesh.terrain.DownAt(north, east);
+      return std::isnan(d) ? 0.0 : d;
+    };
+    for (int i = 0; i < 1500; ++i) {
+      const double n0 = n(rng), e0 = e(rng), n1 = n(rng), e1 = e(rng);
+      // A camera above the ground to a point on it (the sidecar's case).
+      const Eigen::Vector3d from(n0, e0, ground(n0, e0) - up(rng));
+      const Eigen::Vector3d to(n1, e1, ground(n1, e1) + below(rng));
+      check(from, to - from, 1.0 - 1e-4);
+      check(from, to - from, unit(rng));
+      // Anywhere through the box, and axis-aligned: along north, along
+      // east, straight down.
+      const Eigen::Vector3d a(n0, e0, -up(rng) + 20.0), b(n1, e1, -up(rng) + 20.0);
+      check(a, b - a, 1.0);
+      check(a, Eigen::Vector3d(n1 - n0, 0, 0), 1.0);
+      check(a, Eigen::Vector3d(0, e1 - e0, 0), 1.0);
+      check(from, Eigen::Vector3d(0, 0, 100.0), 1.0);
+    }
+    EXPECT_GT(blocked, total / 10) << s.source_path;
+    EXPECT_LT(blocked, total - total / 10) << s.source_path;
+  }
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/renderer/occlusion_bvh.h"
 #include "geoloc/renderer/texture.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
@@ -90,9 +91,19 @@ struct SceneMesh {
   bool any_shadow_caster() const;
   // Whether any triangle meets the segment origin + t direction, t in
   // (0, t_max): the sidecar's line of sight, the same for every backend
-  // (double precision, Moller-Trumbore, on the float vertices).
+  // (double precision, Moller-Trumbore, on the float vertices). Through
+  // occlusion_index while it was built from these surfaces (the same
+  // triangle count), else OccludedBruteForce.
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                 double t_max) const;
+  // The same over every triangle in turn: the reference the index must
+  // agree with (tests/renderer/scene_mesh_test.cpp, bench/occlusion_bench.cpp).
+  bool OccludedBruteForce(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                          double t_max) const;
+  // Builds occlusion_index over the current surfaces (BuildSceneMesh does;
+  // a mesh assembled by hand calls it once its surfaces are final).
+  void BuildOcclusionIndex();
+  std::shared_ptr<const OcclusionBvh> occlusion_index;
 };
 
 // Loads every file the world names, relative to the scenario file's
