@@ -117,7 +117,7 @@ int Run(const RenderArgs& a) {
     const std::string sidecar = FrameName("frame", k, "json");
     harness::WriteFileAtomically((dir / sidecar).string(), r.Sidecar(frame, files).dump(2) + "\n");
     int in_view = 0;
-    for (const auto& tag : r.mesh().tags) {
+    for (const auto& tag : r.mesh().TagsAt(frame.time_s)) {
       in_view += renderer::ProjectTag(r.camera_model(), frame.nav_from_camera, tag).in_view;
     }
     std::printf("frame %d t=%.2f s: %.1f ms render + %.1f ms develop, %d tag(s) in view -> %s\n", k,

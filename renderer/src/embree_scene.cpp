@@ -5,16 +5,19 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace geoloc::renderer {
 namespace {
 
-RTCGeometry NewTriangles(RTCDevice device, const Surface& s) {
+RTCGeometry NewTriangles(RTCDevice device, const Surface& s,
+                         const std::vector<float>* positions = nullptr) {
+  const std::vector<float>& p = positions ? *positions : s.positions;
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  const size_t vertices = s.positions.size() / 3;
+  const size_t vertices = p.size() / 3;
   float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices));
-  std::copy(s.positions.begin(), s.positions.end(), vb);
+  std::copy(p.begin(), p.end(), vb);
   const size_t faces = s.indices.size() / 3;
   unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), faces));
@@ -46,9 +49,14 @@ void EmbreeScene::Build() {
   if (!shadow_scene_) fail("cannot create the Embree scene");
   rtcSetSceneBuildQuality(shadow_scene_, RTC_BUILD_QUALITY_HIGH);
   int shadow_geometries = 0;
-  for (const Surface& s : mesh_->surfaces) {
+  const std::vector<size_t>& moving = mesh_->moving_surfaces;
+  for (size_t k = 0; k < mesh_->surfaces.size(); ++k) {
+    const Surface& s = mesh_->surfaces[k];
+    // A moving tag's surface keeps its ID free here: EmbreeMovingTags
+    // attaches it under the same ID each frame.
+    if (std::find(moving.begin(), moving.end(), k) != moving.end()) continue;
     RTCGeometry geom = NewTriangles(device_.get(), s);
-    rtcAttachGeometry(scene_, geom);
+    rtcAttachGeometryByID(scene_, geom, static_cast<unsigned>(k));
     rtcReleaseGeometry(geom);
     if (s.casts_shadow) {
       RTCGeometry shadow = NewTriangles(device_.get(), s);
@@ -72,6 +80,34 @@ void EmbreeScene::Build() {
 }
 
 EmbreeScene::~EmbreeScene() { Release(); }
+
+EmbreeMovingTags::EmbreeMovingTags(const EmbreeScene& world, double t_s) {
+  const SceneMesh& mesh = world.mesh();
+  if (!mesh.any_moving_tag()) return;
+  RTCDevice device = world.device().get();
+  scene_ = rtcNewScene(device);
+  if (!scene_) throw WorldError("world: cannot create the Embree scene of the moving tags");
+  // As the static scene's (EmbreeScene::Build), so that a moving tag is
+  // traced as a static one is.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  for (const size_t k : mesh.moving_surfaces) {
+    const std::vector<float> positions = mesh.SurfacePositionsAt(k, t_s);
+    RTCGeometry geom = NewTriangles(device, mesh.surfaces[k], &positions);
+    rtcAttachGeometryByID(scene_, geom, static_cast<unsigned>(k));
+    rtcReleaseGeometry(geom);
+  }
+  rtcCommitScene(scene_);
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) {
+    rtcReleaseScene(scene_);
+    scene_ = nullptr;
+    throw WorldError("world: Embree could not build the scene of the moving tags");
+  }
+}
+
+EmbreeMovingTags::~EmbreeMovingTags() {
+  if (scene_) rtcReleaseScene(scene_);
+}
 
 void EmbreeScene::Release() {
   if (shadow_scene_) rtcReleaseScene(shadow_scene_);

@@ -40,12 +40,19 @@ Film EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses) co
 }
 
 std::vector<Film> EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sample_poses,
-                                       const std::vector<PixelWindow>& windows) const {
+                                       const std::vector<PixelWindow>& windows,
+                                       const std::vector<RTCSceneTy*>& moving_tags) const {
   const int spp = camera_.samples_per_pixel();
   if (sample_poses.size() != 1 && static_cast<int>(sample_poses.size()) != spp) {
     throw std::invalid_argument("EmbreeTracer::Render: give one pose, or one per sample (" +
                                 std::to_string(spp) + ")");
   }
+  if (moving_tags.size() > 1 && static_cast<int>(moving_tags.size()) != spp) {
+    throw std::invalid_argument(
+        "EmbreeTracer::Render: give no moving-tag scene, one, or one per sample (" +
+        std::to_string(spp) + ")");
+  }
+
   const PixelWindow& area = camera_.window();
   std::vector<Film> films;
   for (const PixelWindow& w : windows) {
@@ -56,6 +63,10 @@ std::vector<Film> EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sam
     films.emplace_back(w.width, w.height, spp, scene_.grey());
   }
   if (windows.empty()) return films;
+  if (scene_.mesh().any_moving_tag() && moving_tags.empty()) {
+    throw std::invalid_argument(
+        "EmbreeTracer::Render: the world has moving tags: give their scene (EmbreeMovingTags)");
+  }
   std::vector<NavFromCameraF> poses;
   for (int s = 0; s < spp; ++s) poses.emplace_back(sample_poses[sample_poses.size() == 1 ? 0 : s]);
   const int central = camera_.central_sample();
@@ -88,14 +99,20 @@ std::vector<Film> EmbreeTracer::Render(const std::vector<geometry::Rigid3d>& sam
         for (int i = 0; i < kPacketSize; ++i) sum[i] = Rgb();
         for (int s = 0; s < spp; ++s) {
           const NavFromCameraF& pose = poses[s];
+          // The moving tags' scene of this sample's time, traced second:
+          // Embree keeps the static hit unless a tag is nearer (tfar).
+          RTCSceneTy* const moving =
+              moving_tags.empty() ? nullptr : moving_tags[moving_tags.size() == 1 ? 0 : s];
           FillPrimaryRays<true>(pose, camera_.Row(y, s), x0, count, simd, rh, valid, rays);
           if (packets) {
             rtcIntersect16(valid, scene_.scene(), &context, &rh);
+            if (moving) rtcIntersect16(valid, moving, &context, &rh);
           } else {
             for (int i = 0; i < count; ++i) {
               RTCRayHitN* rhn = reinterpret_cast<RTCRayHitN*>(&rh);
               RTCRayHit one = rtcGetRayHitFromRayHitN(rhn, kPacketSize, i);
               rtcIntersect1(scene_.scene(), &context, &one);
+              if (moving) rtcIntersect1(moving, &context, &one);
               rh.ray.tfar[i] = one.ray.tfar;
               rtcCopyHitToHitN(RTCRayHitN_HitN(rhn, kPacketSize), &one.hit, kPacketSize, i);
             }

@@ -91,11 +91,22 @@ FrameSetup::FrameSetup(const scenes::Scenario& scenario, PixelWindow window)
   }
 }
 
-std::vector<PixelWindow> FrameSetup::Windows(
-    const std::vector<geometry::Rigid3d>& sample_poses) const {
+std::vector<PixelWindow> FrameSetup::Windows(const std::vector<geometry::Rigid3d>& sample_poses,
+                                             const std::vector<double>& sample_times) const {
   if (region_ == scenes::RenderRegion::kFull) return {camera_->window()};
-  return TagWindows(model_, area_bounds_, camera_->window(), sample_poses, mesh_->tags,
+  if (!mesh_->any_moving_tag()) {
+    return TagWindows(model_, area_bounds_, camera_->window(), sample_poses, mesh_->tags,
+                      tag_window_options_);
+  }
+  return TagWindows(model_, area_bounds_, camera_->window(), sample_poses, TagsAt(sample_times),
                     tag_window_options_);
+}
+
+std::vector<std::vector<TagInstance>> FrameSetup::TagsAt(const std::vector<double>& times) const {
+  std::vector<std::vector<TagInstance>> out;
+  out.reserve(times.size());
+  for (const double t : times) out.push_back(mesh_->TagsAt(t));
+  return out;
 }
 
 Film WholeFilm(const RenderedFrame& frame) {
@@ -114,18 +125,25 @@ geometry::Rigid3d FrameSetup::FramePose(int frame) const {
   return scenes::TruthNavFromCamera(scenario_, scenes::FrameTime(scenario_, frame));
 }
 
-std::vector<geometry::Rigid3d> FrameSetup::SamplePoses(int frame) const {
+std::vector<double> FrameSetup::SampleTimes(int frame) const {
   const double t = scenes::FrameTime(scenario_, frame);
   const scenes::RenderSpec& r = scenario_.render;
-  if (!r.motion_blur || r.spp == 1) return {scenes::TruthNavFromCamera(scenario_, t)};
+  if (!r.motion_blur || r.spp == 1) return {t};
   int m = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(r.spp)))) + 1;
   while (std::gcd(m, r.spp) != 1) ++m;
-  std::vector<geometry::Rigid3d> poses;
+  std::vector<double> times;
   for (int s = 0; s < r.spp; ++s) {
     const int slot = (s * m) % r.spp;
     const double dt = ((slot + 0.5) / r.spp - 0.5) * r.exposure_time_s;
-    poses.push_back(scenes::TruthNavFromCamera(scenario_, t + dt));
+    times.push_back(t + dt);
   }
+  return times;
+}
+
+std::vector<geometry::Rigid3d> FrameSetup::SamplePoses(int frame) const {
+  std::vector<geometry::Rigid3d> poses;
+  for (const double t : SampleTimes(frame))
+    poses.push_back(scenes::TruthNavFromCamera(scenario_, t));
   return poses;
 }
 
@@ -213,7 +231,7 @@ nlohmann::json FrameSetup::Sidecar(
                  {"motion_blur", r.motion_blur},
                  {"output", r.output == scenes::RenderOutput::kRgb ? "rgb" : "grey"}};
   json tags = json::array();
-  for (const TagInstance& tag : mesh_->tags) {
+  for (const TagInstance& tag : mesh_->TagsAt(frame.time_s)) {
     const TagProjection p = ProjectTag(model_, frame.nav_from_camera, tag);
     json corners = json::array();
     json corners_in_image = json::array();
@@ -225,7 +243,7 @@ nlohmann::json FrameSetup::Sidecar(
     bool occluded = false;
     if (p.centre.in_front) {
       const Eigen::Vector3d to = tag.centre_in_nav - frame.nav_from_camera.translation;
-      occluded = mesh_->Occluded(frame.nav_from_camera.translation, to, 1.0 - 1e-4);
+      occluded = mesh_->Occluded(frame.nav_from_camera.translation, to, 1.0 - 1e-4, frame.time_s);
     }
     json corners_nav = json::array();
     for (const Eigen::Vector3d& c : tag.corners_in_nav) corners_nav.push_back(Vec(c));
@@ -242,6 +260,9 @@ nlohmann::json FrameSetup::Sidecar(
                     {"corners_in_image", corners_in_image},
                     {"in_view", p.in_view},
                     {"occluded", occluded}});
+    // A moving target's tag: the target it rides, so a reader knows the
+    // centre above is where it is at this frame's time.
+    if (tag.moves()) tags.back()["rides"] = tag.rides->name;
   }
   j["tags"] = tags;
   return j;

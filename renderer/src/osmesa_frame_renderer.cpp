@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "geoloc/scenes/camera_pose.h"
 #include "osmesa_scene.h"
 
 namespace geoloc::renderer {
@@ -78,7 +79,8 @@ OsmesaFrameRenderer::~OsmesaFrameRenderer() {
   }
 }
 
-Film OsmesaFrameRenderer::RenderFilm(const std::vector<geometry::Rigid3d>& sample_poses) const {
+Film OsmesaFrameRenderer::RenderFilm(const std::vector<geometry::Rigid3d>& sample_poses,
+                                     const std::vector<double>& sample_times) const {
   OsmesaScene& sc = *scene_;
   const TabulatedCamera& cam = setup_.camera();
   const int spp = cam.samples_per_pixel();
@@ -86,10 +88,18 @@ Film OsmesaFrameRenderer::RenderFilm(const std::vector<geometry::Rigid3d>& sampl
     throw std::invalid_argument("OsmesaFrameRenderer: give one pose, or one per sample (" +
                                 std::to_string(spp) + ")");
   }
+  if (sample_times.size() != 1 && sample_times.size() != sample_poses.size()) {
+    throw std::invalid_argument("OsmesaFrameRenderer: give one time, or one per pose");
+  }
+  const bool moving = setup_.mesh().any_moving_tag();
+  const auto time_of = [&](size_t s) { return sample_times[sample_times.size() == 1 ? 0 : s]; };
+  // One view for all samples where every sample sees the same scene: the
+  // same pose and, when tags move, the same time.
   bool one_pose = true;
-  for (const geometry::Rigid3d& p : sample_poses) {
+  for (size_t s = 0; s < sample_poses.size(); ++s) {
+    const geometry::Rigid3d& p = sample_poses[s];
     one_pose = one_pose && p.translation == sample_poses[0].translation &&
-               p.rotation == sample_poses[0].rotation;
+               p.rotation == sample_poses[0].rotation && (!moving || time_of(s) == time_of(0));
   }
   if (!one_pose && sc.single.empty()) {
     throw std::invalid_argument(
@@ -102,11 +112,13 @@ Film OsmesaFrameRenderer::RenderFilm(const std::vector<geometry::Rigid3d>& sampl
   const auto resolve = [&](const OsmesaView& view) { ResolveView(sc, view, cam, film, threads_); };
 
   if (one_pose) {
+    if (moving) PlaceMovingTags(setup_.mesh(), time_of(0), sc);
     draw_view(sc.all, sample_poses[0]);
     resolve(sc.all);
   } else {
     for (int s = 0; s < spp; ++s) {
-      draw_view(sc.single[s], sample_poses[s]);
+      if (moving) PlaceMovingTags(setup_.mesh(), time_of(static_cast<size_t>(s)), sc);
+      draw_view(sc.single[s], sample_poses[sample_poses.size() == 1 ? 0 : s]);
       resolve(sc.single[s]);
     }
   }
@@ -114,12 +126,13 @@ Film OsmesaFrameRenderer::RenderFilm(const std::vector<geometry::Rigid3d>& sampl
 }
 
 RenderedFrame OsmesaFrameRenderer::Finish(const std::vector<geometry::Rigid3d>& sample_poses,
+                                          const std::vector<double>& sample_times,
                                           const geometry::Rigid3d& nav_from_camera,
                                           int frame) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Film> films;
-  films.push_back(RenderFilm(sample_poses));
+  films.push_back(RenderFilm(sample_poses, sample_times));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return setup_.Finish(frame, nav_from_camera, {setup_.camera().window()}, std::move(films), ms,
@@ -127,12 +140,14 @@ RenderedFrame OsmesaFrameRenderer::Finish(const std::vector<geometry::Rigid3d>& 
 }
 
 RenderedFrame OsmesaFrameRenderer::Render(int frame) const {
-  return Finish(setup_.SamplePoses(frame), setup_.FramePose(frame), frame);
+  return Finish(setup_.SamplePoses(frame), setup_.SampleTimes(frame), setup_.FramePose(frame),
+                frame);
 }
 
 RenderedFrame OsmesaFrameRenderer::RenderAt(const geometry::Rigid3d& nav_from_camera,
                                             int frame) const {
-  return Finish({nav_from_camera}, nav_from_camera, frame);
+  return Finish({nav_from_camera}, {scenes::FrameTime(setup_.scenario(), frame)}, nav_from_camera,
+                frame);
 }
 
 nlohmann::json OsmesaFrameRenderer::Sidecar(

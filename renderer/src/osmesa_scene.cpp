@@ -11,6 +11,43 @@
 #include <string>
 
 namespace geoloc::renderer {
+namespace {
+
+// Triangle f of a surface with float vertices `vb`: its corners in double.
+void TriangleVertices(const float* vb, const std::uint32_t* ib, size_t f, Eigen::Vector3d v[3]) {
+  for (int k = 0; k < 3; ++k) {
+    const float* q = vb + 3 * static_cast<size_t>(ib[3 * f + k]);
+    v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
+  }
+}
+
+void SetBox(const Eigen::Vector3d v[3], double* box) {
+  const Eigen::Vector3d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]);
+  const Eigen::Vector3d hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
+  for (int c = 0; c < 3; ++c) {
+    box[c] = lo[c];
+    box[3 + c] = hi[c];
+  }
+}
+
+}  // namespace
+
+void PlaceMovingTags(const SceneMesh& mesh, double t_s, OsmesaScene& sc) {
+  for (const OsmesaScene::Batch& batch : sc.batches) {
+    if (!batch.moves) continue;
+    const Surface& s = mesh.surfaces[batch.surface];
+    const std::vector<float> positions = mesh.SurfacePositionsAt(batch.surface, t_s);
+    for (size_t f = 0; f < batch.count; ++f) {
+      const size_t i = batch.first + f;
+      Eigen::Vector3d v[3];
+      TriangleVertices(positions.data(), s.indices.data(), f, v);
+      for (int k = 0; k < 3; ++k) {
+        for (int c = 0; c < 3; ++c) sc.p[9 * i + 3 * k + c] = v[k][c];
+      }
+      SetBox(v, &sc.box[6 * i]);
+    }
+  }
+}
 
 void UploadScene(const SceneMesh& mesh, const SunSkyOptions& light, float max_anisotropy,
                  OsmesaContext& context, OsmesaScene& sc) {
@@ -69,7 +106,8 @@ void UploadScene(const SceneMesh& mesh, const SunSkyOptions& light, float max_an
   };
 
   for (const bool tags : {false, true}) {
-    for (const Surface& s : mesh.surfaces) {
+    for (size_t surface = 0; surface < mesh.surfaces.size(); ++surface) {
+      const Surface& s = mesh.surfaces[surface];
       if ((s.tag_index >= 0) != tags || s.triangles.empty()) continue;
       const float* vb = s.positions.data();
       const std::uint32_t* ib = s.indices.data();
@@ -79,20 +117,20 @@ void UploadScene(const SceneMesh& mesh, const SunSkyOptions& light, float max_an
       batch.texture = s.texture ? upload(*s.texture, batch.clamp) : 0;
       batch.first = sc.normal.size() / 3;
       batch.count = s.triangles.size();
+      batch.surface = surface;
+      batch.moves = std::find(mesh.moving_surfaces.begin(), mesh.moving_surfaces.end(), surface) !=
+                    mesh.moving_surfaces.end();
       for (size_t f = 0; f < s.triangles.size(); ++f) {
         Eigen::Vector3d v[3];
+        TriangleVertices(vb, ib, f, v);
         for (int k = 0; k < 3; ++k) {
-          const float* q = vb + 3 * static_cast<size_t>(ib[3 * f + k]);
-          v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
           for (int c = 0; c < 3; ++c) sc.p.push_back(v[k][c]);
         }
         Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
         n = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::UnitZ();
         for (int c = 0; c < 3; ++c) sc.normal.push_back(n[c]);
-        const Eigen::Vector3d lo = v[0].cwiseMin(v[1]).cwiseMin(v[2]);
-        const Eigen::Vector3d hi = v[0].cwiseMax(v[1]).cwiseMax(v[2]);
-        for (int c = 0; c < 3; ++c) sc.box.push_back(lo[c]);
-        for (int c = 0; c < 3; ++c) sc.box.push_back(hi[c]);
+        sc.box.resize(sc.box.size() + 6);
+        SetBox(v, &sc.box[sc.box.size() - 6]);
         sc.factor.insert(sc.factor.end(), {s.factor.r, s.factor.g, s.factor.b});
         sc.caster.push_back(s.casts_shadow ? 1 : 0);
         sc.tag_code.push_back(s.tag_index >= 0 ? static_cast<float>(s.tag_index + 1) /

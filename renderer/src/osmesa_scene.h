@@ -55,6 +55,8 @@ struct OsmesaScene {
     size_t first = 0;  // first triangle
     size_t count = 0;
     bool tag = false;
+    size_t surface = 0;  // SceneMesh::surfaces index
+    bool moves = false;  // a moving tag's (SceneMesh::moving_surfaces): PlaceMovingTags
   };
   // Per triangle, in batch order.
   std::vector<double> p;              // 9: vertices, nav metres (the mesh's float positions)
@@ -105,6 +107,12 @@ struct OsmesaScene {
 // Throws OsmesaError when the driver cannot.
 void UploadScene(const SceneMesh& mesh, const SunSkyOptions& light, float max_anisotropy,
                  OsmesaContext& context, OsmesaScene& scene);
+
+// Moves the moving tags' triangles (p and box; their normals, colours and
+// texture coordinates do not change) to where they are at t_s
+// (SceneMesh::SurfacePositionsAt, the positions the ray tracer draws).
+// UploadScene places them at time 0, their tracks' starts.
+void PlaceMovingTags(const SceneMesh& mesh, double t_s, OsmesaScene& scene);
 
 // The pinhole view that serves `samples` (strata per axis `strata`) of the
 // camera's film: aligned with the samples without distortion, else covering

@@ -1,12 +1,14 @@
 #include "geoloc/renderer/scene_mesh.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "geoloc/renderer/apriltag_family.h"
 #include "geoloc/renderer/gltf_model.h"
 #include "geoloc/scenes/heightmap_reader.h"
+#include "geoloc/scenes/message_number.h"
 
 namespace geoloc::renderer {
 namespace {
@@ -159,7 +161,13 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
     }
   }
 
-  // Tags.
+  // Tags. Those of moving targets ride their tracks (TagInstance::rides).
+  const std::vector<const scenes::TargetSpec*> targets = scenario.AllTargets();
+  std::vector<const scenes::TargetSpec*> rider(w.tags.size(), nullptr);
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const int k = scenario.TagOfTarget(i);
+    if (k >= 0 && targets[i]->moves()) rider[static_cast<size_t>(k)] = targets[i];
+  }
   for (size_t i = 0; i < w.tags.size(); ++i) {
     const scenes::TagSpec& spec = w.tags[i];
     const std::string at = "world.tags[" + std::to_string(i) + "]";
@@ -204,6 +212,22 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
     // On the plane ground a tag casts no shadow (see SceneMesh::any_shadow_caster).
     const bool on_ground = w.ground.kind == scenes::GroundKind::kPlane &&
                            std::abs(spec.p_in_nav.z() - w.ground.down_m) <= 1e-6;
+    if (rider[i]) {
+      // A tag on the ground casts no shadow, so the backends' shadow
+      // structures (Embree's shadow scene, OSMesa's shadow map), built once,
+      // hold true at every frame while the tag moves.
+      if (!on_ground) {
+        fail(at + ".down_m", "the tag of the moving target \"" + rider[i]->name +
+                                 "\" lies off the plane ground (down_m " +
+                                 scenes::MessageNumber(spec.p_in_nav.z(), 6) + ", the ground's " +
+                                 scenes::MessageNumber(w.ground.down_m, 6) +
+                                 "): the renderers draw a moving tag flat on the ground only, "
+                                 "where it casts no shadow; give the tag and the track the "
+                                 "ground's down_m");
+      }
+      tag.rides = *rider[i];
+      mesh.moving_surfaces.push_back(mesh.surfaces.size());
+    }
     AddMesh(mesh, positions, uvs, {0, 1, 2, 0, 2, 3}, TagTexture(*family, spec.id, spec), Rgb(1.0f),
             static_cast<int>(i), !on_ground);
     mesh.tags.push_back(tag);
@@ -275,13 +299,52 @@ bool SceneMesh::any_shadow_caster() const {
   return false;
 }
 
+Eigen::Vector3d TagInstance::OffsetAt(double t_s) const {
+  if (!rides) return Eigen::Vector3d::Zero();
+  return rides->PositionAt(t_s) - rides->p_in_nav;
+}
+
+TagInstance TagInstance::At(double t_s) const {
+  TagInstance moved = *this;
+  if (!rides) return moved;
+  const Eigen::Vector3d d = OffsetAt(t_s);
+  moved.centre_in_nav += d;
+  for (Eigen::Vector3d& c : moved.corners_in_nav) c += d;
+  return moved;
+}
+
+std::vector<TagInstance> SceneMesh::TagsAt(double t_s) const {
+  std::vector<TagInstance> out;
+  out.reserve(tags.size());
+  for (const TagInstance& t : tags) out.push_back(t.At(t_s));
+  return out;
+}
+
+std::vector<float> SceneMesh::SurfacePositionsAt(size_t k, double t_s) const {
+  const Surface& s = surfaces.at(k);
+  if (s.tag_index < 0 || !tags[static_cast<size_t>(s.tag_index)].moves()) return s.positions;
+  const Eigen::Vector3d d = tags[static_cast<size_t>(s.tag_index)].OffsetAt(t_s);
+  std::vector<float> out(s.positions.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = static_cast<float>(static_cast<double>(s.positions[i]) + d[static_cast<int>(i % 3)]);
+  }
+  return out;
+}
+
 bool SceneMesh::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                         double t_max) const {
-  for (const Surface& s : surfaces) {
+                         double t_max, double time_s) const {
+  std::vector<float> moved;
+  for (size_t m = 0; m < surfaces.size(); ++m) {
+    const Surface& s = surfaces[m];
+    const float* positions = s.positions.data();
+    if (std::find(moving_surfaces.begin(), moving_surfaces.end(), m) != moving_surfaces.end()) {
+      moved = SurfacePositionsAt(m, time_s);
+      positions = moved.data();
+    }
     for (size_t f = 0; 3 * f + 2 < s.indices.size(); ++f) {
       Eigen::Vector3d v[3];
       for (int k = 0; k < 3; ++k) {
-        const float* q = &s.positions[3 * static_cast<size_t>(s.indices[3 * f + k])];
+        const float* q = &positions[3 * static_cast<size_t>(s.indices[3 * f + k])];
         v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
       }
       // Moller-Trumbore: origin + t d = v0 + a e1 + b e2.

@@ -146,24 +146,46 @@ std::vector<PixelWindow> TagWindows(const scenes::CameraModel& model,
                                     const std::vector<geometry::Rigid3d>& sample_poses,
                                     const std::vector<TagInstance>& tags,
                                     const TagWindowOptions& options) {
+  return TagWindows(model, bounds, area, sample_poses, std::vector<std::vector<TagInstance>>{tags},
+                    options);
+}
+
+std::vector<PixelWindow> TagWindows(const scenes::CameraModel& model,
+                                    const NormalizedBounds& bounds, const PixelWindow& area,
+                                    const std::vector<geometry::Rigid3d>& sample_poses,
+                                    const std::vector<std::vector<TagInstance>>& sample_tags,
+                                    const TagWindowOptions& options) {
   if (const std::string bad = options.Check(); !bad.empty()) {
     throw std::invalid_argument("TagWindowOptions: " + bad);
+  }
+  if (sample_tags.empty() ||
+      (sample_tags.size() != 1 && sample_tags.size() != sample_poses.size())) {
+    throw std::invalid_argument("TagWindows: give one tag list, or one per sample pose");
+  }
+  for (const std::vector<TagInstance>& t : sample_tags) {
+    if (t.size() != sample_tags[0].size()) {
+      throw std::invalid_argument("TagWindows: every sample's tag list holds the same tags");
+    }
   }
   const double slack_x = options.clip_slack * (bounds.x_max - bounds.x_min);
   const double slack_y = options.clip_slack * (bounds.y_max - bounds.y_min);
   const double margin = options.MarginPx();
   const int ax = options.AlignXPx(), ay = options.AlignYPx();
   std::vector<PixelWindow> windows;
-  for (const TagInstance& tag : tags) {
-    const double half_quad = 0.5 * tag.spec.size_m;
-    const double half_print = half_quad * tag.total_width_cells / tag.width_at_border_cells;
-    Polygon print_in_nav;
-    for (const auto& [sx, sy] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
-      print_in_nav.push_back(tag.centre_in_nav +
-                             half_print * (sx * tag.right_in_nav + sy * tag.down_in_nav));
-    }
+  for (size_t j = 0; j < sample_tags[0].size(); ++j) {
     double u_min = 1e300, u_max = -1e300, v_min = 1e300, v_max = -1e300;
-    for (const geometry::Rigid3d& nav_from_camera : sample_poses) {
+    for (size_t s = 0; s < sample_poses.size(); ++s) {
+      // The tag where it is at this sample's time (a moving tag's motion
+      // blur widens its window as the camera's does).
+      const geometry::Rigid3d& nav_from_camera = sample_poses[s];
+      const TagInstance& tag = sample_tags[sample_tags.size() == 1 ? 0 : s][j];
+      const double half_quad = 0.5 * tag.spec.size_m;
+      const double half_print = half_quad * tag.total_width_cells / tag.width_at_border_cells;
+      Polygon print_in_nav;
+      for (const auto& [sx, sy] : {std::pair{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}}) {
+        print_in_nav.push_back(tag.centre_in_nav +
+                               half_print * (sx * tag.right_in_nav + sy * tag.down_in_nav));
+      }
       Polygon p;
       for (const Eigen::Vector3d& c : print_in_nav) p.push_back(nav_from_camera.InverseApply(c));
       p = ClipAgainst(p, Eigen::Vector3d::UnitZ(), kNearZ);  // in front of the camera

@@ -57,7 +57,7 @@ TEST(TagWindows, EachTagInViewLiesInAWindowWithTheMargin) {
   int checked = 0;
   for (int k = 0; k < scenes::FrameCount(s); k += 3) {
     const geometry::Rigid3d pose = setup.FramePose(k);
-    const std::vector<PixelWindow> windows = setup.Windows({pose});
+    const std::vector<PixelWindow> windows = setup.Windows({pose}, {scenes::FrameTime(s, k)});
     for (const PixelWindow& w : windows) {
       EXPECT_EQ(w.x0 % ax, 0);
       EXPECT_TRUE(w.x0 + w.width == 640 || (w.x0 + w.width) % ax == 0);

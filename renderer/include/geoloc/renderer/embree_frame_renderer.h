@@ -24,13 +24,22 @@ class EmbreeFrameRenderer final : public FrameRenderer {
   const EmbreeTracer& tracer() const { return *tracer_; }
   const SunSkyIntegrator& integrator() const { return *integrator_; }
 
+  // Frame k: the moving tags where they are at each sample's time (with
+  // motion blur, so their own motion blurs too).
   RenderedFrame Render(int frame) const override;
+  // At a given pose, the moving tags where they are at frame k's time.
   RenderedFrame RenderAt(const geometry::Rigid3d& nav_from_camera, int frame) const override;
   nlohmann::json Sidecar(
       const RenderedFrame& frame,
       const std::vector<std::pair<std::string, std::string>>& files) const override;
 
  private:
+  // The films of `windows` at the sample poses, the moving tags where they
+  // are at the sample times (one per pose).
+  std::vector<Film> Trace(const std::vector<geometry::Rigid3d>& poses,
+                          const std::vector<double>& times,
+                          const std::vector<PixelWindow>& windows) const;
+
   FrameSetup setup_;
   int threads_;
   EmbreeDevice device_;

@@ -2,7 +2,10 @@
 // The Embree backend's scene: a SceneMesh (scene_mesh.h) as one committed
 // Embree scene of triangle geometries (geometry k = surface k), a second
 // one of the shadow casters, and the texture lookups at Embree's hits.
-// Intersection is Embree's.
+// Intersection is Embree's. The tags that move are not in it: each frame
+// (each sample time with motion blur) puts them in a small scene of its own
+// (EmbreeMovingTags), traced after this one with the nearer hit winning, so
+// the static BVH is built once and shared by concurrent frames untouched.
 #include <Eigen/Core>
 #include <cmath>
 #include <memory>
@@ -45,7 +48,9 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   const SceneMesh& mesh() const { return *mesh_; }
+  const EmbreeDevice& device() const { return device_; }
 
+  // Every surface but the moving tags (SceneMesh::moving_surfaces).
   RTCSceneTy* scene() const { return scene_; }
   // What can cast a shadow: every geometry but the plane ground and the tags
   // lying on it (flat, face up, within kTagLiftM of the ground: they can only
@@ -59,9 +64,11 @@ class EmbreeScene {
   bool grey() const { return mesh_->grey; }
   const Surface& surface(unsigned geom_id) const { return mesh_->surfaces[geom_id]; }
 
-  // One ray (not the fast path; for tests and the sidecar's visibility).
+  // One ray (not the fast path; for tests) against scene(): the moving tags
+  // are not seen.
   RayHit Intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
-  // Whether anything lies on the segment origin + t direction, t in (0, t_max).
+  // Whether anything of scene() lies on the segment origin + t direction,
+  // t in (0, t_max).
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                 double t_max) const;
 
@@ -83,6 +90,27 @@ class EmbreeScene {
   RTCSceneTy* shadow_scene_ = nullptr;
   Eigen::Vector3f shadow_lower_ = Eigen::Vector3f::Constant(INFINITY);
   Eigen::Vector3f shadow_upper_ = Eigen::Vector3f::Constant(-INFINITY);
+};
+
+// The moving tags at one time: their quads where SceneMesh::SurfacePositionsAt
+// puts them, as one committed Embree scene whose geometry IDs are their
+// surface indices (so a hit reads its texture, triangle and tag index as a
+// hit in EmbreeScene::scene() does). Made per frame by whoever renders it;
+// tracing both scenes into one ray hit keeps the nearer (Embree writes a hit
+// only when it is nearer than the ray's tfar). The moving tags lie on the
+// plane ground (BuildSceneMesh refuses others) and cast no shadow, so they
+// need no shadow scene. scene() is nullptr when no tag moves.
+class EmbreeMovingTags {
+ public:
+  EmbreeMovingTags(const EmbreeScene& world, double t_s);
+  ~EmbreeMovingTags();
+  EmbreeMovingTags(const EmbreeMovingTags&) = delete;
+  EmbreeMovingTags& operator=(const EmbreeMovingTags&) = delete;
+
+  RTCSceneTy* scene() const { return scene_; }
+
+ private:
+  RTCSceneTy* scene_ = nullptr;
 };
 
 }  // namespace geoloc::renderer

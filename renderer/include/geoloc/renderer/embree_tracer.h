@@ -38,20 +38,25 @@ class EmbreeTracer {
   // each, its size. A pixel gets the same value as in the whole window when
   // its window's columns start on a multiple of 16 from the camera window's
   // first column (the packets then hold the same rays) or at its end.
+  // `moving_tags` (EmbreeMovingTags::scene) holds the moving tags' scene at
+  // each sample's time, or one for all samples, or none (nothing moves):
+  // each primary ray meets it after the static scene, the nearer hit kept.
   // Throws std::invalid_argument for a window outside the camera's.
   std::vector<Film> Render(const std::vector<geometry::Rigid3d>& sample_poses,
-                           const std::vector<PixelWindow>& windows) const;
+                           const std::vector<PixelWindow>& windows,
+                           const std::vector<RTCSceneTy*>& moving_tags = {}) const;
 
   // The bare Embree loop: the same primary rays, tiles and threads, nothing
-  // but intersection (rtcIntersect1 or rtcIntersect16). Returns the number of
-  // rays that hit, so the work cannot be optimised away.
+  // but intersection (rtcIntersect1 or rtcIntersect16) with the static
+  // scene (no moving tag). Returns the number of rays that hit, so the work
+  // cannot be optimised away.
   long long TraceOnly(const geometry::Rigid3d& nav_from_camera, bool packets) const;
   // The same-work loop of issue 14 (render_bench): the same primary rays,
   // tiles, threads and sample order as Render on the whole window, through
   // rtcIntersect16, then one bilinear tap of level 0 of the surface's texture
   // per hit (MipTexture::BilinearGrey; its factor where it has none), the
   // pixel's samples summed into a grey film. No ray differentials, footprint
-  // filter, shading, shadow rays, depth or tag. Grey worlds only
+  // filter, shading, shadow rays, depth, tag or moving tag. Grey worlds only
   // (std::logic_error otherwise); poses as for Render.
   Film TraceAndTap(const std::vector<geometry::Rigid3d>& sample_poses) const;
 

@@ -88,17 +88,26 @@ class FrameSetup {
 
   // The truth camera at frame k's time.
   geometry::Rigid3d FramePose(int frame) const;
-  // One pose per sample: the frame's pose, or with motion blur spread over
-  // [t - T/2, t + T/2] (T = exposure_time_s), sample s at time slot
-  // (s * m) mod spp (m coprime to spp, so time and stratum decorrelate).
+  // The time of each sample: the frame's time (one entry), or with motion
+  // blur spread over [t - T/2, t + T/2] (T = exposure_time_s), sample s at
+  // time slot (s * m) mod spp (m coprime to spp, so time and stratum
+  // decorrelate).
+  std::vector<double> SampleTimes(int frame) const;
+  // One pose per sample time: the truth camera then.
   std::vector<geometry::Rigid3d> SamplePoses(int frame) const;
+  // The tags where they are at each time (SceneMesh::TagsAt): what the
+  // analytic truth and both backends draw for a frame whose samples are at
+  // `times`. One list per time.
+  std::vector<std::vector<TagInstance>> TagsAt(const std::vector<double>& times) const;
 
   // The region the backends trace: render.region, kDefault read as kFull.
   scenes::RenderRegion region() const { return region_; }
   // The rectangles to trace for a frame seen from `sample_poses` (one per
-  // sample, or one): the camera's whole window for region full; the tag
-  // windows (tag_windows.h, TagWindows) for tags.
-  std::vector<PixelWindow> Windows(const std::vector<geometry::Rigid3d>& sample_poses) const;
+  // sample, or one) at `sample_times` (the same count, or one): the
+  // camera's whole window for region full; the tag windows (tag_windows.h,
+  // TagWindows) around the tags where they are then for tags.
+  std::vector<PixelWindow> Windows(const std::vector<geometry::Rigid3d>& sample_poses,
+                                   const std::vector<double>& sample_times) const;
   const TagWindowOptions& tag_window_options() const { return tag_window_options_; }
 
   // Films -> frame: image development (Develop) of each window's film,
@@ -109,7 +118,8 @@ class FrameSetup {
                        int threads) const;
 
   // The frame's sidecar: pose, intrinsics, each tag's analytic pixels,
-  // whether it is in view and whether the scene hides it (docs/renderer.md).
+  // whether it is in view and whether the scene hides it (docs/renderer.md),
+  // every tag where it is at the frame's time.
   // `files` maps a role ("image", "depth", "mask") to a file name.
   nlohmann::json Sidecar(const RenderedFrame& frame,
                          const std::vector<std::pair<std::string, std::string>>& files) const;

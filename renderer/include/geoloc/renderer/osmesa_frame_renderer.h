@@ -64,16 +64,22 @@ class OsmesaFrameRenderer final : public FrameRenderer {
       const std::vector<std::pair<std::string, std::string>>& files) const override;
 
  private:
+  // `sample_times` (one per pose, or one): where the moving tags are drawn
+  // for each sample (PlaceMovingTags before each view is drawn).
   RenderedFrame Finish(const std::vector<geometry::Rigid3d>& sample_poses,
+                       const std::vector<double>& sample_times,
                        const geometry::Rigid3d& nav_from_camera, int frame) const;
-  Film RenderFilm(const std::vector<geometry::Rigid3d>& sample_poses) const;
+  Film RenderFilm(const std::vector<geometry::Rigid3d>& sample_poses,
+                  const std::vector<double>& sample_times) const;
 
   FrameSetup setup_;
   int threads_;
   OsmesaOptions options_;
   std::unique_ptr<OsmesaContext> context_;
   std::unique_ptr<OsmesaScene> scene_;
-  mutable std::mutex mutex_;  // one GL context: one frame at a time
+  // One GL context and one set of vertex arrays (the moving tags' placed
+  // per frame): one frame at a time.
+  mutable std::mutex mutex_;
 };
 
 }  // namespace geoloc::renderer

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,11 +72,26 @@ struct TagInstance {
   // The detected quad's corners in AprilTag's detection order (p[0..3]):
   // printed bottom-left, bottom-right, top-right, top-left.
   std::array<Eigen::Vector3d, 4> corners_in_nav;
+  // The moving target whose tag this is (Scenario::TagOfTarget of a target
+  // with a track), unset for a tag that stays put. The fields above are the
+  // tag at the track's start; at time t it is translated by OffsetAt(t) and
+  // keeps its yaw (Scenario::Check: a level track over a plane ground).
+  std::optional<scenes::TargetSpec> rides;
+
+  bool moves() const { return rides.has_value(); }
+  // PositionAt(t) - the track's start, NED m; zero for a static tag.
+  Eigen::Vector3d OffsetAt(double t_s) const;
+  // The tag where it is at t_s: centre and corners translated.
+  TagInstance At(double t_s) const;
 };
 
 struct SceneMesh {
   std::vector<Surface> surfaces;
-  std::vector<TagInstance> tags;  // world.tags, in order
+  std::vector<TagInstance> tags;  // world.tags, in order, static ones where they stay
+  // The surfaces of the tags that move (TagInstance::moves), in order. A
+  // backend draws them at each frame's (or sample's) time from
+  // SurfacePositionsAt and every other surface as built.
+  std::vector<size_t> moving_surfaces;
   // Grey render (render.output grey): every texture holds one channel, the
   // luminance of factor * texel, and every factor is 1 (or the luminance).
   bool grey = false;
@@ -90,9 +106,22 @@ struct SceneMesh {
   bool any_shadow_caster() const;
   // Whether any triangle meets the segment origin + t direction, t in
   // (0, t_max): the sidecar's line of sight, the same for every backend
-  // (double precision, Moller-Trumbore, on the float vertices).
-  bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                double t_max) const;
+  // (double precision, Moller-Trumbore, on the float vertices), with the
+  // moving tags where they are at time_s (0: at their tracks' starts, where
+  // every target waits until its start_time_s >= 0).
+  bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                double time_s = 0.0) const;
+
+  bool any_moving_tag() const { return !moving_surfaces.empty(); }
+  // Every tag where it is at t_s (TagInstance::At): the one placement that
+  // the analytic truth (ProjectTag, the sidecar, the tag windows) and both
+  // backends use for a frame.
+  std::vector<TagInstance> TagsAt(double t_s) const;
+  // Surface k's float vertices (Surface::positions' layout) at t_s: each
+  // vertex translated by its tag's OffsetAt(t_s) in double precision, then
+  // rounded to float; the built positions for a surface that does not move.
+  // Its triangles' texture mappings do not depend on where it is.
+  std::vector<float> SurfacePositionsAt(size_t k, double t_s) const;
 };
 
 // Loads every file the world names, relative to the scenario file's

@@ -70,6 +70,14 @@ std::vector<PixelWindow> TagWindows(const scenes::CameraModel& model,
                                     const std::vector<geometry::Rigid3d>& sample_poses,
                                     const std::vector<TagInstance>& tags,
                                     const TagWindowOptions& options);
+// The same with the tags where they are at each sample's time (moving
+// tags, SceneMesh::TagsAt): sample_tags holds one tag list per sample pose,
+// or one list for all; every list the same tags in the same order.
+std::vector<PixelWindow> TagWindows(const scenes::CameraModel& model,
+                                    const NormalizedBounds& bounds, const PixelWindow& area,
+                                    const std::vector<geometry::Rigid3d>& sample_poses,
+                                    const std::vector<std::vector<TagInstance>>& sample_tags,
+                                    const TagWindowOptions& options);
 
 // Rectangles that overlap, merged into their bounding rectangle until none
 // overlaps; sorted by (y0, x0).
