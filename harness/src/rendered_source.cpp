@@ -81,14 +81,6 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
     }
     other_tags_.push_back(tag);
   }
-  for (std::size_t i = 0; i < 1 + scenario_.other_targets.size(); ++i) {
-    if (scenario_.AllTargets()[i]->moves()) {
-      throw scenes::InputError(
-          where + ": " + scenario_.TargetKey(i) +
-          " moves, and the rendered mode does not draw moving tags yet; run it with --mode "
-          "synthetic");
-    }
-  }
   if (const std::string bad = options_.Check(); !bad.empty()) {
     throw scenes::InputError(where + ": " + bad);
   }
@@ -111,7 +103,9 @@ RenderedObservationSource::~RenderedObservationSource() {
 
 PointSighting RenderedObservationSource::Sight(
     int tag_index, const std::vector<AprilTagDetection>& detections) const {
-  const renderer::TagInstance& tag = renderer_->mesh().tags[tag_index];
+  // Where the tag is at the frame's time (a moving target's rides its
+  // track): the placement both backends drew.
+  const renderer::TagInstance tag = renderer_->mesh().tags[tag_index].At(last_frame_->time_s);
   const renderer::TagProjection p =
       renderer::ProjectTag(renderer_->camera_model(), last_frame_->nav_from_camera, tag);
   PointSighting s;
