@@ -197,9 +197,9 @@ TEST(MovingTags, BothBackendsDrawTheTagWhereItIsAtTheFramesTime) {
   EXPECT_LT(std::sqrt(between2 / compared), 0.05);
 }
 
-// The sidecar and the tag windows (render.region: tags) follow the moving
-// tag: the sidecar's centre is the moved tag's projection, and the window
-// holds it and not the start.
+// The sidecar, the tag windows (render.region: tags) and the id mask
+// follow the moving tag: the sidecar's centre is the moved tag's
+// projection, the windows and the mask hold it and not the start.
 TEST(MovingTags, SidecarAndTagWindowsFollowTheTag) {
   const scenes::Scenario s = TargetsTags({"render.region=tags"});
   const EmbreeFrameRenderer r(s, 2);
@@ -227,6 +227,17 @@ TEST(MovingTags, SidecarAndTagWindowsFollowTheTag) {
   EXPECT_TRUE(inside(p.centre.px));
   const TagProjection start = ProjectTag(r.camera_model(), f.nav_from_camera, r.mesh().tags[truck]);
   EXPECT_FALSE(start.centre.in_image && inside(start.centre.px));
+  // The id mask (the film's tag per pixel, what render.id_mask writes)
+  // marks the truck where it is, not where it started.
+  const Film whole = WholeFilm(f);
+  EXPECT_EQ(whole.Tag(static_cast<int>(std::lround(p.centre.px.x())),
+                      static_cast<int>(std::lround(p.centre.px.y()))),
+            truck);
+  if (start.centre.in_image) {
+    EXPECT_NE(whole.Tag(static_cast<int>(std::lround(start.centre.px.x())),
+                        static_cast<int>(std::lround(start.centre.px.y()))),
+              truck);
+  }
   // The windows' frame finds the truck where it is.
   harness::AprilTagDetector detector;
   const Found found = Detect(detector, f, 1);
