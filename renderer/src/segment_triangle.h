@@ -13,11 +13,14 @@ namespace geoloc::renderer::internal {
 
 // Whether triangle `face` of `s` meets origin + t direction, t in (0, t_max):
 // Moller-Trumbore in double precision on the float vertices.
-inline bool SegmentHitsTriangle(const Surface& s, size_t face, const Eigen::Vector3d& origin,
-                                const Eigen::Vector3d& direction, double t_max) {
+// `positions`: the surface's vertices (Surface::positions' layout), its own
+// or a moving tag's where it is at a time (SceneMesh::SurfacePositionsAt).
+inline bool SegmentHitsTriangle(const float* positions, const Surface& s, size_t face,
+                                const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                double t_max) {
   Eigen::Vector3d v[3];
   for (int k = 0; k < 3; ++k) {
-    const float* q = &s.positions[3 * static_cast<size_t>(s.indices[3 * face + k])];
+    const float* q = &positions[3 * static_cast<size_t>(s.indices[3 * face + k])];
     v[k] = Eigen::Vector3d(q[0], q[1], q[2]);
   }
   // Moller-Trumbore: origin + t d = v0 + a e1 + b e2.
@@ -34,6 +37,11 @@ inline bool SegmentHitsTriangle(const Surface& s, size_t face, const Eigen::Vect
   if (b < 0.0 || a + b > 1.0) return false;
   const double t = e2.dot(q) * inv;
   return t > 0.0 && t < t_max;
+}
+
+inline bool SegmentHitsTriangle(const Surface& s, size_t face, const Eigen::Vector3d& origin,
+                                const Eigen::Vector3d& direction, double t_max) {
+  return SegmentHitsTriangle(s.positions.data(), s, face, origin, direction, t_max);
 }
 
 }  // namespace geoloc::renderer::internal
