@@ -15,6 +15,7 @@ add_library(geoloc_renderer
   src/frame_renderer.cpp
   src/frame_setup.cpp
   src/gltf_model.cpp
+  src/gltf_terrain.cpp
   src/image_io.cpp
   src/integrator.cpp
   src/osmesa_context.cpp

@@ -21,6 +21,7 @@ add_library(geoloc_scenes
   src/scenario_printer.cpp
   src/terrain.cpp
   src/terrain_line_of_sight.cpp
+  src/terrain_mesh.cpp
   src/trajectory.cpp
   src/waypoint_path.cpp
 )

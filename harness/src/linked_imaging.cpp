@@ -2,7 +2,7 @@
 
 #include "geoloc/harness/rendered_source.h"
 #include "geoloc/harness/source_config.h"
-#include "geoloc/scenes/heightmap_reader.h"
+#include "geoloc/renderer/gltf_terrain.h"
 
 namespace geoloc::harness {
 namespace {
@@ -20,7 +20,7 @@ const ImagingModule& LinkedImagingModule() {
   static const ImagingModule module = [] {
     ImagingModule m;
     m.make_rendered_source = MakeRenderedSource;
-    m.load_terrain = scenes::LoadTerrain;
+    m.load_terrain = renderer::LoadScenarioTerrain;  // heightmaps (GDAL) and glTF grounds
     return m;
   }();
   return module;

@@ -14,14 +14,16 @@
 namespace geoloc::harness {
 namespace {
 
-// What a heightmap terrain depends on: the file and every number that
-// places it or presses pads into it.
+// What a heightmap or glTF terrain depends on: the file and every number
+// that places it or presses pads into it (or, on a mesh, checks tags on it).
 std::string TerrainKey(const scenes::Scenario& s) {
   const scenes::GroundSpec& g = s.world.ground;
   std::ostringstream k;
   k.precision(17);
-  k << scenes::ResolveScenarioPath(s, g.file) << '|' << g.resolution_m << '|' << g.height_scale_m
-    << '|' << g.down_m << '|' << g.north_m << '|' << g.east_m;
+  const bool gltf = g.kind == scenes::GroundKind::kGltf;
+  k << (gltf ? "gltf:" : "map:") << scenes::ResolveScenarioPath(s, gltf ? g.gltf : g.file) << '|'
+    << g.resolution_m << '|' << g.height_scale_m << '|' << g.down_m << '|' << g.north_m << '|'
+    << g.east_m;
   for (const scenes::TagSpec& t : s.world.tags) {
     k << '|' << t.size_m << ',' << t.p_in_nav.x() << ',' << t.p_in_nav.y() << ',' << t.p_in_nav.z();
   }
@@ -36,7 +38,7 @@ std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& s
   if (kind == scenes::GroundKind::kTiltedPlane) {
     return std::make_shared<const scenes::Terrain>(scenes::Terrain::FromGround(s.world.ground));
   }
-  if (kind != scenes::GroundKind::kHeightmap) return nullptr;
+  if (kind != scenes::GroundKind::kHeightmap && kind != scenes::GroundKind::kGltf) return nullptr;
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const scenes::Terrain>> cache;
   const std::string key = TerrainKey(s);
@@ -44,7 +46,7 @@ std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& s
   auto& slot = cache[key];
   if (!slot) {
     const ImagingModule& module = Imaging();
-    if (!module.load_terrain) throw ImagingModuleError("the image module reads no heightmap");
+    if (!module.load_terrain) throw ImagingModuleError("the image module reads no terrain file");
     slot = std::make_shared<const scenes::Terrain>(module.load_terrain(s));
   }
   return slot;

@@ -6,6 +6,7 @@
 
 #include "geoloc/renderer/apriltag_family.h"
 #include "geoloc/renderer/gltf_model.h"
+#include "geoloc/renderer/gltf_terrain.h"
 #include "geoloc/scenes/heightmap_reader.h"
 #include "segment_triangle.h"
 
@@ -89,13 +90,15 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
 
   const scenes::WorldSpec& w = scenario.world;
   // Ground: every kind but glTF is the terrain function (scenes/terrain.h)
-  // on a grid; a heightmap's own grid, the planes a kGroundTiles^2 grid.
-  try {
-    mesh.terrain = scenes::LoadTerrain(scenario);
-  } catch (const std::exception& e) {
-    throw WorldError(e.what());
-  }
+  // on a grid; a heightmap's own grid, the planes a kGroundTiles^2 grid. A
+  // glTF ground is drawn as its triangles, and its terrain is their highest
+  // surface (gltf_terrain.h), from the same loaded model.
   if (w.ground.kind != scenes::GroundKind::kGltf) {
+    try {
+      mesh.terrain = scenes::LoadTerrain(scenario);
+    } catch (const std::exception& e) {
+      throw WorldError(e.what());
+    }
     std::shared_ptr<const MipTexture> texture;
     if (!w.ground.texture.empty()) {
       try {
@@ -149,10 +152,16 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
             w.ground.kind != scenes::GroundKind::kPlane);
   } else {
     GltfModel terrain;
+    const std::string path = ResolveScenarioPath(scenario, w.ground.gltf);
     try {
-      terrain = LoadGltf(ResolveScenarioPath(scenario, w.ground.gltf));
+      terrain = LoadGltf(path);
     } catch (const std::exception& e) {
       fail("world.ground.gltf", e.what());
+    }
+    try {
+      mesh.terrain = GltfTerrain(terrain, scenario, path);
+    } catch (const std::exception& e) {
+      throw WorldError(e.what());
     }
     for (const GltfPrimitive& p : terrain.primitives) {
       AddMesh(mesh, p.positions, p.uvs, p.indices,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "geoloc/scenes/input_file.h"
@@ -12,6 +13,7 @@ namespace geoloc::scenes {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string Num(double v) { return MessageNumber(v, 6); }
 
@@ -33,6 +35,13 @@ Terrain Terrain::FromGround(const GroundSpec& ground) {
   return t;
 }
 
+Terrain Terrain::FromMesh(std::shared_ptr<const TerrainMesh> mesh) {
+  Terrain t;
+  t.kind_ = GroundKind::kGltf;
+  t.mesh_ = std::move(mesh);
+  return t;
+}
+
 Terrain Terrain::FromGrid(HeightGrid grid) {
   Terrain t;
   t.kind_ = GroundKind::kHeightmap;
@@ -47,7 +56,8 @@ double Terrain::DownAt(double north_m, double east_m) const {
     case GroundKind::kTiltedPlane:
       return down_m_ + dd_dn_ * (north_m - north0_m_) + dd_de_ * (east_m - east0_m_);
     case GroundKind::kGltf:
-      return std::numeric_limits<double>::quiet_NaN();
+      if (mesh_) return mesh_->DownAt(north_m, east_m).value_or(kNaN);
+      return kNaN;
     case GroundKind::kHeightmap:
       break;
   }
@@ -158,13 +168,15 @@ std::string CheckTagsOnTerrain(const std::vector<TagSpec>& tags, const Terrain& 
     const double n = t.p_in_nav.x(), e = t.p_in_nav.y();
     const double here = unpressed.DownAt(n, e);
     const double half = TagPadHalfWidthM(t);
-    if (unpressed.kind() == GroundKind::kHeightmap) {
+    if (unpressed.kind() == GroundKind::kHeightmap || unpressed.kind() == GroundKind::kGltf) {
+      const bool mesh = unpressed.kind() == GroundKind::kGltf;
       for (const double dn : {-half, half}) {
         for (const double de : {-half, half}) {
           if (std::isnan(unpressed.DownAt(n + dn, e + de))) {
             return at + " at north " + Num(n) + ", east " + Num(e) + " m: its pad (" +
-                   Num(2 * half) +
-                   " m square) leaves the heightmap's grid; move the tag onto the map";
+                   Num(2 * half) + " m square) leaves " +
+                   (mesh ? "the glTF ground's mesh; move the tag onto the mesh"
+                         : "the heightmap's grid; move the tag onto the map");
           }
         }
       }
@@ -187,6 +199,19 @@ std::string CheckTagsOnTerrain(const std::vector<TagSpec>& tags, const Terrain& 
                "below " +
                Num(std::atan(kTagLiftBoundM / half) * 180.0 / kPi) +
                " deg; use kind: heightmap (which presses a level pad under each tag)";
+      }
+    }
+    if (unpressed.kind() == GroundKind::kGltf) {
+      // A mesh is drawn as it is (no pads): its highest point over the
+      // pad square, exactly, must not bury the flat tag.
+      const std::optional<double> top = unpressed.mesh()->HighestDownOver(n, e, half);
+      const double rise = top ? t.p_in_nav.z() - *top : 0.0;
+      if (rise > kTagLiftBoundM) {
+        return at + ": the glTF ground rises up to " + Num(rise) +
+               " m above this flat tag within its " + Num(2 * half) +
+               " m pad square, burying part of it; give the mesh a level patch at down " +
+               Num(t.p_in_nav.z()) + " m under the tag (half-width " + Num(half) +
+               " m), or move the tag";
       }
     }
   }

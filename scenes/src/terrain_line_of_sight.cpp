@@ -66,6 +66,15 @@ std::optional<TerrainObstruction> TerrainObstructs(const Terrain& terrain,
     throw std::invalid_argument("TerrainSightOptions.tolerance_m must be finite and >= 0");
   }
   if (!terrain.has_heights()) return std::nullopt;
+  if (const TerrainMesh* mesh = terrain.mesh()) {
+    // The highest surface is linear within each triangle: the mesh decides
+    // each triangle's stretch of the track at its ends.
+    double fraction = 0.0;
+    const std::optional<double> rise = mesh->LargestRiseAlong(from, to, &fraction);
+    if (!rise || !(*rise > options.tolerance_m)) return std::nullopt;
+    const Eigen::Vector3d p = from + fraction * (to - from);
+    return TerrainObstruction{Eigen::Vector3d(p.x(), p.y(), p.z() - *rise), *rise, fraction};
+  }
   WorstRise worst(from, to);
   if (terrain.kind() != GroundKind::kHeightmap) {
     // A plane is linear along the segment: its ends hold the extremes.

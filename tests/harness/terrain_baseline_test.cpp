@@ -3,19 +3,24 @@
 // meeting of the (biased) ray with the plane; and the shared-plane error
 // report.md states, against the ray's meeting with the GOI's plane.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "geoloc/harness/imaging_module.h"
+#include "geoloc/harness/linked_imaging.h"
 #include "geoloc/harness/monte_carlo.h"
 #include "geoloc/harness/terrain_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/trajectory.h"
+#include "geoloc_test/gltf_files.h"
 
 namespace geoloc::harness {
 namespace {
@@ -90,6 +95,55 @@ TEST(TerrainBaseline, CastsOntoTheTiltedPlaneOfTheWorld) {
       EXPECT_GT((on_slope - on_flat).norm(), 1.0) << "the slope must matter to this test";
     }
   }
+}
+
+// The same cast onto a glTF ground (renderer/gltf_terrain.h): one quad
+// 1024 m across through the target, down = 0.125 (n - 58) - 0.0625 (e - 5),
+// whose corners are exact in the file's floats, so that the mesh is the
+// plane and the closed form holds to the same 1e-6 m.
+TEST(TerrainBaseline, CastsOntoAGltfGroundAsOntoItsPlane) {
+  ProvideImagingModule(&LinkedImagingModule());  // the glTF is read by the image module
+  const double gn = 0.125, ge = -0.0625;
+  const auto down = [&](double n, double e) { return gn * (n - 58.0) + ge * (e - 5.0); };
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("geoloc_gltf_baseline_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::vector<Eigen::Vector3d> corners;
+  for (const auto& [n, e] :
+       {std::pair{570.0, 517.0}, {570.0, -507.0}, {-454.0, -507.0}, {-454.0, 517.0}}) {
+    corners.emplace_back(n, e, down(n, e));
+  }
+  test::WriteNedGltf((dir / "quad.gltf").string(), corners, {0, 1, 2, 0, 2, 3});
+  for (const double bias_deg : {0.0, 30.0}) {
+    scenes::Scenario s = scenes::LoadScenarioFromString(
+        PaperText() + "world:\n  ground: {kind: gltf, gltf: quad.gltf}\n", "quad.yaml",
+        {"sensors.sigma_horizontal_m=0", "sensors.sigma_baro_m=0", "sensors.sigma_yaw_deg=0",
+         "sensors.sigma_pitch_deg=0", "sensors.sigma_roll_deg=0", "sensors.sigma_px=0",
+         "sensors.yaw_bias_deg=" + std::to_string(bias_deg), "estimator.methods=[terrain]"});
+    s.source_path = (dir / "quad.yaml").string();
+    // The model the baseline gets is the quad's plane.
+    const estimator::TerrainDownFunction model = TerrainModelFor(s);
+    EXPECT_NEAR(model(100.0, -40.0), down(100.0, -40.0), 1e-12);
+    EXPECT_TRUE(std::isnan(model(600.0, 0.0)));  // off the quad: no ground
+    const Eigen::Vector3d c = ShotCamera(s);
+    const Eigen::Vector3d& t = s.target.p_in_nav;
+    const double b = bias_deg * kPi / 180.0;
+    Eigen::Matrix3d yaw;
+    yaw << std::cos(b), -std::sin(b), 0, std::sin(b), std::cos(b), 0, 0, 0, 1;
+    const Eigen::Vector3d on_quad = MeetPlane(c, yaw * (t - c), 0.0, 58.0, 5.0, gn, ge) - t;
+    MonteCarloOptions o;
+    o.runs = 1;
+    const MonteCarloResult r = RunMonteCarlo(s, o);
+    const MethodStats* m = r.Find("terrain");
+    ASSERT_TRUE(m && m->succeeded == 1) << bias_deg;
+    EXPECT_NEAR(m->north_m.mean, on_quad.x(), 1e-6) << bias_deg;
+    EXPECT_NEAR(m->east_m.mean, on_quad.y(), 1e-6) << bias_deg;
+    EXPECT_NEAR(m->up_m.mean, -on_quad.z(), 1e-6) << bias_deg;
+    if (bias_deg != 0.0) {
+      EXPECT_GT(on_quad.norm(), 1.0) << "the bias must matter to this test";
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SharedPlaneError, IsTheRaysMeetingWithTheGoiPlane) {

@@ -42,7 +42,8 @@ struct ImagingModule {
                                                              std::uint64_t run_index,
                                                              int render_threads) = nullptr;
   // The scenario's terrain, a heightmap read with GDAL (scenes/heightmap_reader.h:
-  // LoadTerrain), tag pads pressed. Throws scenes::InputError.
+  // LoadTerrain), tag pads pressed, or a glTF ground's mesh
+  // (renderer/gltf_terrain.h). Throws scenes::InputError.
   scenes::Terrain (*load_terrain)(const scenes::Scenario& scenario) = nullptr;
   // The command line's image commands (app/imaging_commands.h); opaque to
   // the harness. Null in a module linked into a program other than geoloc.

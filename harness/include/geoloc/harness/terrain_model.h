@@ -13,11 +13,12 @@
 
 namespace geoloc::harness {
 
-// The terrain of a tilted_plane or heightmap world, tag pads pressed;
-// nullptr for a plane or glTF ground and for a scenario without a world. A
-// heightmap is read once per (file, placement, tags) through the image
-// module (harness/imaging_module.h: GDAL lives there) and shared. Throws
-// scenes::InputError for a bad file or a tag off the terrain.
+// The terrain of a tilted_plane, heightmap or glTF world, tag pads pressed
+// (a heightmap's); nullptr for a plane ground and for a scenario without a
+// world. A heightmap or glTF file is read once per (file, placement, tags)
+// through the image module (harness/imaging_module.h: GDAL and the glTF
+// reader live there) and shared. Throws scenes::InputError for a bad file
+// or a tag off the terrain.
 std::shared_ptr<const scenes::Terrain> ScenarioTerrain(const scenes::Scenario& scenario);
 
 // The terrain model of the `terrain` baseline: the scenario's terrain

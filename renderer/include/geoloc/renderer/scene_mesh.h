@@ -82,7 +82,8 @@ struct SceneMesh {
   bool grey = false;
   size_t triangle_count = 0;
   // The ground's height function (scenes/terrain.h), tag pads pressed: what
-  // the ground surface draws (no heights for a glTF ground).
+  // the ground surface draws (for a glTF ground the highest surface of its
+  // triangles, renderer/gltf_terrain.h).
   scenes::Terrain terrain;
 
   // What can cast a shadow: every surface but the plane ground and the tags

@@ -30,7 +30,8 @@ HeightGrid ReadHeightmap(const Scenario& scenario);
 // The terrain the scenario's tags stand on, pads pressed (terrain.h):
 // reads the heightmap (the only kind that needs a file), checks the tags
 // on it (CheckTagsOnTerrain). Throws InputError naming the scenario file and
-// the field. A glTF ground gives a Terrain without heights.
+// the field. A glTF ground gives a Terrain without heights (its mesh is read
+// by renderer::LoadGltfTerrain, renderer/gltf_terrain.h).
 Terrain LoadTerrain(const Scenario& scenario);
 
 }  // namespace geoloc::scenes

@@ -14,10 +14,12 @@
 // that a flat tag on sloping ground is never buried; the pad is part of the
 // truth. Reading the file (GDAL) lives in heightmap_reader.h, outside this
 // library, so that the commands that read no terrain file load no GDAL.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "geoloc/scenes/scenario.h"
+#include "geoloc/scenes/terrain_mesh.h"
 
 namespace geoloc::scenes {
 
@@ -60,17 +62,23 @@ struct HeightGrid {
 class Terrain {
  public:
   // The ground of `ground` (kind plane or tilted_plane; a heightmap needs
-  // its grid: FromGrid). gltf terrains have no height function here.
+  // its grid: FromGrid, a glTF ground its triangles: FromMesh). A gltf
+  // `ground` gives a terrain without heights.
   static Terrain FromGround(const GroundSpec& ground);
   static Terrain FromGrid(HeightGrid grid);
+  // A glTF ground: the highest surface of its triangles (terrain_mesh.h;
+  // renderer/gltf_terrain.h loads it). Null: no heights.
+  static Terrain FromMesh(std::shared_ptr<const TerrainMesh> mesh);
 
   GroundKind kind() const { return kind_; }
-  // Whether DownAt is defined anywhere (false for a glTF terrain).
-  bool has_heights() const { return kind_ != GroundKind::kGltf; }
+  // Whether DownAt is defined anywhere (false for a glTF terrain without its mesh).
+  bool has_heights() const { return kind_ != GroundKind::kGltf || mesh_ != nullptr; }
   // The ground's down coordinate at (north, east), NED metres; NaN outside
-  // a heightmap's grid and for a glTF terrain.
+  // a heightmap's grid or a glTF mesh's footprint, and for a terrain
+  // without heights.
   double DownAt(double north_m, double east_m) const;
   const HeightGrid& grid() const { return grid_; }
+  const TerrainMesh* mesh() const { return mesh_.get(); }  // glTF only, else null
 
  private:
   GroundKind kind_ = GroundKind::kPlane;
@@ -78,6 +86,7 @@ class Terrain {
   double north0_m_ = 0.0, east0_m_ = 0.0;
   double dd_dn_ = 0.0, dd_de_ = 0.0;  // tilted_plane: gradient of down, m/m
   HeightGrid grid_;
+  std::shared_ptr<const TerrainMesh> mesh_;  // gltf, shared by copies (it is immutable)
 };
 
 // The heightmap grid of `ground` from its samples: validates the samples
@@ -98,8 +107,9 @@ void PressTagPads(const std::vector<TagSpec>& tags, HeightGrid* grid);
 
 // Empty when every tag sits on `unpressed` (the terrain before pads): its
 // stated down_m within kTagOnTerrainToleranceM of the terrain under its
-// centre, its pad inside a heightmap's grid, and, on a tilted_plane (no
-// pads), no corner of its pad square more than kTagLiftBoundM above the tag
+// centre, its pad inside a heightmap's grid (on a glTF mesh: its pad's
+// corners over the mesh), and, on a tilted_plane or a glTF mesh (no pads),
+// no point of its pad square more than kTagLiftBoundM above the tag
 // (buried). Otherwise which tag, the terrain's height there and what to
 // change.
 inline constexpr double kTagLiftBoundM = 0.001;  // renderer::kTagLiftM

@@ -11,8 +11,11 @@
 // linear in the segment's parameter, so the ground's height above the
 // segment is largest at a crossing or an end, and only those are tested
 // (O(cells crossed), no sampling step). A plane or tilted plane is linear
-// along the whole segment: its two ends decide. Outside a heightmap's grid
-// there is no ground (nothing blocks there).
+// along the whole segment: its two ends decide. A glTF mesh's highest surface
+// is linear within each triangle's footprint: each stretch of the track over
+// a triangle is decided at its ends (TerrainMesh::LargestRiseAlong). Outside
+// a heightmap's grid or a mesh's footprint there is no ground (nothing
+// blocks there).
 #include <Eigen/Core>
 #include <optional>
 
@@ -39,7 +42,7 @@ struct TerrainObstruction {
 // The ground's highest rise above the segment from `from` to `to` (NED
 // metres) when it exceeds options.tolerance_m; nullopt when the segment
 // clears the terrain, and always for a terrain without heights (a glTF
-// ground before it has a height function). Throws std::invalid_argument
+// ground loaded without its mesh). Throws std::invalid_argument
 // for non-finite ends or options.
 std::optional<TerrainObstruction> TerrainObstructs(const Terrain& terrain,
                                                    const Eigen::Vector3d& from,
