@@ -4,8 +4,11 @@
 #include <ogr_spatialref.h>
 
 #include <cmath>
+#include <deque>
+#include <filesystem>
 #include <memory>
 #include <mutex>
+#include <system_error>
 
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_path.h"
@@ -148,9 +151,52 @@ HeightSamples ReadHeightSamples(const std::string& path) {
   return s;
 }
 
+namespace {
+
+// The decoded samples of the last few heightmap files, by (path, size,
+// modification time): a file rewritten between two reads is decoded again.
+struct CachedSamples {
+  std::string path;
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type modified;
+  std::shared_ptr<const HeightSamples> samples;
+};
+constexpr size_t kCachedFiles = 4;
+std::mutex cache_mutex;
+std::deque<CachedSamples> cache;  // newest first
+long long decoded = 0;
+
+std::shared_ptr<const HeightSamples> Samples(const std::string& path) {
+  std::error_code size_error, time_error;
+  const std::uintmax_t size = std::filesystem::file_size(path, size_error);
+  const std::filesystem::file_time_type modified =
+      std::filesystem::last_write_time(path, time_error);
+  const std::lock_guard<std::mutex> lock(cache_mutex);
+  if (!size_error && !time_error) {
+    for (const CachedSamples& c : cache) {
+      if (c.path == path && c.size == size && c.modified == modified) return c.samples;
+    }
+  }
+  // Decoded under the lock: two threads asking for one file read it once.
+  auto samples = std::make_shared<const HeightSamples>(ReadHeightSamples(path));
+  ++decoded;
+  if (!size_error && !time_error) {
+    cache.push_front({path, size, modified, samples});
+    if (cache.size() > kCachedFiles) cache.pop_back();
+  }
+  return samples;
+}
+
+}  // namespace
+
 HeightGrid ReadHeightmap(const Scenario& scenario) {
   const std::string path = ResolveScenarioPath(scenario, scenario.world.ground.file);
-  return PlaceHeightmap(scenario.world.ground, ReadHeightSamples(path), path);
+  return PlaceHeightmap(scenario.world.ground, *Samples(path), path);
+}
+
+long long HeightmapFilesDecoded() {
+  const std::lock_guard<std::mutex> lock(cache_mutex);
+  return decoded;
 }
 
 Terrain LoadTerrain(const Scenario& scenario) {

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "geoloc/renderer/embree_scene.h"
+#include "geoloc/renderer/gltf_terrain.h"
+#include "geoloc/scenes/heightmap_reader.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "renderer_test_support.h"
 
@@ -206,6 +208,25 @@ TEST(SceneMesh, OcclusionIndexAnswersAsTheBruteForceOnRandomSegments) {
     EXPECT_GT(blocked, total / 10) << s.source_path;
     EXPECT_LT(blocked, total - total / 10) << s.source_path;
   }
+}
+
+// One run reads its heightmap twice, for the scene mesh and for the
+// scenario's terrain (the image module's load_terrain): the file is decoded
+// once, and both hold the same heights.
+TEST(SceneMesh, TheHeightmapIsDecodedOnceForTheMeshAndTheScenarioTerrain) {
+  const std::string dir = TempDir("decoded_once");
+  const std::string map = dir + "/hill.png";  // a copy no other test has read
+  std::filesystem::copy_file(Source("assets/terrain_hill.png"), map,
+                             std::filesystem::copy_options::overwrite_existing);
+  const scenes::Scenario s =
+      scenes::LoadScenario(Source("scenes/tags/terrain_tags.yaml"), {"world.ground.file=" + map});
+  const long long before = scenes::HeightmapFilesDecoded();
+  const SceneMesh mesh = BuildSceneMesh(s);
+  const scenes::Terrain terrain = LoadScenarioTerrain(s);
+  EXPECT_EQ(scenes::HeightmapFilesDecoded() - before, 1);
+  EXPECT_EQ(mesh.terrain.grid().down_m, terrain.grid().down_m);
+  EXPECT_EQ(mesh.terrain.grid().rows, 181);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

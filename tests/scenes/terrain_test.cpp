@@ -376,5 +376,49 @@ TEST(HeightmapReader, BlocksLargerThanAnyMapAreRefusedBeforeGdalAllocatesThem) {
   EXPECT_EQ(ReadHeightSamples(strips).values, im.values);
 }
 
+// A scenario's heightmap is decoded once per file version (the scene mesh
+// and the scenario's terrain each load it): the cached terrain is the one an
+// uncached read places and presses, and a rewritten file is read again.
+TEST(HeightmapReader, AScenarioHeightmapIsDecodedOncePerFileVersion) {
+  const std::string png = Scratch("cached.png");
+  test::HeightImage im;
+  im.rows = 9;
+  im.cols = 11;
+  for (int i = 0; i < im.rows * im.cols; ++i) im.values.push_back(37.0 * i);
+  test::WriteHeightImage(png, im, "PNG");
+  Scenario s = LoadScenarioFromString(
+      std::string(test::kMinimal) +
+          "world:\n  ground: {kind: heightmap, file: cached.png, resolution_m: 2, "
+          "height_scale_m: 0.01}\n  tags:\n    - {id: 0, size_m: 1, down_m: -18.5}\n",
+      "cached.yaml");
+  s.source_path = Scratch("cached.yaml");
+  // The tag stands on the centre sample (row 4, column 5: 37 x 49 counts up).
+  ASSERT_DOUBLE_EQ(-0.01 * 37.0 * 49, -18.13);
+  s.world.tags[0].p_in_nav.z() = -18.13;
+  const long long before = HeightmapFilesDecoded();
+  const Terrain first = LoadTerrain(s);
+  const Terrain second = LoadTerrain(s);
+  const HeightGrid unpressed = ReadHeightmap(s);
+  EXPECT_EQ(HeightmapFilesDecoded() - before, 1);
+  // The same values as a read without the cache.
+  HeightGrid expected = PlaceHeightmap(s.world.ground, ReadHeightSamples(png), png);
+  EXPECT_EQ(unpressed.down_m, expected.down_m);
+  PressTagPads(s.world.tags, &expected);
+  EXPECT_EQ(first.grid().down_m, expected.down_m);
+  EXPECT_EQ(second.grid().down_m, expected.down_m);
+  EXPECT_EQ(first.grid().rows, 9);
+  // Rewritten with a row of 5 counts north and south (the centre stays
+  // under the tag): decoded again, the new values.
+  im.rows = 11;
+  im.values.insert(im.values.begin(), im.cols, 5.0);
+  im.values.insert(im.values.end(), im.cols, 5.0);
+  test::WriteHeightImage(png, im, "PNG");
+  const Terrain third = LoadTerrain(s);
+  EXPECT_EQ(HeightmapFilesDecoded() - before, 2);
+  EXPECT_EQ(third.grid().rows, 11);
+  EXPECT_DOUBLE_EQ(third.grid().Down(10, 0), -0.05);
+  EXPECT_DOUBLE_EQ(third.grid().Down(1, 0), first.grid().Down(0, 0));
+}
+
 }  // namespace
 }  // namespace geoloc::scenes

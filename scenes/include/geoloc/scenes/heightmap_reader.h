@@ -24,8 +24,16 @@ namespace geoloc::scenes {
 HeightSamples ReadHeightSamples(const std::string& path);
 
 // The scenario's heightmap grid, its file resolved against the scenario
-// file (ResolveScenarioPath), placed (PlaceHeightmap); no pads pressed.
+// file (ResolveScenarioPath), placed (PlaceHeightmap); no pads pressed. The
+// file is decoded once per process and version: its samples are kept by
+// resolved path, size and modification time (the last few files), so that
+// the scene mesh (BuildSceneMesh) and the scenario's terrain
+// (harness::ScenarioTerrain) of one run share one read.
 HeightGrid ReadHeightmap(const Scenario& scenario);
+
+// How many heightmap files this process has decoded for ReadHeightmap (and
+// so LoadTerrain): what the cache saves, for tests.
+long long HeightmapFilesDecoded();
 
 // The terrain the scenario's tags stand on, pads pressed (terrain.h):
 // reads the heightmap (the only kind that needs a file), checks the tags
