@@ -138,9 +138,13 @@ TEST(TerrainLineOfSight, ExactMaximumAgreesWithDenseSamplingOnRandomSegments) {
       ++blocked;
       EXPECT_GE(exact->above_sight_m, sampled - 1e-9) << i;
       EXPECT_LE(exact->above_sight_m, sampled + slack) << i;
-      // The worst point is on the ground, under the segment at `fraction`.
+      // The worst point is on the ground, under the segment at `fraction`
+      // (on the map's edge it may lie outside by a rounding: clamped there).
       const Eigen::Vector3d p = a + exact->fraction * (b - a);
-      EXPECT_NEAR(exact->ground_in_nav.z(), t.DownAt(p.x(), p.y()), 1e-9);
+      const double x = (p.y() - g.EastOf(0)) / g.resolution_m;
+      const double y = (g.NorthOf(0) - p.x()) / g.resolution_m;
+      ASSERT_TRUE(x > -1e-9 && y > -1e-9 && x < g.cols - 1 + 1e-9 && y < g.rows - 1 + 1e-9) << i;
+      EXPECT_NEAR(exact->ground_in_nav.z(), g.DownAtGrid(x, y), 1e-9);
       EXPECT_NEAR(p.z() - exact->ground_in_nav.z(), exact->above_sight_m, 1e-9);
     } else {
       ++clear;
