@@ -24,6 +24,7 @@ add_library(geoloc_scenes
   src/target_track.cpp
   src/terrain.cpp
   src/terrain_line_of_sight.cpp
+  src/terrain_mesh.cpp
   src/trajectory.cpp
   src/waypoint_path.cpp
 )

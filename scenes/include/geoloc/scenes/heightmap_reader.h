@@ -24,13 +24,22 @@ namespace geoloc::scenes {
 HeightSamples ReadHeightSamples(const std::string& path);
 
 // The scenario's heightmap grid, its file resolved against the scenario
-// file (ResolveScenarioPath), placed (PlaceHeightmap); no pads pressed.
+// file (ResolveScenarioPath), placed (PlaceHeightmap); no pads pressed. The
+// file is decoded once per process and version: its samples are kept by
+// resolved path, size and modification time (the last few files), so that
+// the scene mesh (BuildSceneMesh) and the scenario's terrain
+// (harness::ScenarioTerrain) of one run share one read.
 HeightGrid ReadHeightmap(const Scenario& scenario);
+
+// How many heightmap files this process has decoded for ReadHeightmap (and
+// so LoadTerrain): what the cache saves, for tests.
+long long HeightmapFilesDecoded();
 
 // The terrain the scenario's tags stand on, pads pressed (terrain.h):
 // reads the heightmap (the only kind that needs a file), checks the tags
 // on it (CheckTagsOnTerrain). Throws InputError naming the scenario file and
-// the field. A glTF ground gives a Terrain without heights.
+// the field. A glTF ground gives a Terrain without heights (its mesh is read
+// by renderer::LoadGltfTerrain, renderer/gltf_terrain.h).
 Terrain LoadTerrain(const Scenario& scenario);
 
 }  // namespace geoloc::scenes
