@@ -18,6 +18,11 @@ endfunction()
 
 geoloc_module_tests(geometry geoloc_geometry)
 geoloc_module_tests(estimator geoloc_estimator geoloc_random)
+# estimator/gimbal_noise_test.cpp checks the private ray model's gimbal
+# Jacobian (estimator/src/ray_model.h, which takes Ceres' Jet) against
+# finite differences.
+target_include_directories(geoloc_estimator_tests PRIVATE ${PROJECT_SOURCE_DIR}/estimator/src)
+target_link_libraries(geoloc_estimator_tests PRIVATE Ceres::ceres)
 # scenes/flight_paths_loader_test.cpp checks latitude/longitude waypoints against
 # GeographicLib's geodesic distances.
 # scenes/terrain_test.cpp writes heightmaps with GDAL's writers and reads them

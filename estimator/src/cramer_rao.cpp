@@ -33,8 +33,12 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
   if (std::string bad = noise.Check(); !bad.empty()) return Fail(Status::kInvalidInput, bad);
   const internal::Pose6 pose_var = internal::PoseVariances(noise);
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
+  // The gimbal's report noise may be 0 (exact angles): it is not a
+  // nuisance with an information of its own but a term of the image noise.
+  const Eigen::Vector2d mount_var = internal::MountVariances(noise);
   if (!(pose_var.minCoeff() > 0.0 && image_var.minCoeff() > 0.0)) {
-    return Fail(Status::kInvalidInput, "every sigma of the noise model must be > 0");
+    return Fail(Status::kInvalidInput,
+                "every sigma of the noise model but the gimbal's must be > 0");
   }
   if (points.empty()) return Fail(Status::kInvalidInput, "no points");
 
@@ -69,6 +73,12 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
     fl.d_theta = Eigen::MatrixXd::Zero(2 * m, P);
     fl.d_pose = Eigen::MatrixXd::Zero(2 * m, 6);
     fl.image_var = Eigen::VectorXd(2 * m);
+    // A gimbal frame: its reported angles' noise moves every point it sees.
+    const bool gimbal_noise = f.R_body_from_camera.has_value() && noise.HasGimbalNoise();
+    if (gimbal_noise) {
+      fl.d_mount = Eigen::MatrixXd::Zero(2 * m, 2);
+      fl.mount_var = mount_var;
+    }
     bool sees_goi = false;
     for (int i = 0; i < m; ++i) {
       const int j = f.points_seen[i];
@@ -91,6 +101,9 @@ CramerRaoBound ComputeCramerRaoBound(const std::vector<CrlbFrame>& frames,
       fl.d_theta.middleRows(2 * i, 2).noalias() = d_point * M[j];
       fl.d_pose.middleRows(2 * i, 2) = jac.d_pose;
       fl.image_var.segment(2 * i, 2) = image_var;
+      if (gimbal_noise) {
+        fl.d_mount.middleRows(2 * i, 2) = internal::MountJacobian(X, pose, R_camera_from_body);
+      }
       ++out.observations_used;
     }
     lin.push_back(std::move(fl));

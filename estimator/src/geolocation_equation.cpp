@@ -7,10 +7,12 @@ namespace geoloc::estimator {
 
 std::string MeasurementNoise::Check() const {
   const double s[] = {sigma_north_m, sigma_east_m,    sigma_down_m,   sigma_image_x,
-                      sigma_image_y, sigma_pitch_rad, sigma_roll_rad, sigma_yaw_rad};
+                      sigma_image_y, sigma_pitch_rad, sigma_roll_rad, sigma_yaw_rad,
+                      sigma_pan_rad, sigma_tilt_rad};
   const char* names[] = {"sigma_north_m", "sigma_east_m",    "sigma_down_m",   "sigma_image_x",
-                         "sigma_image_y", "sigma_pitch_rad", "sigma_roll_rad", "sigma_yaw_rad"};
-  for (int i = 0; i < 8; ++i) {
+                         "sigma_image_y", "sigma_pitch_rad", "sigma_roll_rad", "sigma_yaw_rad",
+                         "sigma_pan_rad", "sigma_tilt_rad"};
+  for (int i = 0; i < 10; ++i) {
     if (!std::isfinite(s[i]) || s[i] < 0.0) {
       return std::string("MeasurementNoise.") + names[i] + " must be finite and >= 0";
     }
@@ -23,6 +25,38 @@ Eigen::Matrix<double, 7, 7> MeasurementNoise::Q1() const {
   s << sigma_north_m, sigma_east_m, sigma_down_m, sigma_image_x, sigma_image_y, sigma_pitch_rad,
       sigma_roll_rad;
   return s.cwiseProduct(s).asDiagonal();
+}
+
+Eigen::Matrix2d MeasurementNoise::QGimbal() const {
+  return Eigen::Vector2d(sigma_pan_rad * sigma_pan_rad, sigma_tilt_rad * sigma_tilt_rad)
+      .asDiagonal();
+}
+
+namespace {
+// [v]x, the cross-product matrix: [v]x w = v x w.
+Eigen::Matrix3d Cross(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+}  // namespace
+
+GimbalMountDerivatives GimbalMountDerivativesOf(const Eigen::Matrix3d& R) {
+  // bearing.h: pan on the left about body down, tilt on the right about
+  // the camera's x axis, in the sense that lowers the optical axis.
+  GimbalMountDerivatives d;
+  d.d_pan = Cross(Eigen::Vector3d::UnitZ()) * R;
+  d.d_tilt = -R * Cross(Eigen::Vector3d::UnitX());
+  return d;
+}
+
+Eigen::Matrix3d PerturbGimbalMount(const Eigen::Matrix3d& R, double d_pan_rad, double d_tilt_rad) {
+  const double cp = std::cos(d_pan_rad), sp = std::sin(d_pan_rad);
+  const double ct = std::cos(d_tilt_rad), st = std::sin(d_tilt_rad);
+  Eigen::Matrix3d Rz, Rx_minus;
+  Rz << cp, -sp, 0.0, sp, cp, 0.0, 0.0, 0.0, 1.0;
+  Rx_minus << 1.0, 0.0, 0.0, 0.0, ct, st, 0.0, -st, ct;  // Rx(-d_tilt)
+  return Rz * R * Rx_minus;
 }
 
 std::string GeolocationEquationOptions::Check() const {
@@ -92,6 +126,14 @@ GeolocationLinearization LinearizeGeolocation(const Bearing& bearing,
   out.A.col(5) = through_ray(R.d_pitch * c);                    // theta
   out.A.col(6) = through_ray(R.d_roll * c);                     // phi
   out.B = through_ray(R.d_yaw * c);                             // psi
+  if (bearing.R_body_from_camera) {
+    // A gimbal bearing's mount is built from the reported pan and tilt:
+    // their noise moves the ray through dR/dpan and dR/dtilt (bearing.h).
+    const GimbalMountDerivatives dm = GimbalMountDerivativesOf(R_body_from_camera);
+    const Eigen::Vector3d ray_in_camera(bearing.xy_image.x(), bearing.xy_image.y(), 1.0);
+    out.G.col(0) = through_ray(R.R * (dm.d_pan * ray_in_camera));   // pan
+    out.G.col(1) = through_ray(R.R * (dm.d_tilt * ray_in_camera));  // tilt
+  }
   return out;
 }
 

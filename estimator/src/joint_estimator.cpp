@@ -38,6 +38,9 @@ struct GoiReprojection {
   internal::Pose6 pose;  // measured, yaw uncorrected
   Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   Eigen::Matrix3d R_camera_from_body;
+  // A gimbal bearing whose reported angles are noisy (TakesGimbalNoise):
+  // S_k takes their J_a Sigma_a J_a^T (ray_model.h).
+  bool gimbal_noise = false;
 
   template <typename T>
   bool operator()(const T* g, const T* yaw_bias, T* r) const {
@@ -79,6 +82,14 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       internal::PoseVariances(noise).cwiseMax(internal::Pose6::Constant(1e-20));
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
   const internal::Pose6 raw_pose_var = internal::PoseVariances(noise);
+  const Eigen::Vector2d mount_var = internal::MountVariances(noise);
+  // S_k of a bearing at (X, eta) through the mount R_camera_from_body.
+  auto residual_covariance = [&](const GoiReprojection& f, const internal::ProjectionJacobian& jac,
+                                 const Eigen::Vector3d& X, const internal::Pose6& eta,
+                                 const Eigen::Matrix3d& R_camera_from_body) {
+    return internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor, X, eta,
+                                        R_camera_from_body, f.gimbal_noise ? &mount_var : nullptr);
+  };
 
   double g[3] = {initial.goi_ne_m.x(), initial.goi_ne_m.y(), initial.goi_down_m()};
   double yaw_bias = initial.yaw_bias_rad;
@@ -101,8 +112,8 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       ++out.bearings_rejected;
       continue;
     }
-    auto* f =
-        new GoiReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_camera_from_body};
+    auto* f = new GoiReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_camera_from_body,
+                                  TakesGimbalNoise(b, noise)};
     functors.push_back(f);
     used.push_back(&b);
     ceres::LossFunction* loss = options.robust_loss_scale > 0.0
@@ -141,8 +152,8 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       const internal::ProjectionJacobian jac =
           internal::LinearizeProjection(gv, q, f->R_camera_from_body, 1e-6);
       if (jac.ok) {
-        f->W = internal::SqrtInformation(
-            internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
+        f->W =
+            internal::SqrtInformation(residual_covariance(*f, jac, gv, q, f->R_camera_from_body));
       }
     }
     ceres::Solver::Summary summary;
@@ -192,6 +203,9 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
   // S_k and pi are evaluated at the noisy measured pose. Its mean is
   // evaluated at the estimate (theta^, the ML-smoothed poses as the truth)
   // with the sigma points eta^ +- sigma_i e_i, and theta^ -= P * mean score.
+  // A gimbal bearing with report noise has its angles smoothed and sigma
+  // pointed the same way, a^ +- sigma_a e_i (the mount at a^ + d is
+  // PerturbGimbalMount's, bearing.h).
   if (options.second_order_bias_correction) {
     const Eigen::Vector3d g0(g[0], g[1], g[2]);
     Eigen::Vector4d score = Eigen::Vector4d::Zero();
@@ -201,26 +215,47 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       const internal::ProjectionJacobian jac =
           internal::LinearizeProjection(g0, q, f->R_camera_from_body, 1e-9);
       if (!jac.ok) continue;
-      const Eigen::Matrix2d S =
-          internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
+      const Eigen::Matrix2d S = residual_covariance(*f, jac, g0, q, f->R_camera_from_body);
       const internal::Pose6 truth =
           q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(f->z - jac.xy));
+      // The mount at the smoothed angles, and at the angles d off them.
+      Eigen::Vector2d mount_truth = Eigen::Vector2d::Zero();  // a^ - a~
+      if (f->gimbal_noise) {
+        mount_truth = mount_var.asDiagonal() *
+                      (internal::MountJacobian(g0, q, f->R_camera_from_body).transpose() *
+                       S.ldlt().solve(f->z - jac.xy));
+      }
+      auto mount_at = [&](const Eigen::Vector2d& d) -> Eigen::Matrix3d {
+        if (!f->gimbal_noise) return f->R_camera_from_body;
+        return PerturbGimbalMount(f->R_camera_from_body.transpose(), d(0), d(1)).transpose();
+      };
+      const Eigen::Matrix3d R_truth = mount_at(mount_truth);
       const internal::ProjectionJacobian at_truth =
-          internal::LinearizeProjection(g0, truth, f->R_camera_from_body, 1e-9);
+          internal::LinearizeProjection(g0, truth, R_truth, 1e-9);
       if (!at_truth.ok) continue;
+      auto add_score = [&](const internal::Pose6& measured, const Eigen::Matrix3d& R_measured) {
+        const internal::ProjectionJacobian j =
+            internal::LinearizeProjection(g0, measured, R_measured, 1e-9);
+        if (!j.ok) return;
+        Eigen::Matrix<double, 2, 4> H;
+        H << j.d_point, -j.d_pose.col(internal::kYawIndex);
+        const Eigen::Matrix2d Sm = residual_covariance(*f, j, g0, measured, R_measured);
+        score += 0.5 * H.transpose() * Sm.ldlt().solve(at_truth.xy - j.xy);
+      };
       for (int i = 0; i < 6; ++i) {
         if (!(raw_pose_var(i) > 0.0)) continue;
         for (double sign : {-1.0, 1.0}) {
           internal::Pose6 measured = truth;
           measured(i) += sign * std::sqrt(raw_pose_var(i));
-          const internal::ProjectionJacobian j =
-              internal::LinearizeProjection(g0, measured, f->R_camera_from_body, 1e-9);
-          if (!j.ok) continue;
-          Eigen::Matrix<double, 2, 4> H;
-          H << j.d_point, -j.d_pose.col(internal::kYawIndex);
-          const Eigen::Matrix2d Sm =
-              internal::ResidualCovariance(j, pose_var, image_var, options.covariance_floor);
-          score += 0.5 * H.transpose() * Sm.ldlt().solve(at_truth.xy - j.xy);
+          add_score(measured, R_truth);
+        }
+      }
+      for (int i = 0; i < 2 && f->gimbal_noise; ++i) {
+        if (!(mount_var(i) > 0.0)) continue;
+        for (double sign : {-1.0, 1.0}) {
+          Eigen::Vector2d d = mount_truth;
+          d(i) += sign * std::sqrt(mount_var(i));
+          add_score(truth, mount_at(d));
         }
       }
     }
@@ -246,8 +281,7 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
       return Fail(out, Status::kNoConvergence,
                   "the GOI estimate ended behind a camera; check the initialisation");
     }
-    const Eigen::Matrix2d S =
-        internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
+    const Eigen::Matrix2d S = residual_covariance(*f, jac, gv, q, f->R_camera_from_body);
     const Eigen::Vector2d r = f->z - jac.xy;
     const internal::Pose6 smoothed =
         q + pose_var.asDiagonal() * (jac.d_pose.transpose() * S.ldlt().solve(r));
@@ -257,6 +291,10 @@ JointEstimate EstimateJoint(const std::vector<Bearing>& bearings,
     fl.d_theta << jac.d_point, -jac.d_pose.col(internal::kYawIndex);
     fl.d_pose = jac.d_pose;
     fl.image_var = image_var + Eigen::Vector2d::Constant(options.covariance_floor);
+    if (f->gimbal_noise) {
+      fl.d_mount = internal::MountJacobian(gv, q, f->R_camera_from_body);
+      fl.mount_var = mount_var;
+    }
     frames.push_back(std::move(fl));
   }
   const internal::FullModel model = internal::BuildFullModel(frames, pose_var, 3);

@@ -50,6 +50,50 @@ Eigen::Matrix2d ResidualCovariance(const ProjectionJacobian& jac, const Pose6& p
   return S;
 }
 
+Eigen::Vector2d MountVariances(const MeasurementNoise& n) {
+  return {n.sigma_pan_rad * n.sigma_pan_rad, n.sigma_tilt_rad * n.sigma_tilt_rad};
+}
+
+Eigen::Matrix2d MountJacobian(const Eigen::Vector3d& point, const Pose6& pose,
+                              const Eigen::Matrix3d& R_camera_from_body) {
+  using Jet = ceres::Jet<double, 2>;
+  double v[3];
+  BodyVector(point.data(), pose.data(), v);
+  const Jet a(0.0, 0), b(0.0, 1);  // the pan and tilt perturbations, at 0
+  // Rz(-a) v, then R_camera_from_body, then Rx(b) (ray_model.h).
+  const Jet u0 = cos(a) * v[0] + sin(a) * v[1];
+  const Jet u1 = -sin(a) * v[0] + cos(a) * v[1];
+  const Jet u2(v[2]);
+  const Eigen::Matrix3d& R = R_camera_from_body;
+  const Jet w0 = R(0, 0) * u0 + R(0, 1) * u1 + R(0, 2) * u2;
+  const Jet w1 = R(1, 0) * u0 + R(1, 1) * u1 + R(1, 2) * u2;
+  const Jet w2 = R(2, 0) * u0 + R(2, 1) * u1 + R(2, 2) * u2;
+  const Jet c0 = w0;
+  const Jet c1 = cos(b) * w1 - sin(b) * w2;
+  const Jet c2 = sin(b) * w1 + cos(b) * w2;
+  Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+  if (!(c2.a > 0.0)) return J;
+  const Jet x = c0 / c2, y = c1 / c2;
+  J.row(0) = x.v.transpose();
+  J.row(1) = y.v.transpose();
+  return J;
+}
+
+Eigen::Matrix2d WithMountNoise(const Eigen::Matrix2d& S, const Eigen::Matrix2d& d_mount,
+                               const Eigen::Vector2d& mount_var) {
+  return S + d_mount * mount_var.asDiagonal() * d_mount.transpose();
+}
+
+Eigen::Matrix2d ResidualCovariance(const ProjectionJacobian& jac, const Pose6& pose_var,
+                                   const Eigen::Vector2d& image_var, double floor,
+                                   const Eigen::Vector3d& point, const Pose6& pose,
+                                   const Eigen::Matrix3d& R_camera_from_body,
+                                   const Eigen::Vector2d* mount_var) {
+  const Eigen::Matrix2d S = ResidualCovariance(jac, pose_var, image_var, floor);
+  if (!mount_var) return S;
+  return WithMountNoise(S, MountJacobian(point, pose, R_camera_from_body), *mount_var);
+}
+
 Eigen::Matrix2d SqrtInformation(const Eigen::Matrix2d& S) {
   // S = L L^T  =>  S^-1 = L^-T L^-1, so W = L^-1 (lower) gives W^T W = S^-1.
   const Eigen::Matrix2d L = S.llt().matrixL();
@@ -70,12 +114,26 @@ FullModel BuildFullModel(const std::vector<FrameLinearization>& frames, const Po
   m.B_Dinv.reserve(frames.size());
   m.D_inv.reserve(frames.size());
   for (const FrameLinearization& f : frames) {
-    const Eigen::VectorXd w_z = f.image_var.cwiseInverse();
-    Eigen::MatrixXd A = f.d_theta.transpose() * w_z.asDiagonal() * f.d_theta;
+    Eigen::MatrixXd A, B;
+    Eigen::Matrix<double, 6, 6> D;
+    if (f.d_mount.size() == 0) {
+      const Eigen::VectorXd w_z = f.image_var.cwiseInverse();
+      A = f.d_theta.transpose() * w_z.asDiagonal() * f.d_theta;
+      B = f.d_theta.transpose() * w_z.asDiagonal() * f.d_pose;
+      D = f.d_pose.transpose() * w_z.asDiagonal() * f.d_pose;
+    } else {
+      // The gimbal angles eliminated first (ray_model.h): W_z the inverse
+      // of Sigma_z + M Sigma_a M^T.
+      Eigen::MatrixXd S_z = f.d_mount * f.mount_var.asDiagonal() * f.d_mount.transpose();
+      S_z.diagonal() += f.image_var;
+      const Eigen::MatrixXd W_z =
+          S_z.ldlt().solve(Eigen::MatrixXd::Identity(S_z.rows(), S_z.cols()));
+      A = f.d_theta.transpose() * W_z * f.d_theta;
+      B = f.d_theta.transpose() * W_z * f.d_pose;
+      D = f.d_pose.transpose() * W_z * f.d_pose;
+    }
     A(yaw_bias_index, yaw_bias_index) += w_eta(kYawIndex);
-    Eigen::MatrixXd B = f.d_theta.transpose() * w_z.asDiagonal() * f.d_pose;
     B(yaw_bias_index, kYawIndex) += w_eta(kYawIndex);
-    Eigen::Matrix<double, 6, 6> D = f.d_pose.transpose() * w_z.asDiagonal() * f.d_pose;
     D.diagonal() += w_eta;
     const Eigen::Matrix<double, 6, 6> D_inv =
         D.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());

@@ -9,6 +9,10 @@
 //   z_k = pi(X, eta_k) + n_z,                    n_z ~ N(0, Sigma_z)
 // with pi the pinhole projection of eq (1)'s ray, read backwards:
 //   c = R_body_from_camera^T C_b^n(eta)^T (X - p_v),  pi = (c_x / c_z, c_y / c_z).
+// A gimbal bearing's R_body_from_camera is built from reported pan and
+// tilt a~_k = a_k + n_a, n_a ~ N(0, diag(sigma_pan^2, sigma_tilt^2)): a
+// third nuisance whose Jacobian J_a = d pi / d a (MountJacobian) adds
+// J_a Sigma_a J_a^T to the residual's covariance.
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
@@ -28,11 +32,10 @@ Pose6 PoseOf(const NavMeasurement& nav, double yaw_bias_rad);
 Pose6 PoseVariances(const MeasurementNoise& noise);
 Eigen::Vector2d ImageVariances(const MeasurementNoise& noise);
 
-// pi(X, eta) for any scalar type (double or ceres::Jet). Returns false when X
-// is not in front of the camera (c_z <= min_depth).
+// C_b^n(eta)^T (X - p_v): the point's direction in the body frame, for any
+// scalar type (double or ceres::Jet).
 template <typename T>
-bool ProjectPoint(const T* point, const T* pose, const Eigen::Matrix3d& R_camera_from_body,
-                  double min_depth, T* xy) {
+void BodyVector(const T* point, const T* pose, T* v) {
   using std::cos;
   using std::sin;
   const T dn = point[0] - pose[0], de = point[1] - pose[1], dd = point[2] - pose[2];
@@ -42,11 +45,22 @@ bool ProjectPoint(const T* point, const T* pose, const Eigen::Matrix3d& R_camera
   const T cp = cos(pose[4]), sp = sin(pose[4]);
   const T x2 = cp * x1 - sp * z1, z2 = sp * x1 + cp * z1;
   const T cr = cos(pose[5]), sr = sin(pose[5]);
-  const T y3 = cr * y1 + sr * z2, z3 = -sr * y1 + cr * z2;
+  v[0] = x2;
+  v[1] = cr * y1 + sr * z2;
+  v[2] = -sr * y1 + cr * z2;
+}
+
+// pi(X, eta) for any scalar type (double or ceres::Jet). Returns false when X
+// is not in front of the camera (c_z <= min_depth).
+template <typename T>
+bool ProjectPoint(const T* point, const T* pose, const Eigen::Matrix3d& R_camera_from_body,
+                  double min_depth, T* xy) {
+  T v[3];
+  BodyVector(point, pose, v);
   const Eigen::Matrix3d& R = R_camera_from_body;
-  const T cx = R(0, 0) * x2 + R(0, 1) * y3 + R(0, 2) * z3;
-  const T cyc = R(1, 0) * x2 + R(1, 1) * y3 + R(1, 2) * z3;
-  const T cz = R(2, 0) * x2 + R(2, 1) * y3 + R(2, 2) * z3;
+  const T cx = R(0, 0) * v[0] + R(0, 1) * v[1] + R(0, 2) * v[2];
+  const T cyc = R(1, 0) * v[0] + R(1, 1) * v[1] + R(1, 2) * v[2];
+  const T cz = R(2, 0) * v[0] + R(2, 1) * v[1] + R(2, 2) * v[2];
   if (!(cz > T(min_depth))) return false;
   xy[0] = cx / cz;
   xy[1] = cyc / cz;
@@ -69,6 +83,32 @@ ProjectionJacobian LinearizeProjection(const Eigen::Vector3d& point, const Pose6
 Eigen::Matrix2d ResidualCovariance(const ProjectionJacobian& jac, const Pose6& pose_var,
                                    const Eigen::Vector2d& image_var, double floor);
 
+// ResidualCovariance at (point, pose) through R_camera_from_body, plus, for
+// a gimbal bearing with report noise (`mount_var` not null), J_a Sigma_a
+// J_a^T (MountJacobian, WithMountNoise).
+Eigen::Matrix2d ResidualCovariance(const ProjectionJacobian& jac, const Pose6& pose_var,
+                                   const Eigen::Vector2d& image_var, double floor,
+                                   const Eigen::Vector3d& point, const Pose6& pose,
+                                   const Eigen::Matrix3d& R_camera_from_body,
+                                   const Eigen::Vector2d* mount_var);
+
+// diag(Sigma_a): the variances of a gimbal's reported [pan, tilt], rad^2.
+Eigen::Vector2d MountVariances(const MeasurementNoise& noise);
+
+// J_a = d pi / d[pan, tilt] at (X, eta) for a gimbal mount R_camera_from_body
+// (the transpose of R_body_from_camera), by automatic differentiation of
+// the exact perturbation of bearing.h: the mount at pan + a, tilt + b is
+// Rz(a) R_body_from_camera Rx(-b), so the camera-frame direction is
+//   c(a, b) = Rx(b) R_camera_from_body Rz(-a) C_b^n^T (X - p_v).
+// Zero when X is not in front of the camera.
+Eigen::Matrix2d MountJacobian(const Eigen::Vector3d& point, const Pose6& pose,
+                              const Eigen::Matrix3d& R_camera_from_body);
+
+// S + J_a Sigma_a J_a^T: a gimbal bearing's residual covariance with the
+// reported angles' noise marginalised as the pose's is.
+Eigen::Matrix2d WithMountNoise(const Eigen::Matrix2d& S, const Eigen::Matrix2d& d_mount,
+                               const Eigen::Vector2d& mount_var);
+
 // Upper-triangular W with W^T W = S^-1 (whitening of a 2-D residual).
 Eigen::Matrix2d SqrtInformation(const Eigen::Matrix2d& S);
 
@@ -78,6 +118,10 @@ struct FrameLinearization {
   Eigen::MatrixXd d_theta;    // 2m x P: d pi / d theta at the linearisation point
   Eigen::MatrixXd d_pose;     // 2m x 6: d pi / d eta_k
   Eigen::VectorXd image_var;  // 2m: diag(Sigma_z)
+  // A gimbal frame whose reported angles are noisy: 2m x 2, d pi / d[pan,
+  // tilt] (MountJacobian), and their variances. Empty: no mount noise.
+  Eigen::MatrixXd d_mount;
+  Eigen::Vector2d mount_var = Eigen::Vector2d::Zero();
 };
 
 // Fisher information of the full model with the nuisance poses eliminated
@@ -87,7 +131,11 @@ struct FrameLinearization {
 //   B_k = Z_k^T W_z Pi_k + w_yaw e_dpsi e_yaw^T          (P x 6)
 //   D_k = W_eta + Pi_k^T W_z Pi_k                         (6 x 6)
 //   J   = sum_k A_k - B_k D_k^-1 B_k^T
-// which equals sum_k H_k^T S_k^-1 H_k of the marginal residual.
+// which equals sum_k H_k^T S_k^-1 H_k of the marginal residual. A frame
+// with mount noise has the angles eliminated first, exactly in the linear
+// model: its image noise is Sigma_z + M_k Sigma_a M_k^T (M_k = d_mount, a
+// full 2m x 2m block: the frame's points share the angles) and W_z its
+// inverse; the angles are seen by nothing else.
 struct FullModel {
   Eigen::MatrixXd reduced_information;             // J, P x P
   std::vector<Eigen::MatrixXd> B_Dinv;             // B_k D_k^-1, P x 6

@@ -52,6 +52,7 @@ struct TargetReprojection {
   internal::Pose6 pose;  // measured, yaw corrected by delta psi hat
   Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   Eigen::Matrix3d R_camera_from_body;
+  bool gimbal_noise = false;  // a gimbal bearing with noisy reported angles (ray_model.h)
 
   template <typename T>
   bool operator()(const T* t, T* r) const {
@@ -107,6 +108,15 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
   const bool free_down = options.altitude == TargetAltitudeMode::kFree;
   const internal::Pose6 pose_var = internal::PoseVariances(noise);
   const Eigen::Vector2d image_var = internal::ImageVariances(noise);
+  const Eigen::Vector2d mount_var = internal::MountVariances(noise);
+  // S_k at the target t: the pose noise's, and a gimbal bearing's report noise.
+  auto residual_covariance = [&](const TargetReprojection& f,
+                                 const internal::ProjectionJacobian& jac,
+                                 const Eigen::Vector3d& t) {
+    return internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor, t,
+                                        f.pose, f.R_camera_from_body,
+                                        f.gimbal_noise ? &mount_var : nullptr);
+  };
 
   // Start: the per-coordinate median of the single shots (eq (17)).
   std::vector<double> north, east;
@@ -140,8 +150,8 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
       ++out.bearings_rejected;
       continue;
     }
-    auto* f =
-        new TargetReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(), R_camera_from_body};
+    auto* f = new TargetReprojection{b.xy_image, pose, Eigen::Matrix2d::Identity(),
+                                     R_camera_from_body, TakesGimbalNoise(b, noise)};
     functors.push_back(f);
     out.used_index.push_back(static_cast<int>(i));
     ids.push_back(problem.AddResidualBlock(
@@ -168,10 +178,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     for (TargetReprojection* f : functors) {
       const internal::ProjectionJacobian jac =
           internal::LinearizeProjection(tv, f->pose, f->R_camera_from_body, 1e-6);
-      if (jac.ok) {
-        f->W = internal::SqrtInformation(
-            internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor));
-      }
+      if (jac.ok) f->W = internal::SqrtInformation(residual_covariance(*f, jac, tv));
     }
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
@@ -196,8 +203,7 @@ FusedTarget FuseTarget(const std::vector<Bearing>& target_bearings,
     const internal::ProjectionJacobian jac =
         internal::LinearizeProjection(tv, f->pose, f->R_camera_from_body, 1e-9);
     if (!jac.ok) return fail(Status::kNoConvergence, "the target ended behind a camera");
-    const Eigen::Matrix2d S =
-        internal::ResidualCovariance(jac, pose_var, image_var, options.covariance_floor);
+    const Eigen::Matrix2d S = residual_covariance(*f, jac, tv);
     const Eigen::Matrix2d S_inv = S.inverse();
     const Eigen::Vector2d r = f->z - jac.xy;
     double w = 1.0;

@@ -39,6 +39,7 @@ WlsStep SolveOnce(const std::vector<Bearing>& bearings, const Eigen::Matrix3d& R
   WlsStep out;
   const Eigen::Matrix<double, 7, 7> Q1 = noise.Q1();
   const double Q2 = noise.Q2();
+  const Eigen::Matrix2d Qg = noise.QGimbal();
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (const Bearing& b : bearings) {
@@ -49,8 +50,12 @@ WlsStep SolveOnce(const std::vector<Bearing>& bearings, const Eigen::Matrix3d& R
       continue;
     }
     ++out.used;
-    // Equation-error covariance A_k Q1 A_k^T + B_k Q2 B_k^T (after eq (8)).
+    // Equation-error covariance A_k Q1 A_k^T + B_k Q2 B_k^T (after eq (8)),
+    // and for a gimbal bearing G_k Q_g G_k^T: its mount is built from
+    // reported pan and tilt whose noise W of eq (8) carries too. Each
+    // bearing has its own mount, so G_k is per bearing.
     Eigen::Matrix2d cov = lin.A * Q1 * lin.A.transpose() + Q2 * lin.B * lin.B.transpose();
+    if (TakesGimbalNoise(b, noise)) cov += lin.G * Qg * lin.G.transpose();
     cov += options.covariance_floor_m2 * Eigen::Matrix2d::Identity();
     const Eigen::Matrix2d W = cov.inverse();
     Eigen::Matrix<double, 2, 3> H;  // [I_2, B_k]

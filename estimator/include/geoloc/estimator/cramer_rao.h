@@ -10,6 +10,10 @@
 //   and each point X_j it sees, as normalised image coordinates
 //     z_kj = pi(X_j, eta_k) + n_z,  n_z ~ N(0, diag(sigma_image_x^2, sigma_image_y^2)),
 //   pi the pinhole projection through R_body_from_camera (eq (1) read backwards).
+//   A frame with its own (gimbal) mount, built from reported pan and tilt
+//   with white noise (MeasurementNoise::sigma_pan_rad, sigma_tilt_rad), has
+//   that noise too: z_kj = pi(X_j, eta_k, a_k) + n_z, a~_k = a_k + n_a,
+//   eliminated with eta_k (a frame's points share it; ray_model.h).
 //
 // The parameters are theta = [X_0 (GOI, 3-D), X_1.. (targets, 3-D or 2-D
 // with the GOI's down coordinate, Sec. IV's assumption), delta psi] and the
@@ -48,7 +52,9 @@ struct CrlbPoint {
 struct CrlbFrame {
   NavMeasurement true_nav;       // the TRUE pose (yaw without the bias)
   std::vector<int> points_seen;  // indices into the points; each an image measurement
-  // The TRUE mount of this frame (a gimbal); unset = the fixed mount argument.
+  // The TRUE mount of this frame (a gimbal); unset = the fixed mount
+  // argument. A frame that has one takes the gimbal report noise of the
+  // noise model.
   std::optional<Eigen::Matrix3d> R_body_from_camera;
 };
 
@@ -79,7 +85,8 @@ struct CramerRaoBound {
 };
 
 // The bound for `points` (point 0 is the GOI) seen from `frames`. Needs
-// every sigma of `noise` > 0 (a zero sigma makes the information infinite).
+// every sigma of `noise` > 0 (a zero sigma makes the information infinite)
+// but the gimbal's, which may be 0 (the reported angles exact).
 // Fails with kInvalidInput (bad input, a point behind a camera) or
 // kSingularNormalMatrix (J not invertible: the geometry does not determine
 // theta, e.g. a single view of a 3-D point).

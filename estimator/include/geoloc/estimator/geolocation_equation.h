@@ -29,6 +29,10 @@ struct GeolocationLinearization {
   // x_f, y_f = normalised image coordinates).
   Eigen::Matrix<double, 2, 7> A = Eigen::Matrix<double, 2, 7>::Zero();
   Eigen::Vector2d B = Eigen::Vector2d::Zero();  // eq (7) B_k = dF/dpsi, metres/radian
+  // dF/d[pan, tilt] of a bearing that carries its own (gimbal) mount,
+  // metres/radian: eq (7)'s linearisation in the reported gimbal angles,
+  // which y_1 does not hold. Zero for the fixed mount.
+  Eigen::Matrix2d G = Eigen::Matrix2d::Zero();
 };
 
 // Evaluates eq (1) for a GOI at down coordinate `goi_down_m`, with the yaw

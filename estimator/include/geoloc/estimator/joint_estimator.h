@@ -12,13 +12,16 @@
 // with covariance
 //   S_k = Sigma_z + J_k Sigma_eta J_k^T,   J_k = d pi / d eta at the measured pose
 // (the 5 deg yaw, pitch and roll noise dominate S_k; the pixel noise is a
-// small part). The estimate minimises sum_k r_k^T S_k^-1 r_k, the negative
-// log-likelihood of the linearised model, with Ceres Solver (automatic
-// derivatives, dense normal Cholesky on the 4 unknowns); S_k is held fixed
-// in a solve and re-evaluated at the new estimate between solves
-// (`weight_updates`), the usual iteratively reweighted form of the Gaussian
-// ML whose S depends on the unknowns. The GOI's altitude needs no stereo
-// pair: the rays' convergence determines it, and the paper's h follows.
+// small part), and for a gimbal bearing with report noise
+// + J_a Sigma_a J_a^T, J_a = d pi / d[pan, tilt] at the reported angles
+// (docs/conventions.md, "Gimbal: pan and tilt"). The estimate minimises
+// sum_k r_k^T S_k^-1 r_k, the negative log-likelihood of the linearised
+// model, with Ceres Solver (automatic derivatives, dense normal Cholesky on
+// the 4 unknowns); S_k is held fixed in a solve and re-evaluated at the new
+// estimate between solves (`weight_updates`), the usual iteratively
+// reweighted form of the Gaussian ML whose S depends on the unknowns. The
+// GOI's altitude needs no stereo pair: the rays' convergence determines it,
+// and the paper's h follows.
 // A second-order bias correction follows the solve
 // (`second_order_bias_correction`).
 //

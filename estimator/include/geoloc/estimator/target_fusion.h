@@ -6,7 +6,8 @@
 //
 // Residual of target bearing k (the model of joint_estimator.h):
 //   r_k(t) = z_k - pi(t; p~_k, psi~_k - dpsi^, theta~_k, phi~_k),
-//   S_k = Sigma_z + J_k Sigma_eta J_k^T  (at the current estimate),
+//   S_k = Sigma_z + J_k Sigma_eta J_k^T  (at the current estimate;
+//         + J_a Sigma_a J_a^T for a gimbal bearing with report noise),
 // minimised as sum_k rho(|W_k r_k|^2) (W_k^T W_k = S_k^-1, rho Huber or
 // Cauchy with its scale in sigma units of the whitened residual) by Ceres.
 // The target's down is the GOI's (Sec. IV: "the GOI's altitude can be
