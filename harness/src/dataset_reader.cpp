@@ -499,6 +499,7 @@ scenes::Scenario ScenarioView(const Dataset& d) {
   s.camera.depression_deg = m.depression_deg;
   s.camera.azimuth_deg = m.azimuth_deg;
   s.camera.roll_deg = m.roll_deg;
+  s.camera.gimbal.report = m.gimbal_report;  // only its sigmas: what the estimators weight with
   s.camera.intrinsics = d.camera.intrinsics;
   if (d.frames.size() >= 2) {
     s.camera.frame_rate_hz =

@@ -177,8 +177,12 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
   os << "sensors: {sigma_horizontal_m: " << Exact(n.sigma_horizontal_m)
      << ", sigma_baro_m: " << Exact(n.sigma_baro_m) << ", sigma_yaw_deg: " << Exact(n.sigma_yaw_deg)
      << ", sigma_pitch_deg: " << Exact(n.sigma_pitch_deg)
-     << ", sigma_roll_deg: " << Exact(n.sigma_roll_deg) << ", sigma_px: " << Exact(n.sigma_px)
-     << "}\n";
+     << ", sigma_roll_deg: " << Exact(n.sigma_roll_deg) << ", sigma_px: " << Exact(n.sigma_px);
+  if (s.camera.mount == scenes::CameraMountKind::kGimbal) {
+    os << ", sigma_pan_deg: " << Exact(s.camera.gimbal.report.sigma_pan_deg)
+       << ", sigma_tilt_deg: " << Exact(s.camera.gimbal.report.sigma_tilt_deg);
+  }
+  os << "}\n";
   const scenes::EstimatorSpec& e = s.estimator;
   os << "estimator:\n"
      << "  linearization: "

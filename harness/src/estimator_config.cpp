@@ -21,14 +21,27 @@ estimator::MeasurementNoise NoiseOf(const scenes::SensorSpec& sensors,
   n.sigma_yaw_rad = geometry::DegToRad(sensors.sigma_yaw_deg);
   return n;
 }
+
+// A gimbal's reported pan and tilt noise; a fixed mount reports no angles.
+void SetGimbalNoise(const scenes::Scenario& s, const scenes::GimbalReportSpec& report,
+                    estimator::MeasurementNoise* n) {
+  if (s.camera.mount != scenes::CameraMountKind::kGimbal) return;
+  n->sigma_pan_rad = DegToRad(report.sigma_pan_deg);
+  n->sigma_tilt_rad = DegToRad(report.sigma_tilt_deg);
+}
 }  // namespace
 
 estimator::MeasurementNoise NoiseModelFor(const scenes::Scenario& s) {
-  return NoiseOf(s.estimator.noise_model.Applied(s.sensors), s.camera.intrinsics);
+  estimator::MeasurementNoise n =
+      NoiseOf(s.estimator.noise_model.Applied(s.sensors), s.camera.intrinsics);
+  SetGimbalNoise(s, s.estimator.noise_model.AppliedToReport(s.camera.gimbal.report), &n);
+  return n;
 }
 
 estimator::MeasurementNoise TrueNoiseModelFor(const scenes::Scenario& s) {
-  return NoiseOf(s.sensors, s.camera.intrinsics);
+  estimator::MeasurementNoise n = NoiseOf(s.sensors, s.camera.intrinsics);
+  SetGimbalNoise(s, s.camera.gimbal.report, &n);
+  return n;
 }
 
 namespace {

@@ -58,8 +58,9 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
     c.true_nav.time_s = f.time_s;
     c.true_nav.p_in_nav = f.truth.p_in_nav;
     c.true_nav.attitude = scenes::AttitudeOf(f.truth);
-    // A gimbal's true mount of the frame; the bound takes its reported
-    // angles as exact (docs/conventions.md, "Gimbal: pan and tilt": its noise is not modelled).
+    // A gimbal's true mount of the frame; the bound takes its report noise
+    // (TrueNoiseModelFor's sigma_pan_rad, sigma_tilt_rad) about it
+    // (docs/conventions.md, "Gimbal: pan and tilt").
     if (f.gimbal_truth) c.R_body_from_camera = scenes::BodyFromGimbal(*f.gimbal_truth);
     if (f.goi.in_view) {
       c.points_seen.push_back(0);

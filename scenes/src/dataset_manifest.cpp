@@ -229,8 +229,9 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
   if (!std::isfinite(m.shot_time_s)) top.Fail("shot_time_s", "shot_time_s must be finite");
 
   if (top.Has("sensors")) {
-    const Block s = top.Child("sensors", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg",
-                                          "sigma_pitch_deg", "sigma_roll_deg", "sigma_px"});
+    const Block s = top.Child(
+        "sensors", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg", "sigma_pitch_deg",
+                    "sigma_roll_deg", "sigma_px", "sigma_pan_deg", "sigma_tilt_deg"});
     const std::pair<const char*, double*> sigmas[] = {
         {"sigma_horizontal_m", &m.sensors.sigma_horizontal_m},
         {"sigma_baro_m", &m.sensors.sigma_baro_m},
@@ -241,6 +242,21 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
     for (const auto& [key, value] : sigmas) {
       s.Double(key, value);
       Range(s, key, *value, 0, 1e6, false, "");
+    }
+    // A gimbal's reported angles' noise (docs/conventions.md, "Gimbal"):
+    // only a gimbal's frames have reported angles.
+    const std::pair<const char*, double*> gimbal_sigmas[] = {
+        {"sigma_pan_deg", &m.gimbal_report.sigma_pan_deg},
+        {"sigma_tilt_deg", &m.gimbal_report.sigma_tilt_deg}};
+    for (const auto& [key, value] : gimbal_sigmas) {
+      if (!s.Has(key)) continue;
+      if (m.mount != CameraMountKind::kGimbal) {
+        s.Fail(key, s.PathOf(key) +
+                        " is the noise of a gimbal's reported angle, but camera.mount is not "
+                        "gimbal; remove it or set camera.mount: gimbal");
+      }
+      s.Double(key, value);
+      Range(s, key, *value, 0, 30, false, "deg");
     }
   }
 

@@ -296,6 +296,10 @@ std::string EstimatorSpec::Check() const {
                   noise_model.sigma_pitch_deg.value_or(0.0)),
       NonNegative("estimator.noise_model.sigma_roll_deg", noise_model.sigma_roll_deg.value_or(0.0)),
       NonNegative("estimator.noise_model.sigma_px", noise_model.sigma_px.value_or(0.0)),
+      InRange("estimator.noise_model.sigma_pan_deg", noise_model.sigma_pan_deg.value_or(0.0), 0.0,
+              30.0),
+      InRange("estimator.noise_model.sigma_tilt_deg", noise_model.sigma_tilt_deg.value_or(0.0), 0.0,
+              30.0),
   });
 }
 
@@ -431,6 +435,19 @@ std::string Scenario::Check() const {
 
   p = estimator.Check();
   if (!p.empty()) return p;
+  // A gimbal's report noise means nothing for a fixed mount, whose bearings
+  // have no angles; say so rather than ignore it.
+  if (camera.mount != CameraMountKind::kGimbal) {
+    for (const auto& [key, value] :
+         {std::pair{"sigma_pan_deg", estimator.noise_model.sigma_pan_deg},
+          std::pair{"sigma_tilt_deg", estimator.noise_model.sigma_tilt_deg}}) {
+      if (value) {
+        return std::string("estimator.noise_model.") + key +
+               " is the noise of a gimbal's reported angle, but camera.mount is not gimbal (a "
+               "fixed mount reports no angles); remove it or set camera.mount: gimbal";
+      }
+    }
+  }
   p = detector.Check();
   if (!p.empty()) return p;
   p = CheckWorld(*this);

@@ -366,8 +366,9 @@ void ReadEstimatorBlock(const Block& b, EstimatorSpec* out) {
   b.Double("terrain_height_error_m", &e.terrain_height_error_m);
   b.NameList("methods", EstimatorSpec::AllMethods(), &e.methods);
   if (b.Has("noise_model")) {
-    const Block n = b.Child("noise_model", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg",
-                                            "sigma_pitch_deg", "sigma_roll_deg", "sigma_px"});
+    const Block n = b.Child(
+        "noise_model", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg", "sigma_pitch_deg",
+                        "sigma_roll_deg", "sigma_px", "sigma_pan_deg", "sigma_tilt_deg"});
     const auto read = [&n](const std::string& key, std::optional<double>* value_out) {
       if (!n.Has(key)) return;
       double value = 0.0;
@@ -380,6 +381,8 @@ void ReadEstimatorBlock(const Block& b, EstimatorSpec* out) {
     read("sigma_pitch_deg", &e.noise_model.sigma_pitch_deg);
     read("sigma_roll_deg", &e.noise_model.sigma_roll_deg);
     read("sigma_px", &e.noise_model.sigma_px);
+    read("sigma_pan_deg", &e.noise_model.sigma_pan_deg);
+    read("sigma_tilt_deg", &e.noise_model.sigma_tilt_deg);
   }
 }
 

@@ -307,6 +307,12 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Number("sigma_pitch_deg", assumed.sigma_pitch_deg, "deg");
   w.Number("sigma_roll_deg", assumed.sigma_roll_deg, "deg");
   w.Number("sigma_px", assumed.sigma_px, "px");
+  if (s.camera.mount == CameraMountKind::kGimbal) {
+    // Only a gimbal's bearings have reported angles (Scenario::Check).
+    const GimbalReportSpec report = e.noise_model.AppliedToReport(s.camera.gimbal.report);
+    w.Number("sigma_pan_deg", report.sigma_pan_deg, "deg, the gimbal's reported pan");
+    w.Number("sigma_tilt_deg", report.sigma_tilt_deg, "deg, the gimbal's reported tilt");
+  }
   w.Close();
   w.Close();
 

@@ -580,5 +580,26 @@ TEST(Dataset, GimbalColumnsAndMountMustAgree) {
                         "navigation log's gimbal_pan_deg and gimbal_tilt_deg columns"));
 }
 
+// The noise of a gimbal's logged angles the estimators weight with
+// (sensors.sigma_pan_deg, sigma_tilt_deg): the scenario's report sigmas
+// in the dataset's scenario; refused with a fixed mount, whose log has no
+// angles.
+TEST(Dataset, GimbalSigmasAreTheScenariosReportNoise) {
+  const std::string gimbal =
+      EditedManifest("  mount: forward\n  depression_deg: 45\n", "  mount: gimbal\n") +
+      "sensors: {sigma_pan_deg: 0.3, sigma_tilt_deg: 0.2}\n";
+  const scenes::DatasetManifest m = scenes::LoadDatasetManifestFromString(gimbal, "d.yaml", "/x");
+  EXPECT_EQ(m.gimbal_report.sigma_pan_deg, 0.3);
+  EXPECT_EQ(m.gimbal_report.sigma_tilt_deg, 0.2);
+  EXPECT_EQ(m.sensors.sigma_yaw_deg, scenes::SensorSpec{}.sigma_yaw_deg);  // the others' defaults
+  EXPECT_THAT(ManifestError(std::string(kManifest) + "sensors: {sigma_pan_deg: 0.3}\n"),
+              HasSubstr("sensors.sigma_pan_deg is the noise of a gimbal's reported angle, but "
+                        "camera.mount is not gimbal"));
+  EXPECT_THAT(ManifestError(
+                  EditedManifest("  mount: forward\n  depression_deg: 45\n", "  mount: gimbal\n") +
+                  "sensors: {sigma_tilt_deg: -1}\n"),
+              HasSubstr("sensors.sigma_tilt_deg must be in [0, 30] deg (got -1)"));
+}
+
 }  // namespace
 }  // namespace geoloc::harness

@@ -182,32 +182,58 @@ TEST(GimbalSynthetic, TheTimeOffsetCheckSaysItIsNotMadeForAGimbal) {
   EXPECT_NE(fit.message.find("not checked"), std::string::npos) << fit.message;
 }
 
-// The estimators take the reported angles as exact (docs/conventions.md):
-// their noise models leave the gimbal's noise out. What that costs, shown:
-// with a good AHRS (0.5 deg) the joint ML's NEES is consistent when the
-// gimbal reports its true angles and well above its 95 % band when the
-// reports carry 1 deg of noise the model does not know.
-TEST(GimbalSynthetic, UnmodelledReportNoiseMakesTheJointCovarianceOverconfident) {
-  auto nees = [](double sigma_deg) {
-    const std::string sigma = std::to_string(sigma_deg);
-    const scenes::Scenario s = scenes::LoadScenario(
-        kGimbalTags, {"sensors.sigma_yaw_deg=0.5", "sensors.sigma_pitch_deg=0.5",
-                      "sensors.sigma_roll_deg=0.5", "camera.gimbal.report.sigma_pan_deg=" + sigma,
-                      "camera.gimbal.report.sigma_tilt_deg=" + sigma});
+// The estimators' noise models take the gimbal's report noise
+// (docs/conventions.md, "Gimbal: pan and tilt"). With a good AHRS (0.5 deg)
+// and 1 deg of report noise, the case where it matters most, the joint
+// ML's NEES over 300 runs is in its chi-square band (the Monte Carlo's own
+// 95 % band for 300 runs of 4 dof, [3.69, 4.33]: a mean NEES has a standard
+// error of sqrt(8 / 300) = 0.16), and its spread in delta psi and h is the
+// CRLB's with the gimbal noise, within 3 standard errors of a 300-run rms
+// (1 / sqrt(600) = 4 %). Told the reports are exact
+// (estimator.noise_model.sigma_pan_deg = sigma_tilt_deg = 0), the same runs
+// give a NEES well above the band: what leaving the gimbal out costs.
+TEST(GimbalSynthetic, ReportNoiseInTheModelKeepsTheJointCovarianceConsistent) {
+  const std::vector<std::string> noisy = {
+      "sensors.sigma_yaw_deg=0.5", "sensors.sigma_pitch_deg=0.5", "sensors.sigma_roll_deg=0.5",
+      "camera.gimbal.report.sigma_pan_deg=1", "camera.gimbal.report.sigma_tilt_deg=1"};
+  const int runs = 300;
+  auto monte_carlo = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> sets = noisy;
+    sets.insert(sets.end(), extra.begin(), extra.end());
     MonteCarloOptions o;
-    o.runs = 100;
-    const MonteCarloResult r = RunMonteCarlo(s, o);
-    const MethodStats* joint = r.Find("joint");
-    EXPECT_TRUE(joint);
-    return joint ? joint->nees : estimator::NeesSummary{};
+    o.runs = runs;
+    return RunMonteCarlo(scenes::LoadScenario(kGimbalTags, sets), o);
   };
-  const estimator::NeesSummary exact = nees(0.0), noisy = nees(1.0);
+  const MonteCarloResult modelled = monte_carlo({});
+  const MonteCarloResult exact = monte_carlo(
+      {"estimator.noise_model.sigma_pan_deg=0", "estimator.noise_model.sigma_tilt_deg=0"});
+  const MethodStats* joint = modelled.Find("joint");
+  const MethodStats* fused = modelled.Find("joint_fused");
+  const MethodStats* unaware = exact.Find("joint");
+  ASSERT_TRUE(joint && fused && unaware);
+  ASSERT_TRUE(modelled.crlb.ok) << modelled.crlb.message;
   std::printf(
-      "[ gimbal ] joint NEES (4 dof) mean %.2f with exact reports, %.2f with 1 deg of "
-      "report noise; 95%% band [%.2f, %.2f]\n",
-      exact.mean, noisy.mean, exact.band.lower, exact.band.upper);
-  EXPECT_TRUE(exact.consistent);
-  EXPECT_GT(noisy.mean, 1.5 * exact.band.upper);
+      "[ gimbal ] %d runs, 0.5 deg AHRS, 1 deg report noise: joint NEES (4 dof) %.2f modelled, "
+      "%.2f taken as exact, 95%% band [%.2f, %.2f]; joint_fused NEES (3 dof) %.2f [%.2f, %.2f]; "
+      "rms / CRLB dpsi %.3f / %.3f deg, h %.3f / %.3f m\n",
+      runs, joint->nees.mean, unaware->nees.mean, joint->nees.band.lower, joint->nees.band.upper,
+      fused->nees.mean, fused->nees.band.lower, fused->nees.band.upper, joint->yaw_bias_deg.rms,
+      modelled.crlb.yaw_bias_sigma_deg, joint->h_m.rms, modelled.crlb.h_sigma_m);
+  EXPECT_EQ(joint->succeeded, runs);
+  EXPECT_TRUE(joint->nees.consistent) << joint->nees.mean;
+  EXPECT_GT(unaware->nees.mean, 1.5 * unaware->nees.band.upper);
+  // The fused target's covariance leaves out the correlation of the
+  // calibration with the target frames (target_fusion.h), which makes it a
+  // little pessimistic with or without a gimbal (2.71 with exact reports);
+  // modelled, the report noise does not make it overconfident, taken as
+  // exact it does.
+  const MethodStats* unaware_fused = exact.Find("joint_fused");
+  ASSERT_TRUE(unaware_fused);
+  EXPECT_LT(fused->nees.mean, fused->nees.band.upper);
+  EXPECT_GT(unaware_fused->nees.mean, 1.5 * unaware_fused->nees.band.upper);
+  const double tolerance = 3.0 / std::sqrt(2.0 * runs);
+  EXPECT_NEAR(joint->yaw_bias_deg.rms / modelled.crlb.yaw_bias_sigma_deg, 1.0, tolerance);
+  EXPECT_NEAR(joint->h_m.rms / modelled.crlb.h_sigma_m, 1.0, tolerance);
 }
 
 // The rendered frames against the analytic projection through the REPORTED

@@ -1,6 +1,7 @@
 // estimator.noise_model: the estimators weigh the data with the assumed
 // noise, the simulation draws the true noise, and the Cramer-Rao bound is the
 // true noise's.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -68,6 +69,39 @@ TEST(NoiseModel, PinnedWeightsKeepTheJointEstimatorWorkingWithOneSourceOn) {
     EXPECT_LT(std::abs(joint.yaw_bias_error_deg), 1.0) << "run " << run;
     EXPECT_LT(std::abs(joint.h_error_m), 1.0) << "run " << run;
   }
+}
+
+// A gimbal's report noise is in both models (camera.gimbal.report), the
+// assumed one overridden by estimator.noise_model.sigma_pan_deg and
+// sigma_tilt_deg; a fixed mount has none, and refuses the override.
+TEST(NoiseModel, TheGimbalReportNoiseAndItsOverride) {
+  const std::string gimbal = std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/gimbal_tags.yaml";
+  const scenes::Scenario s =
+      scenes::LoadScenario(gimbal, {"estimator.noise_model.sigma_pan_deg=0.7"});
+  ASSERT_EQ(s.camera.gimbal.report.sigma_pan_deg, 0.1);
+  const estimator::MeasurementNoise assumed = NoiseModelFor(s);
+  EXPECT_DOUBLE_EQ(assumed.sigma_pan_rad, geometry::DegToRad(0.7));
+  EXPECT_DOUBLE_EQ(assumed.sigma_tilt_rad, geometry::DegToRad(0.1));  // unset: the report's
+  const estimator::MeasurementNoise truth = TrueNoiseModelFor(s);
+  EXPECT_DOUBLE_EQ(truth.sigma_pan_rad, geometry::DegToRad(0.1));
+  EXPECT_DOUBLE_EQ(truth.sigma_tilt_rad, geometry::DegToRad(0.1));
+
+  const scenes::Scenario fixed = scenes::LoadScenario(Loiter());
+  EXPECT_EQ(NoiseModelFor(fixed).sigma_pan_rad, 0.0);
+  EXPECT_EQ(TrueNoiseModelFor(fixed).sigma_tilt_rad, 0.0);
+  auto error_of = [](const std::string& path, const std::string& set) {
+    try {
+      scenes::LoadScenario(path, {set});
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  EXPECT_THAT(error_of(Loiter(), "estimator.noise_model.sigma_pan_deg=1"),
+              ::testing::HasSubstr("estimator.noise_model.sigma_pan_deg is the noise of a "
+                                   "gimbal's reported angle, but camera.mount is not gimbal"));
+  EXPECT_THAT(error_of(gimbal, "estimator.noise_model.sigma_tilt_deg=-1"),
+              ::testing::HasSubstr("estimator.noise_model.sigma_tilt_deg"));
 }
 
 }  // namespace

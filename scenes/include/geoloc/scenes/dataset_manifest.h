@@ -87,6 +87,10 @@ struct DatasetManifest {
   // scenario's sensors: keys and defaults. gps_rate_hz and yaw_bias_deg are
   // not read here (navigation.rate_hz; truth.yaw_bias_deg).
   SensorSpec sensors;
+  // sensors.sigma_pan_deg, sigma_tilt_deg: the white noise of a gimbal's
+  // reported angles the estimators weight with (camera.mount: gimbal only);
+  // the scenario's camera.gimbal.report sigmas. Degrees, 1 sigma.
+  GimbalReportSpec gimbal_report;
   EstimatorSpec estimator;  // methods default to paper, joint, joint_fused without truth
   std::string methods_where;
   DetectorSpec detector;

@@ -167,6 +167,10 @@ struct NoiseModelSpec {
   std::optional<double> sigma_pitch_deg;     // AHRS pitch, 1 sigma, degrees
   std::optional<double> sigma_roll_deg;      // AHRS roll, 1 sigma, degrees
   std::optional<double> sigma_px;            // detected pixel per axis, 1 sigma, pixels
+  // A gimbal's reported pan and tilt, 1 sigma, degrees (camera.gimbal.report's
+  // sigma_pan_deg, sigma_tilt_deg); camera.mount: gimbal only.
+  std::optional<double> sigma_pan_deg;
+  std::optional<double> sigma_tilt_deg;
   // The sensors with every sigma that is set here replaced.
   SensorSpec Applied(const SensorSpec& sensors) const {
     SensorSpec s = sensors;
@@ -177,6 +181,13 @@ struct NoiseModelSpec {
     s.sigma_roll_deg = sigma_roll_deg.value_or(s.sigma_roll_deg);
     s.sigma_px = sigma_px.value_or(s.sigma_px);
     return s;
+  }
+  // The gimbal's angle report with its sigmas replaced where set here.
+  GimbalReportSpec AppliedToReport(const GimbalReportSpec& report) const {
+    GimbalReportSpec r = report;
+    r.sigma_pan_deg = sigma_pan_deg.value_or(r.sigma_pan_deg);
+    r.sigma_tilt_deg = sigma_tilt_deg.value_or(r.sigma_tilt_deg);
+    return r;
   }
 };
 
