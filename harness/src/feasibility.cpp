@@ -1,5 +1,6 @@
 #include "geoloc/harness/feasibility.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -39,6 +40,7 @@ struct Flight {
   std::vector<scenes::TruthPose> poses;
   std::vector<geometry::Rigid3d> nav_from_camera;
   std::vector<Eigen::Matrix3d> gimbal_body_from_camera;  // per frame, gimbal only (true angles)
+  std::vector<scenes::GimbalAngles> gimbal_angles;       // per frame, gimbal only: the true ones
 };
 
 Flight FlyTruth(const scenes::Scenario& s) {
@@ -48,14 +50,17 @@ Flight FlyTruth(const scenes::Scenario& s) {
            gimbal ? Eigen::Matrix3d::Identity() : scenes::BodyFromCamera(s.camera),
            {},
            {},
+           {},
            {}};
   const scenes::Trajectory trajectory(s.flight);
+  const scenes::GimbalTrack gimbal_track(s);
   const int n = scenes::FrameCount(s);
   for (int k = 0; k < n; ++k) {
     f.poses.push_back(trajectory.At(scenes::FrameTime(s, k)));
     Eigen::Matrix3d R_body_from_camera = f.R_body_from_camera;
     if (gimbal) {
-      R_body_from_camera = scenes::TrueBodyFromCamera(s, f.poses.back());
+      f.gimbal_angles.push_back(gimbal_track.At(f.poses.back()));
+      R_body_from_camera = scenes::BodyFromGimbal(f.gimbal_angles.back());
       f.gimbal_body_from_camera.push_back(R_body_from_camera);
     }
     f.nav_from_camera.push_back(scenes::NavFromCamera(f.poses.back(), R_body_from_camera));
@@ -282,6 +287,39 @@ std::string TagSizeNote(const ObjectFeasibility& tag) {
          " (at its closest, frame " + std::to_string(tag.closest_frame) + ")";
 }
 
+// How far a rate-limited gimbal's true optical axis trails the commanded
+// one, frame by frame (nothing without a rate limit: the true angles are
+// the command).
+std::optional<GimbalLag> AnalyzeGimbalLag(const Flight& f) {
+  const scenes::Scenario& s = f.scenario;
+  if (s.camera.mount != scenes::CameraMountKind::kGimbal ||
+      !(s.camera.gimbal.max_rate_deg_s > 0.0)) {
+    return std::nullopt;
+  }
+  GimbalLag lag;
+  lag.max_rate_deg_s = s.camera.gimbal.max_rate_deg_s;
+  const scenes::CameraIntrinsics& k = s.camera.intrinsics;
+  lag.half_fov_deg = geometry::RadToDeg(
+      std::min(std::atan(0.5 * k.width_px / k.fx_px), std::atan(0.5 * k.height_px / k.fy_px)));
+  for (int i = 0; i < static_cast<int>(f.poses.size()); ++i) {
+    const Eigen::Vector3d axis = f.gimbal_body_from_camera[i].col(2);
+    const Eigen::Vector3d aim =
+        scenes::BodyFromGimbal(scenes::CommandedGimbalAngles(s, f.poses[i])).col(2);
+    // atan2 of |a x b| and a . b: accurate at small angles, unlike acos.
+    const double deg = geometry::RadToDeg(std::atan2(axis.cross(aim).norm(), axis.dot(aim)));
+    if (deg > lag.max_lag_deg) {
+      lag.max_lag_deg = deg;
+      lag.max_lag_frame = i;
+    }
+    if (deg > lag.half_fov_deg) {
+      ++lag.frames_over;
+      if (lag.first_over < 0) lag.first_over = i;
+      lag.last_over = i;
+    }
+  }
+  return lag;
+}
+
 FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
                                      const FeasibilityOptions& options) {
   if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
@@ -402,6 +440,22 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
              Num(scenes::FrameTime(s, nearest), 10) + " (the nearest)");
   }
 
+  // A rate-limited gimbal that falls behind its command by more than half
+  // the field of view: what it aims at may leave the image there.
+  r.gimbal_lag = AnalyzeGimbalLag(f);
+  if (r.gimbal_lag && r.gimbal_lag->frames_over > 0) {
+    const GimbalLag& g = *r.gimbal_lag;
+    warn(false, "camera.gimbal",
+         "camera.gimbal.max_rate_deg_s " + Num(g.max_rate_deg_s, 10) +
+             " deg/s: the camera lags its aim by more than half the field of view (" +
+             Num(g.half_fov_deg) + " deg) in " + std::to_string(g.frames_over) +
+             " frames, from t = " + Num(scenes::FrameTime(s, g.first_over), 10) + " to " +
+             Num(scenes::FrameTime(s, g.last_over), 10) + " s (at most " + Num(g.max_lag_deg) +
+             " deg, frame " + std::to_string(g.max_lag_frame) +
+             "): what it aims at may leave the image; raise camera.gimbal.max_rate_deg_s or "
+             "command a slower sweep");
+  }
+
   // The GOI's and the target's tags under the guide size but over the
   // floor: the detector may or may not find them (the bundled loiter's
   // 1.5 m tags at 86 m are 21 px and are detected in every frame).
@@ -479,6 +533,13 @@ std::string FormatFeasibility(const FeasibilityReport& r) {
   if (r.goi_bearings >= 2) out << " (threshold " << Num(r.baseline_threshold_m, 6) << " m)";
   out << "\n";
   out << "target at the shot frame: " << (r.target_at_shot ? "yes" : "no") << "\n";
+  if (r.gimbal_lag) {
+    const GimbalLag& g = *r.gimbal_lag;
+    out << "gimbal lag behind its aim (max_rate_deg_s " << Num(g.max_rate_deg_s, 10)
+        << "): at most " << Num(g.max_lag_deg) << " deg (frame " << g.max_lag_frame
+        << "); over half the field of view (" << Num(g.half_fov_deg) << " deg) in " << g.frames_over
+        << " frames\n";
+  }
   if (r.warnings.empty()) {
     out << "\nno warnings\n";
   } else {

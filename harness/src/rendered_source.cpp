@@ -54,7 +54,8 @@ RenderedObservationSource::RenderedObservationSource(const scenes::Scenario& sce
                               run_index)),
       seed_(seed),
       run_index_(run_index),
-      frame_count_(scenes::FrameCount(scenario)) {
+      frame_count_(scenes::FrameCount(scenario)),
+      gimbal_track_(scenario) {
   const std::string where = scenario.source_path.empty() ? "scenario" : scenario.source_path;
   if (!scenario.has_world) {
     throw scenes::InputError(where +
@@ -136,7 +137,7 @@ FrameObservation RenderedObservationSource::Observe(int k) {
   f.nav = nav_.At(f.time_s);
   if (scenario_.camera.mount == scenes::CameraMountKind::kGimbal) {
     // The renderer's pose is TruthNavFromCamera, through these true angles.
-    f.gimbal_truth = scenes::TrueGimbalAngles(scenario_, f.truth);
+    f.gimbal_truth = gimbal_track_.At(f.truth);
     f.gimbal_reported =
         ReportedGimbalAngles(scenario_.camera.gimbal.report, *f.gimbal_truth, seed_, run_index_, k);
   }

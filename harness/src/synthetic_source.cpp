@@ -25,6 +25,7 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
                                                        std::uint64_t seed, std::uint64_t run_index)
     : scenario_(scenario),
       trajectory_(scenario.flight),
+      gimbal_track_(scenario),
       camera_(scenario.camera.intrinsics),
       seed_(seed),
       run_index_(run_index),
@@ -41,10 +42,10 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
   for (int k = 0; k < frame_count_; ++k) {
     truth_.push_back(trajectory_.At(scenes::FrameTime(scenario_, k)));
     if (scenario_.camera.mount == scenes::CameraMountKind::kGimbal) {
-      gimbal_truth_.push_back(scenes::TrueGimbalAngles(scenario_, truth_.back()));
+      gimbal_truth_.push_back(gimbal_track_.At(truth_.back()));
     }
-    const geometry::Rigid3d nav_from_camera =
-        scenes::NavFromCamera(truth_.back(), scenes::TrueBodyFromCamera(scenario_, truth_.back()));
+    const geometry::Rigid3d nav_from_camera = scenes::NavFromCamera(
+        truth_.back(), scenes::TrueBodyFromCamera(scenario_, gimbal_track_, truth_.back()));
     p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.goi.p_in_nav));
     p_in_camera.push_back(nav_from_camera.InverseApply(scenario_.target.p_in_nav));
   }

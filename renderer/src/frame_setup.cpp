@@ -80,7 +80,8 @@ FrameSetup::FrameSetup(const scenes::Scenario& scenario, PixelWindow window)
       sun_sky_(SunSkyOptionsFor(scenario_.render)),
       region_(scenario_.render.region == scenes::RenderRegion::kTags ? scenes::RenderRegion::kTags
                                                                      : scenes::RenderRegion::kFull),
-      tag_window_options_(TagWindowOptionsFor(scenario_)) {
+      tag_window_options_(TagWindowOptionsFor(scenario_)),
+      gimbal_track_(scenario_) {
   if (region_ == scenes::RenderRegion::kTags) {
     if (const std::string bad = tag_window_options_.Check(); !bad.empty()) {
       throw WorldError(
@@ -111,20 +112,21 @@ Film WholeFilm(const RenderedFrame& frame) {
 }
 
 geometry::Rigid3d FrameSetup::FramePose(int frame) const {
-  return scenes::TruthNavFromCamera(scenario_, scenes::FrameTime(scenario_, frame));
+  return scenes::TruthNavFromCamera(scenario_, gimbal_track_, scenes::FrameTime(scenario_, frame));
 }
 
 std::vector<geometry::Rigid3d> FrameSetup::SamplePoses(int frame) const {
   const double t = scenes::FrameTime(scenario_, frame);
   const scenes::RenderSpec& r = scenario_.render;
-  if (!r.motion_blur || r.spp == 1) return {scenes::TruthNavFromCamera(scenario_, t)};
+  if (!r.motion_blur || r.spp == 1)
+    return {scenes::TruthNavFromCamera(scenario_, gimbal_track_, t)};
   int m = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(r.spp)))) + 1;
   while (std::gcd(m, r.spp) != 1) ++m;
   std::vector<geometry::Rigid3d> poses;
   for (int s = 0; s < r.spp; ++s) {
     const int slot = (s * m) % r.spp;
     const double dt = ((slot + 0.5) / r.spp - 0.5) * r.exposure_time_s;
-    poses.push_back(scenes::TruthNavFromCamera(scenario_, t + dt));
+    poses.push_back(scenes::TruthNavFromCamera(scenario_, gimbal_track_, t + dt));
   }
   return poses;
 }

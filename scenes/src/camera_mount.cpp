@@ -69,6 +69,10 @@ std::string GimbalSpec::Check() const {
            "tilt_max_deg <= 90 degrees (got " +
            Num(tilt_min_deg) + ", " + Num(tilt_max_deg) + ")";
   }
+  if (!(finite(max_rate_deg_s) && max_rate_deg_s >= 0.0 && max_rate_deg_s <= kMaxGimbalRateDegS)) {
+    return "camera.gimbal.max_rate_deg_s must be in [0, " + Num(kMaxGimbalRateDegS) +
+           "] deg/s (0 = unlimited; got " + Num(max_rate_deg_s) + ")";
+  }
   if (mode == GimbalMode::kHoldDepression) {
     if (!(finite(depression_deg) && depression_deg > 0.0 && depression_deg <= 90.0)) {
       return "camera.gimbal.depression_deg must be in (0, 90] degrees (got " + Num(depression_deg) +

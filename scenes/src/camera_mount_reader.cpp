@@ -79,6 +79,7 @@ void ReadGimbal(const Block& g, GimbalSpec* out) {
   g.Double("pan_max_deg", &out->pan_max_deg);
   g.Double("tilt_min_deg", &out->tilt_min_deg);
   g.Double("tilt_max_deg", &out->tilt_max_deg);
+  g.Double("max_rate_deg_s", &out->max_rate_deg_s);
   if (g.Has("report")) {
     const Block r = g.Child("report", GimbalReportKeys());
     r.Double("bias_pan_deg", &out->report.bias_pan_deg);
@@ -97,7 +98,7 @@ const std::vector<std::string>& CameraMountKeys() {
 const std::vector<std::string>& GimbalKeys() {
   static const std::vector<std::string> keys = {
       "mode",        "aim",         "point",        "azimuth_deg",  "depression_deg", "schedule",
-      "pan_min_deg", "pan_max_deg", "tilt_min_deg", "tilt_max_deg", "report"};
+      "pan_min_deg", "pan_max_deg", "tilt_min_deg", "tilt_max_deg", "max_rate_deg_s", "report"};
   return keys;
 }
 const std::vector<std::string>& GimbalReportKeys() {

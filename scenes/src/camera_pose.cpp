@@ -80,15 +80,14 @@ GimbalAngles Scheduled(const std::vector<GimbalScheduleEntry>& table, double tim
                 a.tilt_deg + w * (b.tilt_deg - a.tilt_deg));
 }
 
-}  // namespace
-
-GimbalAngles TrueGimbalAngles(const Scenario& scenario, const TruthPose& pose) {
-  const GimbalSpec& g = scenario.camera.gimbal;
+// The mode's command at `pose`, clamped to the limits.
+GimbalAngles GimbalCommand(const GimbalSpec& g, const Eigen::Vector3d& goi_in_nav,
+                           const Eigen::Vector3d& target_in_nav, const TruthPose& pose) {
   const Eigen::Matrix3d R_nav_from_body = geometry::RotationNavFromBody(AttitudeOf(pose));
   switch (g.mode) {
     case GimbalMode::kPointAt: {
-      const Eigen::Vector3d p = g.aim == GimbalAim::kGoi      ? scenario.goi.p_in_nav
-                                : g.aim == GimbalAim::kTarget ? scenario.target.p_in_nav
+      const Eigen::Vector3d p = g.aim == GimbalAim::kGoi      ? goi_in_nav
+                                : g.aim == GimbalAim::kTarget ? target_in_nav
                                                               : g.point_in_nav;
       return Clamped(g, AnglesAlong(R_nav_from_body.transpose() * (p - pose.p_in_nav)));
     }
@@ -107,14 +106,94 @@ GimbalAngles TrueGimbalAngles(const Scenario& scenario, const TruthPose& pose) {
   return Clamped(g, Scheduled(g.schedule, pose.time_s));
 }
 
+// One servo move of an angle from `from` towards `to` by at most
+// `max_step_rad`: exactly `to` when it is that near. `wrap`: a full-circle
+// pan, which turns the short way (the difference wrapped to (-pi, pi]).
+double Toward(double from, double to, double max_step_rad, bool wrap) {
+  const double d = wrap ? geometry::WrapAngle(to - from) : to - from;
+  if (std::fabs(d) <= max_step_rad) return to;
+  const double next = from + std::copysign(max_step_rad, d);
+  return wrap ? geometry::WrapAngle(next) : next;
+}
+
+GimbalAngles Toward(const GimbalAngles& from, const GimbalAngles& to, double max_step_rad,
+                    bool pan_wraps) {
+  return {Toward(from.pan_rad, to.pan_rad, max_step_rad, pan_wraps),
+          Toward(from.tilt_rad, to.tilt_rad, max_step_rad, false)};
+}
+
+}  // namespace
+
+GimbalAngles CommandedGimbalAngles(const Scenario& scenario, const TruthPose& pose) {
+  return GimbalCommand(scenario.camera.gimbal, scenario.goi.p_in_nav, scenario.target.p_in_nav,
+                       pose);
+}
+
+GimbalTrack::GimbalTrack(const Scenario& scenario)
+    : gimbal_(scenario.camera.gimbal),
+      goi_in_nav_(scenario.goi.p_in_nav),
+      target_in_nav_(scenario.target.p_in_nav),
+      max_rate_rad_s_(geometry::DegToRad(scenario.camera.gimbal.max_rate_deg_s)),
+      pan_wraps_(gimbal_.pan_min_deg <= -180.0 && gimbal_.pan_max_deg >= 180.0) {
+  if (scenario.camera.mount != CameraMountKind::kGimbal || !(max_rate_rad_s_ > 0.0)) return;
+  const Trajectory trajectory(scenario.flight);
+  // Steps to the end of the flight and one past it; Scenario::Check bounds
+  // the count (kMaxGimbalServoSteps).
+  const double steps = std::ceil(trajectory.duration_s() / kGimbalServoStepS);
+  if (!(steps <= kMaxGimbalServoSteps)) {
+    throw std::invalid_argument("GimbalTrack: the flight needs more than kMaxGimbalServoSteps");
+  }
+  const int n = static_cast<int>(steps) + 1;
+  servo_.reserve(n + 1);
+  servo_.push_back(Command(trajectory.At(0.0)));
+  const double max_step_rad = max_rate_rad_s_ * kGimbalServoStepS;
+  for (int i = 1; i <= n; ++i) {
+    const double t = i * kGimbalServoStepS;
+    servo_.push_back(Toward(servo_.back(), Command(trajectory.At(t)), max_step_rad, pan_wraps_));
+  }
+}
+
+GimbalAngles GimbalTrack::Command(const TruthPose& pose) const {
+  return GimbalCommand(gimbal_, goi_in_nav_, target_in_nav_, pose);
+}
+
+GimbalAngles GimbalTrack::At(const TruthPose& pose) const {
+  if (servo_.empty()) return Command(pose);
+  const double t = pose.time_s;
+  if (!(t > 0.0)) return servo_.front();
+  const int last = static_cast<int>(servo_.size()) - 1;
+  const double steps = std::floor(t / kGimbalServoStepS);
+  int i = steps >= last ? last : static_cast<int>(steps);
+  if (i > 0 && i * kGimbalServoStepS > t) --i;  // t / step rounded up onto the next step
+  const double since_s = std::max(0.0, t - i * kGimbalServoStepS);
+  return Toward(servo_[i], Command(pose), max_rate_rad_s_ * since_s, pan_wraps_);
+}
+
+GimbalAngles TrueGimbalAngles(const Scenario& scenario, const TruthPose& pose) {
+  if (scenario.camera.gimbal.max_rate_deg_s > 0.0) return GimbalTrack(scenario).At(pose);
+  return CommandedGimbalAngles(scenario, pose);
+}
+
 Eigen::Matrix3d TrueBodyFromCamera(const Scenario& scenario, const TruthPose& pose) {
   if (scenario.camera.mount != CameraMountKind::kGimbal) return BodyFromCamera(scenario.camera);
   return BodyFromGimbal(TrueGimbalAngles(scenario, pose));
 }
 
+Eigen::Matrix3d TrueBodyFromCamera(const Scenario& scenario, const GimbalTrack& track,
+                                   const TruthPose& pose) {
+  if (scenario.camera.mount != CameraMountKind::kGimbal) return BodyFromCamera(scenario.camera);
+  return BodyFromGimbal(track.At(pose));
+}
+
 geometry::Rigid3d TruthNavFromCamera(const Scenario& scenario, double time_s) {
   const TruthPose pose = Trajectory(scenario.flight).At(time_s);
   return NavFromCamera(pose, TrueBodyFromCamera(scenario, pose));
+}
+
+geometry::Rigid3d TruthNavFromCamera(const Scenario& scenario, const GimbalTrack& track,
+                                     double time_s) {
+  const TruthPose pose = Trajectory(scenario.flight).At(time_s);
+  return NavFromCamera(pose, TrueBodyFromCamera(scenario, track, pose));
 }
 
 std::optional<Eigen::Vector2d> ProjectFromNav(const CameraModel& camera,

@@ -376,6 +376,17 @@ std::string Scenario::Check() const {
            "altitude; give every waypoint the same altitude_m, or use maneuver: loiter, whose "
            "eqs (13)-(14) triangulate in 3-D";
   }
+  // A rate-limited gimbal is followed from t = 0 on a fixed step
+  // (GimbalTrack, camera_pose.h): its steps are bounded as the frames are.
+  if (camera.mount == CameraMountKind::kGimbal && camera.gimbal.max_rate_deg_s > 0.0 &&
+      duration_s / kGimbalServoStepS > kMaxGimbalServoSteps) {
+    return "camera.gimbal.max_rate_deg_s: a rate-limited gimbal is followed from t = 0 in steps "
+           "of " +
+           Num(kGimbalServoStepS) + " s, at most " + Num(kMaxGimbalServoSteps) + " (" +
+           Num(kMaxGimbalServoSteps * kGimbalServoStepS) + " s of flight), but the flight lasts " +
+           Num(duration_s) +
+           " s; shorten the flight or set camera.gimbal.max_rate_deg_s: 0 (no rate limit)";
+  }
   // The counts the frame and GPS loops allocate, bounded before any int
   // conversion (the flight and rate bounds above keep them finite).
   if (duration_s * camera.frame_rate_hz > kMaxFrames) {

@@ -130,6 +130,7 @@ void PrintMount(Writer& w, const CameraSpec& c) {
       w.Number("pan_max_deg", g.pan_max_deg, "deg");
       w.Number("tilt_min_deg", g.tilt_min_deg, "deg");
       w.Number("tilt_max_deg", g.tilt_max_deg, "deg");
+      w.Number("max_rate_deg_s", g.max_rate_deg_s, "deg/s, pan and tilt each; 0 = unlimited");
       w.Open("report", "reported = true + bias + N(0, sigma^2)");
       w.Number("bias_pan_deg", g.report.bias_pan_deg, "deg");
       w.Number("bias_tilt_deg", g.report.bias_tilt_deg, "deg");

@@ -205,6 +205,53 @@ TEST(Feasibility, BundledScenesAndTemplatesAreFeasible) {
   EXPECT_GE(checked, 6);
 }
 
+// A rate-limited gimbal's lag behind its command against the analytic one:
+// a 60 deg pan step at t = 2 s with the optical axis on the horizon (tilt
+// 0, so the angle between the true and commanded axes is the pan
+// difference), followed at 10 deg/s: the lag is 60 - 10 (t - 2) deg, over
+// the narrower half field of view (vertical, atan(240 / f) = 11.36 deg)
+// until t = 6.86 s.
+TEST(Feasibility, ARateLimitedGimbalThatLagsItsAimIsAWarning) {
+  std::string text = kOverflight;
+  const std::string camera = "camera: {mount: forward, depression_deg: 45, ";
+  text.replace(text.find(camera), camera.size(),
+               "camera: {mount: gimbal, gimbal: {mode: schedule, max_rate_deg_s: 10, schedule: "
+               "[{time_s: 0, pan_deg: 0, tilt_deg: 0}, {time_s: 2, pan_deg: 0, tilt_deg: 0}, "
+               "{time_s: 2.001, pan_deg: 60, tilt_deg: 0}]}, ");
+  const FeasibilityReport r = AnalyzeFeasibility(Load(text), false);
+  ASSERT_TRUE(r.gimbal_lag);
+  const GimbalLag& g = *r.gimbal_lag;
+  const double half_fov_deg = std::atan(240.0 / FocalPx()) * 180.0 / kPi;
+  EXPECT_NEAR(g.half_fov_deg, half_fov_deg, 1e-9);
+  // Frames at 4 Hz: 9 (t = 2.25 s, lag 57.5 deg) to 27 (t = 6.75 s, 12.5 deg).
+  EXPECT_EQ(g.first_over, 9);
+  EXPECT_EQ(g.last_over, 27);
+  EXPECT_EQ(g.frames_over, 19);
+  EXPECT_EQ(g.max_lag_frame, 9);
+  EXPECT_NEAR(g.max_lag_deg, 57.5, 1e-9);
+  bool warned = false;
+  for (const FeasibilityWarning& w : r.warnings) {
+    if (w.subject != "camera.gimbal") continue;
+    warned = true;
+    EXPECT_FALSE(w.fatal);
+    EXPECT_THAT(w.message, HasSubstr("camera.gimbal.max_rate_deg_s 10 deg/s: the camera lags its "
+                                     "aim by more than half the field of view"));
+    EXPECT_THAT(w.message, HasSubstr("in 19 frames, from t = 2.25 to 6.75 s (at most 57.5 deg"));
+  }
+  EXPECT_TRUE(warned) << FormatFeasibility(r);
+  EXPECT_THAT(FormatFeasibility(r), HasSubstr("gimbal lag behind its aim (max_rate_deg_s 10)"));
+  // Fast enough, it keeps up: no lag at all and no warning.
+  const FeasibilityReport fast =
+      AnalyzeFeasibility(Load(text, {"camera.gimbal.max_rate_deg_s=100000"}), false);
+  ASSERT_TRUE(fast.gimbal_lag);
+  EXPECT_EQ(fast.gimbal_lag->max_lag_deg, 0.0);
+  EXPECT_EQ(fast.gimbal_lag->frames_over, 0);
+  // Without a limit, nothing to say.
+  EXPECT_FALSE(
+      AnalyzeFeasibility(Load(text, {"camera.gimbal.max_rate_deg_s=0"}), false).gimbal_lag);
+  EXPECT_FALSE(AnalyzeFeasibility(Load(kOverflight), false).gimbal_lag);
+}
+
 TEST(Feasibility, OptionsAreChecked) {
   FeasibilityOptions o;
   EXPECT_EQ(o.Check(), "");

@@ -119,6 +119,37 @@ TEST(GimbalSynthetic, FramesCarryTheTrueAnglesAndTheReportedOnesTheBearingsUse) 
   EXPECT_EQ(next, obs.goi_bearings.size());
 }
 
+// A rate-limited gimbal (camera.gimbal.max_rate_deg_s): the frames carry
+// its track's angles (scenes::GimbalTrack), not the command, and their
+// pixels are the projection through them; at 3 deg/s the pass outruns it
+// and the GOI leaves the image in some frames.
+TEST(GimbalSynthetic, ARateLimitedGimbalsFramesCarryItsTrack) {
+  const scenes::Scenario s =
+      scenes::LoadScenario(kGimbalTags, {"camera.gimbal.max_rate_deg_s=3", "sensors.sigma_px=0"});
+  const scenes::GimbalTrack track(s);
+  SyntheticObservationSource source(s, 5, 1);
+  const scenes::CameraModel camera(s.camera.intrinsics);
+  int lagging = 0, out_of_view = 0;
+  for (int k = 0; k < source.frame_count(); ++k) {
+    const FrameObservation f = source.Observe(k);
+    ASSERT_TRUE(f.gimbal_truth);
+    const scenes::GimbalAngles a = track.At(f.truth);
+    EXPECT_EQ(f.gimbal_truth->pan_rad, a.pan_rad) << k;
+    EXPECT_EQ(f.gimbal_truth->tilt_rad, a.tilt_rad) << k;
+    lagging += a.pan_rad != scenes::CommandedGimbalAngles(s, f.truth).pan_rad ? 1 : 0;
+    const auto px = ProjectAtTruth(camera, scenes::BodyFromGimbal(a), f.truth, s.goi.p_in_nav);
+    EXPECT_EQ(f.goi.in_view, px.has_value()) << k;
+    if (px && f.goi.detected) {
+      EXPECT_EQ(f.goi.measured_px, *px) << k;
+    }
+    out_of_view += f.goi.in_view ? 0 : 1;
+  }
+  std::printf("[ gimbal ] 3 deg/s: %d of %d frames lag the command, the GOI out of view in %d\n",
+              lagging, source.frame_count(), out_of_view);
+  EXPECT_GT(lagging, 10);
+  EXPECT_GT(out_of_view, 0);
+}
+
 struct Mode {
   const char* name;
   const char* lines;  // the camera.gimbal mode lines

@@ -77,5 +77,43 @@ TEST(FrameSetup, MotionBlurSpreadsTheSamplesAlongTheTrack) {
   EXPECT_NE(blurred.Render(100).image.pixels, sharp.Render(100).image.pixels);
 }
 
+// A rate-limited gimbal: every pose the renderer draws (frames and motion
+// blur samples) is the truth camera through GimbalTrack's angles, which
+// lag the command (camera.gimbal.max_rate_deg_s; scenes/camera_pose.h).
+TEST(FrameSetup, ARateLimitedGimbalsPosesAreItsTrackNotItsCommand) {
+  const scenes::Scenario s = scenes::LoadScenario(
+      Source("scenes/tags/gimbal_tags.yaml"),
+      {"camera.width_px=160", "camera.height_px=120", "camera.gimbal.max_rate_deg_s=3",
+       "render.motion_blur=true", "render.exposure_time_s=0.1"});
+  const FrameSetup setup(s);
+  const scenes::GimbalTrack track(s);
+  const scenes::Trajectory trajectory(s.flight);
+  double max_lag = 0.0;
+  for (const int k : {0, 40, 80, 100}) {
+    const scenes::TruthPose pose = trajectory.At(scenes::FrameTime(s, k));
+    const geometry::Rigid3d expected =
+        scenes::NavFromCamera(pose, scenes::BodyFromGimbal(track.At(pose)));
+    EXPECT_EQ(setup.FramePose(k).rotation, expected.rotation) << k;
+    const Eigen::Matrix3d commanded =
+        scenes::NavFromCamera(pose, scenes::BodyFromGimbal(scenes::CommandedGimbalAngles(s, pose)))
+            .rotation;
+    max_lag = std::max(max_lag, (commanded - expected.rotation).norm());
+    // Each motion-blur sample is the track at its own time slot of the
+    // exposure, ((j + 0.5) / spp - 0.5) T about the frame (in some order).
+    const double t = scenes::FrameTime(s, k);
+    for (const geometry::Rigid3d& p : setup.SamplePoses(k)) {
+      bool matched = false;
+      for (int j = 0; j < s.render.spp && !matched; ++j) {
+        const double ts = t + ((j + 0.5) / s.render.spp - 0.5) * s.render.exposure_time_s;
+        const scenes::TruthPose at = trajectory.At(ts);
+        matched =
+            p.rotation == scenes::NavFromCamera(at, scenes::BodyFromGimbal(track.At(at))).rotation;
+      }
+      EXPECT_TRUE(matched) << k;
+    }
+  }
+  EXPECT_GT(max_lag, 0.1);  // the limit shows: the track is not the command
+}
+
 }  // namespace
 }  // namespace geoloc::renderer

@@ -11,6 +11,7 @@
 // Everything is computed from the truth flight and the one camera model
 // (scenes::CameraModel, scenes::TruthNavFromCamera): no noise, no image.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,21 @@ struct ObjectFeasibility {
   int frames_usable = 0;
 };
 
+// A rate-limited gimbal (camera.gimbal.max_rate_deg_s > 0) lags its
+// command: the angle between the true and the commanded optical axes per
+// frame, against half the field of view (the narrower of the two, about
+// the principal point): beyond it, what the gimbal aims at may be out of
+// the image.
+struct GimbalLag {
+  double max_rate_deg_s = 0.0;  // camera.gimbal.max_rate_deg_s
+  double half_fov_deg = 0.0;    // atan of half the width over fx or height over fy, the smaller
+  double max_lag_deg = 0.0;     // the largest lag over the frames, degrees
+  int max_lag_frame = -1;
+  int frames_over = 0;  // frames whose lag exceeds half_fov_deg
+  int first_over = -1;  // the first and last of them (-1: none)
+  int last_over = -1;
+};
+
 struct FeasibilityWarning {
   bool fatal = false;   // the scenario cannot work as it is
   std::string subject;  // "goi", "target", "world.tags[2]", "flight"
@@ -93,7 +109,8 @@ struct FeasibilityReport {
   // (overflight, D_pt) or eq (12) (loiter, S_pt), by the estimator itself.
   int stereo_pairs = 0;
   double baseline_threshold_m = 0.0;
-  std::string stereo_message;  // the estimator's message when there is none
+  std::string stereo_message;           // the estimator's message when there is none
+  std::optional<GimbalLag> gimbal_lag;  // a rate-limited gimbal only
   std::vector<FeasibilityWarning> warnings;
   bool Feasible() const;  // no fatal warning
 };

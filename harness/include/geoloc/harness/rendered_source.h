@@ -82,6 +82,7 @@ class RenderedObservationSource : public ObservationSource {
   NavTimeline nav_;
   std::uint64_t seed_ = 0, run_index_ = 0;  // the gimbal report's noise keys
   int frame_count_ = 0;
+  scenes::GimbalTrack gimbal_track_;  // a gimbal's true angles: the renderer's (camera_pose.h)
   int goi_tag_ = -1;
   int target_tag_ = -1;
   std::unique_ptr<renderer::RenderedFrame> last_frame_;

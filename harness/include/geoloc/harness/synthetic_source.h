@@ -9,6 +9,7 @@
 #include "geoloc/harness/observation.h"
 #include "geoloc/harness/sensor_simulator.h"
 #include "geoloc/scenes/camera_model.h"
+#include "geoloc/scenes/camera_pose.h"
 
 namespace geoloc::harness {
 
@@ -22,6 +23,7 @@ class SyntheticObservationSource : public ObservationSource {
  private:
   const scenes::Scenario& scenario_;
   scenes::Trajectory trajectory_;
+  scenes::GimbalTrack gimbal_track_;  // a gimbal's true angles (camera_pose.h)
   scenes::CameraModel camera_;
   std::uint64_t seed_ = 0, run_index_ = 0;  // the gimbal report's noise keys
   NavTimeline nav_;

@@ -122,7 +122,8 @@ class FrameSetup {
   SunSkyOptions sun_sky_;
   scenes::RenderRegion region_ = scenes::RenderRegion::kFull;
   TagWindowOptions tag_window_options_;
-  NormalizedBounds area_bounds_;  // the area's normalised bounds, for the tag windows
+  NormalizedBounds area_bounds_;      // the area's normalised bounds, for the tag windows
+  scenes::GimbalTrack gimbal_track_;  // a gimbal's true angles over the flight (camera_pose.h)
 };
 
 }  // namespace geoloc::renderer

@@ -18,6 +18,12 @@ enum class CameraMountKind {
 };
 
 inline constexpr std::size_t kMaxGimbalSchedule = 10000;  // camera.gimbal.schedule entries
+// A rate-limited gimbal (camera.gimbal.max_rate_deg_s > 0) is followed from
+// t = 0 on this fixed step (camera_pose.h, GimbalTrack), at most
+// kMaxGimbalServoSteps of them over a flight (10000 s).
+inline constexpr double kGimbalServoStepS = 0.01;        // seconds
+inline constexpr double kMaxGimbalServoSteps = 1000000;  // steps over one flight
+inline constexpr double kMaxGimbalRateDegS = 100000.0;   // camera.gimbal.max_rate_deg_s, deg/s
 
 // What the gimbal's pan and tilt do over the flight.
 enum class GimbalMode {
@@ -53,6 +59,11 @@ struct GimbalSpec {
   double pan_max_deg = 180.0;
   double tilt_min_deg = 0.0;  // tilt limit, degrees; the commanded tilt is clamped to it
   double tilt_max_deg = 90.0;
+  // Slew-rate limit of pan and tilt, each, degrees/second: the true angles
+  // follow the command (after the limits above) no faster than this
+  // (camera_pose.h, GimbalTrack). 0 = unlimited: the true angles are the
+  // command.
+  double max_rate_deg_s = 0.0;
   GimbalReportSpec report;
   // Empty when valid; otherwise which camera.gimbal.KEY is wrong and how to fix it.
   std::string Check() const;
