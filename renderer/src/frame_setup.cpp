@@ -80,7 +80,8 @@ FrameSetup::FrameSetup(const scenes::Scenario& scenario, PixelWindow window)
       sun_sky_(SunSkyOptionsFor(scenario_.render)),
       region_(scenario_.render.region == scenes::RenderRegion::kTags ? scenes::RenderRegion::kTags
                                                                      : scenes::RenderRegion::kFull),
-      tag_window_options_(TagWindowOptionsFor(scenario_)) {
+      tag_window_options_(TagWindowOptionsFor(scenario_)),
+      gimbal_track_(scenario_) {
   if (region_ == scenes::RenderRegion::kTags) {
     if (const std::string bad = tag_window_options_.Check(); !bad.empty()) {
       throw WorldError(
@@ -122,7 +123,7 @@ Film WholeFilm(const RenderedFrame& frame) {
 }
 
 geometry::Rigid3d FrameSetup::FramePose(int frame) const {
-  return scenes::TruthNavFromCamera(scenario_, scenes::FrameTime(scenario_, frame));
+  return scenes::TruthNavFromCamera(scenario_, gimbal_track_, scenes::FrameTime(scenario_, frame));
 }
 
 std::vector<double> FrameSetup::SampleTimes(int frame) const {
@@ -143,7 +144,7 @@ std::vector<double> FrameSetup::SampleTimes(int frame) const {
 std::vector<geometry::Rigid3d> FrameSetup::SamplePoses(int frame) const {
   std::vector<geometry::Rigid3d> poses;
   for (const double t : SampleTimes(frame))
-    poses.push_back(scenes::TruthNavFromCamera(scenario_, t));
+    poses.push_back(scenes::TruthNavFromCamera(scenario_, gimbal_track_, t));
   return poses;
 }
 

@@ -294,6 +294,10 @@ std::string EstimatorSpec::Check() const {
                   noise_model.sigma_pitch_deg.value_or(0.0)),
       NonNegative("estimator.noise_model.sigma_roll_deg", noise_model.sigma_roll_deg.value_or(0.0)),
       NonNegative("estimator.noise_model.sigma_px", noise_model.sigma_px.value_or(0.0)),
+      InRange("estimator.noise_model.sigma_pan_deg", noise_model.sigma_pan_deg.value_or(0.0), 0.0,
+              30.0),
+      InRange("estimator.noise_model.sigma_tilt_deg", noise_model.sigma_tilt_deg.value_or(0.0), 0.0,
+              30.0),
   });
 }
 
@@ -370,6 +374,17 @@ std::string Scenario::Check() const {
            "altitude; give every waypoint the same altitude_m, or use maneuver: loiter, whose "
            "eqs (13)-(14) triangulate in 3-D";
   }
+  // A rate-limited gimbal is followed from t = 0 on a fixed step
+  // (GimbalTrack, camera_pose.h): its steps are bounded as the frames are.
+  if (camera.mount == CameraMountKind::kGimbal && camera.gimbal.max_rate_deg_s > 0.0 &&
+      duration_s / kGimbalServoStepS > kMaxGimbalServoSteps) {
+    return "camera.gimbal.max_rate_deg_s: a rate-limited gimbal is followed from t = 0 in steps "
+           "of " +
+           Num(kGimbalServoStepS) + " s, at most " + Num(kMaxGimbalServoSteps) + " (" +
+           Num(kMaxGimbalServoSteps * kGimbalServoStepS) + " s of flight), but the flight lasts " +
+           Num(duration_s) +
+           " s; shorten the flight or set camera.gimbal.max_rate_deg_s: 0 (no rate limit)";
+  }
   // The counts the frame and GPS loops allocate, bounded before any int
   // conversion (the flight and rate bounds above keep them finite).
   if (duration_s * camera.frame_rate_hz > kMaxFrames) {
@@ -431,6 +446,19 @@ std::string Scenario::Check() const {
 
   p = estimator.Check();
   if (!p.empty()) return p;
+  // A gimbal's report noise means nothing for a fixed mount, whose bearings
+  // have no angles; say so rather than ignore it.
+  if (camera.mount != CameraMountKind::kGimbal) {
+    for (const auto& [key, value] :
+         {std::pair{"sigma_pan_deg", estimator.noise_model.sigma_pan_deg},
+          std::pair{"sigma_tilt_deg", estimator.noise_model.sigma_tilt_deg}}) {
+      if (value) {
+        return std::string("estimator.noise_model.") + key +
+               " is the noise of a gimbal's reported angle, but camera.mount is not gimbal (a "
+               "fixed mount reports no angles); remove it or set camera.mount: gimbal";
+      }
+    }
+  }
   p = detector.Check();
   if (!p.empty()) return p;
   p = CheckWorld(*this);

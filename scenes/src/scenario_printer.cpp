@@ -158,6 +158,7 @@ void PrintMount(Writer& w, const CameraSpec& c) {
       w.Number("pan_max_deg", g.pan_max_deg, "deg");
       w.Number("tilt_min_deg", g.tilt_min_deg, "deg");
       w.Number("tilt_max_deg", g.tilt_max_deg, "deg");
+      w.Number("max_rate_deg_s", g.max_rate_deg_s, "deg/s, pan and tilt each; 0 = unlimited");
       w.Open("report", "reported = true + bias + N(0, sigma^2)");
       w.Number("bias_pan_deg", g.report.bias_pan_deg, "deg");
       w.Number("bias_tilt_deg", g.report.bias_tilt_deg, "deg");
@@ -342,6 +343,12 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Number("sigma_pitch_deg", assumed.sigma_pitch_deg, "deg");
   w.Number("sigma_roll_deg", assumed.sigma_roll_deg, "deg");
   w.Number("sigma_px", assumed.sigma_px, "px");
+  if (s.camera.mount == CameraMountKind::kGimbal) {
+    // Only a gimbal's bearings have reported angles (Scenario::Check).
+    const GimbalReportSpec report = e.noise_model.AppliedToReport(s.camera.gimbal.report);
+    w.Number("sigma_pan_deg", report.sigma_pan_deg, "deg, the gimbal's reported pan");
+    w.Number("sigma_tilt_deg", report.sigma_tilt_deg, "deg, the gimbal's reported tilt");
+  }
   w.Close();
   w.Close();
 

@@ -83,6 +83,7 @@ class RenderedObservationSource : public ObservationSource {
   NavTimeline nav_;
   std::uint64_t seed_ = 0, run_index_ = 0;  // the gimbal report's noise keys
   int frame_count_ = 0;
+  scenes::GimbalTrack gimbal_track_;  // a gimbal's true angles: the renderer's (camera_pose.h)
   int goi_tag_ = -1;
   int target_tag_ = -1;
   std::vector<int> other_tags_;  // world.tags index of each scenario.other_targets item
