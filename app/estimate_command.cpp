@@ -223,13 +223,15 @@ int Estimate(const EstimateArgs& a) {
                               "geoloc estimate"));
   }
   if (!any_ok) {
-    std::cerr << "geoloc estimate: " << failure << "\nwrote " << a.out_dir
-              << "/{detections.csv,measurements.csv,targets.csv,report.md,report.html} marked FAILED (no "
-                 "estimate.json)\n";
+    std::cerr
+        << "geoloc estimate: " << failure << "\nwrote " << a.out_dir
+        << "/{detections.csv,measurements.csv,targets.csv,report.md,report.html} marked FAILED (no "
+           "estimate.json)\n";
     return kExitEstimation;
   }
   std::cout << "wrote " << a.out_dir
-            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,estimate.kml,"
+            << "/{detections.csv,measurements.csv,targets.csv,estimate.json,estimate.geojson,"
+               "estimate.kml,"
                "target.cot.xml,report.md,report.html}"
             << (junit ? " and " + a.junit_path : "") << "\n";
   if (!expectations_met) {
