@@ -558,6 +558,10 @@ std::vector<TargetFrameResult> FrameFixes(const scenes::Scenario& scenario,
                                           const RunResult& r) {
   std::vector<TargetFrameResult> out;
   const bool paper_ok = r.paper_calibration.ok && r.calibration.status == estimator::Status::kOk;
+  // The scenario's terrain once, not per frame (each frame's flat fallback
+  // is the target's own down there).
+  const std::shared_ptr<const scenes::Terrain> terrain =
+      scenario.estimator.Runs("terrain") ? ScenarioTerrain(scenario) : nullptr;
   for (std::size_t i = 0; i < bearings.size(); ++i) {
     const estimator::Bearing& b = bearings[i];
     TargetFrameResult f;
@@ -589,7 +593,7 @@ std::vector<TargetFrameResult> FrameFixes(const scenes::Scenario& scenario,
       estimator::TerrainRayCastOptions o;
       o.terrain_height_error_m = scenario.estimator.terrain_height_error_m;
       add("terrain", estimator::LocateTargetOnTerrain(
-                         b, R_body_from_camera, TerrainModelFor(scenario, f.truth_in_nav.z()), o));
+                         b, R_body_from_camera, TerrainModelFor(terrain, f.truth_in_nav.z()), o));
     }
     if (scenario.estimator.Runs("paper")) {
       if (paper_ok) {
@@ -628,6 +632,7 @@ void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, Run
     }
     t.frames_detected = static_cast<int>(obs.target_bearings.size());
     t.shot_time_s = obs.target_shot_time_s;
+    t.truth_at_shot_in_nav = scenario.target.PositionAt(t.shot_time_s);
     if (per_frame) {
       t.frames = FrameFixes(scenario, scenario.target, obs.target_bearings,
                             obs.target_bearing_frames, R_body_from_camera, r);
@@ -645,6 +650,7 @@ void ScoreTargets(const scenes::Scenario& scenario, const Observations& obs, Run
     t.frames_detected = static_cast<int>(o.bearings.size());
     if (spec.role != scenes::TargetRole::kDecoy) {
       t.shot_time_s = o.shot_time_s;
+      t.truth_at_shot_in_nav = spec.PositionAt(t.shot_time_s);
       t.shot = MethodsForTarget(scenario, OtherView(scenario, obs, j), R_body_from_camera,
                                 r.calibration, r.paper_calibration, r.joint, joint_options,
                                 obs.truth_known.camera_pose);

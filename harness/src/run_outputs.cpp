@@ -2,10 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -43,6 +43,34 @@ void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
 }
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// One method's per-frame fixes of a target (targets.csv's lines), which
+// estimate.json and report.md both summarise.
+struct FrameFixSummary {
+  std::string method;
+  int fixes = 0, failed = 0;
+  double sum_sq_horizontal_m2 = 0.0;
+  double HorizontalRmsM() const { return std::sqrt(sum_sq_horizontal_m2 / fixes); }
+};
+
+// Per method, in the order the methods first appear.
+std::vector<FrameFixSummary> SummarizeFrameFixes(const TargetResult& t) {
+  std::vector<FrameFixSummary> out;
+  for (const TargetFrameResult& f : t.frames) {
+    for (const TargetFrameFix& x : f.fixes) {
+      auto it = std::find_if(out.begin(), out.end(),
+                             [&](const FrameFixSummary& m) { return m.method == x.method; });
+      if (it == out.end()) it = out.insert(out.end(), FrameFixSummary{x.method});
+      if (x.ok) {
+        ++it->fixes;
+        it->sum_sq_horizontal_m2 += x.error_ned_m.head<2>().squaredNorm();
+      } else {
+        ++it->failed;
+      }
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -189,34 +217,13 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     if (t.role == scenes::TargetRole::kSecondary) {
       b["shot_time_s"] = t.shot_time_s;
       for (const MethodResult& m : t.shot) b["methods"][m.name] = method_json(m);
-      const std::vector<const scenes::TargetSpec*> all = scenario.AllTargets();
-      for (const scenes::TargetSpec* spec : all) {
-        if (known.points && spec->name == t.name) {
-          b["truth_at_shot_in_nav_m"] = Vec(spec->PositionAt(t.shot_time_s));
-        }
-      }
+      if (known.points) b["truth_at_shot_in_nav_m"] = Vec(t.truth_at_shot_in_nav);
     }
     if (t.role != scenes::TargetRole::kDecoy) {
-      std::map<std::string, std::pair<int, double>> per_method;  // fixes, sum of squares
-      std::map<std::string, int> failed;
-      std::vector<std::string> order;
-      for (const TargetFrameResult& f : t.frames) {
-        for (const TargetFrameFix& x : f.fixes) {
-          if (!per_method.count(x.method)) order.push_back(x.method);
-          auto& [n, sum] = per_method[x.method];
-          if (x.ok) {
-            ++n;
-            sum += x.error_ned_m.head<2>().squaredNorm();
-          } else {
-            ++failed[x.method];
-          }
-        }
-      }
-      for (const std::string& name : order) {
-        const auto& [n, sum] = per_method[name];
-        nlohmann::json m = {{"fixes", n}, {"failed", failed[name]}};
-        if (known.points && n > 0) m["horizontal_rms_m"] = std::sqrt(sum / n);
-        b["per_frame"][name] = m;
+      for (const FrameFixSummary& m : SummarizeFrameFixes(t)) {
+        nlohmann::json x = {{"fixes", m.fixes}, {"failed", m.failed}};
+        if (known.points && m.fixes > 0) x["horizontal_rms_m"] = m.HorizontalRmsM();
+        b["per_frame"][m.method] = x;
       }
     }
     j["targets"][t.name] = b;
@@ -306,24 +313,12 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
         md << (paper && !paper->ok ? "failed: " + paper->reason : std::string("—"));
       }
       md << " | ";
-      std::map<std::string, std::pair<int, double>> rms;
-      std::vector<std::string> order;
-      for (const TargetFrameResult& f : t.frames) {
-        for (const TargetFrameFix& x : f.fixes) {
-          if (!rms.count(x.method)) order.push_back(x.method);
-          if (x.ok) {
-            ++rms[x.method].first;
-            rms[x.method].second += x.error_ned_m.head<2>().squaredNorm();
-          }
-        }
-      }
       std::string cells;
-      for (const std::string& name : order) {
-        const auto& [n, sum] = rms[name];
-        if (n == 0 || !known.points) continue;
+      for (const FrameFixSummary& m : SummarizeFrameFixes(t)) {
+        if (m.fixes == 0 || !known.points) continue;
         std::ostringstream c;
-        c << std::fixed << std::setprecision(2) << name << " " << std::sqrt(sum / n) << " (" << n
-          << ")";
+        c << std::fixed << std::setprecision(2) << m.method << " " << m.HorizontalRmsM() << " ("
+          << m.fixes << ")";
         cells += (cells.empty() ? "" : ", ") + c.str();
       }
       md << (cells.empty() ? "—" : cells) << " |\n";

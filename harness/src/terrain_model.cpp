@@ -57,8 +57,13 @@ estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& s) {
 }
 
 estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& s, double flat_down_m) {
-  if (std::shared_ptr<const scenes::Terrain> t = ScenarioTerrain(s)) {
-    return [t](double north_m, double east_m) { return t->DownAt(north_m, east_m); };
+  return TerrainModelFor(ScenarioTerrain(s), flat_down_m);
+}
+
+estimator::TerrainDownFunction TerrainModelFor(std::shared_ptr<const scenes::Terrain> terrain,
+                                               double flat_down_m) {
+  if (terrain) {
+    return [terrain](double north_m, double east_m) { return terrain->DownAt(north_m, east_m); };
   }
   return estimator::FlatTerrain(flat_down_m);
 }

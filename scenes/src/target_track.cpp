@@ -3,6 +3,7 @@
 // (synthetic projection, the renderer's moving tags, the scoring) asks here,
 // so a frame's truth is one function of its time.
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "geoloc/scenes/scenario.h"
@@ -17,6 +18,27 @@ double TrackLengthM(const TargetTrack& track) {
     length_m += (track.points_in_nav[i] - track.points_in_nav[i - 1]).norm();
   }
   return length_m;
+}
+
+// Where along the track a time falls: segment points[index - 1] ->
+// points[index], `fraction` of its `length_m`. None before the start,
+// after the last point, or for a track that cannot move.
+struct TrackSegment {
+  size_t index = 0;
+  double fraction = 0.0;
+  double length_m = 0.0;
+};
+
+std::optional<TrackSegment> SegmentAt(const TargetTrack& track, double t_s) {
+  if (!(track.speed_mps > 0.0) || !(t_s >= track.start_time_s)) return std::nullopt;
+  const std::vector<Eigen::Vector3d>& p = track.points_in_nav;
+  double remaining_m = (t_s - track.start_time_s) * track.speed_mps;
+  for (size_t i = 1; i < p.size(); ++i) {
+    const double segment_m = (p[i] - p[i - 1]).norm();
+    if (remaining_m < segment_m) return TrackSegment{i, remaining_m / segment_m, segment_m};
+    remaining_m -= segment_m;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -40,32 +62,20 @@ double TargetSpec::TravelTimeS() const {
 
 Eigen::Vector3d TargetSpec::PositionAt(double t_s) const {
   if (!track || track->points_in_nav.empty()) return p_in_nav;
+  if (!(track->speed_mps > 0.0) || !(t_s > track->start_time_s))
+    return track->points_in_nav.front();
+  const std::optional<TrackSegment> s = SegmentAt(*track, t_s);
+  if (!s) return track->points_in_nav.back();  // arrived
   const std::vector<Eigen::Vector3d>& p = track->points_in_nav;
-  if (!(track->speed_mps > 0.0) || !(t_s > track->start_time_s)) return p.front();
-  double remaining_m = (t_s - track->start_time_s) * track->speed_mps;
-  for (size_t i = 1; i < p.size(); ++i) {
-    const double segment_m = (p[i] - p[i - 1]).norm();
-    if (remaining_m < segment_m) return p[i - 1] + (p[i] - p[i - 1]) * (remaining_m / segment_m);
-    remaining_m -= segment_m;
-  }
-  return p.back();
+  return p[s->index - 1] + (p[s->index] - p[s->index - 1]) * s->fraction;
 }
 
 Eigen::Vector3d TargetSpec::VelocityAt(double t_s) const {
-  if (!track || track->points_in_nav.size() < 2 || !(track->speed_mps > 0.0) ||
-      !(t_s >= track->start_time_s)) {
-    return Eigen::Vector3d::Zero();
-  }
+  if (!track) return Eigen::Vector3d::Zero();
+  const std::optional<TrackSegment> s = SegmentAt(*track, t_s);
+  if (!s) return Eigen::Vector3d::Zero();
   const std::vector<Eigen::Vector3d>& p = track->points_in_nav;
-  double remaining_m = (t_s - track->start_time_s) * track->speed_mps;
-  for (size_t i = 1; i < p.size(); ++i) {
-    const double segment_m = (p[i] - p[i - 1]).norm();
-    if (remaining_m < segment_m && segment_m > 0.0) {
-      return (p[i] - p[i - 1]) * (track->speed_mps / segment_m);
-    }
-    remaining_m -= segment_m;
-  }
-  return Eigen::Vector3d::Zero();
+  return (p[s->index] - p[s->index - 1]) * (track->speed_mps / s->length_m);
 }
 
 std::vector<const TargetSpec*> Scenario::AllTargets() const {

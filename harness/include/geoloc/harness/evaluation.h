@@ -144,6 +144,7 @@ struct TargetResult {
   // secondary target; the primary's are RunResult::methods; a decoy has none.
   std::vector<MethodResult> shot;
   double shot_time_s = 0.0;  // the shot frame's time (not for a decoy)
+  Eigen::Vector3d truth_at_shot_in_nav = Eigen::Vector3d::Zero();  // where it is then, NED m
   // Every frame that detects it (not for a decoy), in frame order.
   std::vector<TargetFrameResult> frames;
 };

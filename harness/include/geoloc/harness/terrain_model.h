@@ -29,6 +29,10 @@ estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario)
 // frame: each target's own flat ground, as the primary's is its own).
 estimator::TerrainDownFunction TerrainModelFor(const scenes::Scenario& scenario,
                                                double flat_down_m);
+// The same from ScenarioTerrain's result, looked up once (a loop over
+// frames must not build its cache key per frame); null: the flat ground.
+estimator::TerrainDownFunction TerrainModelFor(std::shared_ptr<const scenes::Terrain> terrain,
+                                               double flat_down_m);
 
 // The paper method assumes the target lies on the GOI's ground plane (eqs
 // (17)-(18)). For a target `target_above_goi_m` above that plane (GOI down -
