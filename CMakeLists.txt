@@ -55,6 +55,8 @@ if(GIT_FOUND)
 endif()
 configure_file(app/version.h.in ${PROJECT_BINARY_DIR}/generated/geoloc/version.h @ONLY)
 
+include(GNUInstallDirs)
+add_subdirectory(util)
 add_subdirectory(random)
 add_subdirectory(geometry)
 add_subdirectory(estimator)

@@ -26,7 +26,7 @@ add_library(geoloc_imaging MODULE imaging_module_entry.cpp run_command.cpp estim
                                   render_command.cpp check_command.cpp expectations.cpp)
 set_target_properties(geoloc_imaging PROPERTIES PREFIX "" OUTPUT_NAME geoloc_imaging
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(geoloc_imaging PRIVATE geoloc_harness_imaging CLI11::CLI11 ZLIB::ZLIB
+target_link_libraries(geoloc_imaging PRIVATE geoloc_harness_imaging geoloc_harness CLI11::CLI11 ZLIB::ZLIB
                       geoloc_warnings)
 # Our static libraries' symbols stay inside the module (--exclude-libs), and
 # a module with an unresolved symbol fails here, not at dlopen (-z defs).

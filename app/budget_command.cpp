@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/budget.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/study/budget.h"
 #include "study_command.h"
 
 namespace geoloc::app {

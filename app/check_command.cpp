@@ -14,8 +14,8 @@
 #include "commands.h"
 #include "data_files.h"
 #include "exit_codes.h"
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/harness/imaging/tag_grid_check.h"
+#include "geoloc/harness/io/atomic_file.h"
 #include "imaging_commands.h"
 
 namespace geoloc::app {

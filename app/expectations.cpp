@@ -6,21 +6,17 @@
 #include <cstdio>
 #include <sstream>
 
-#include "geoloc/harness/geo_exports.h"
 #include "geoloc/scenes/input_file.h"
+#include "geoloc/util/text.h"
 
 namespace geoloc::app {
 namespace {
 
+using util::Trim;
+
 constexpr const char* kSyntax =
     "expected METHOD.FIELD OP NUMBER with OP one of < <= > >= == (e.g. "
     "'joint_fused.horizontal_error_m < 6')";
-
-std::string Trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t");
-  if (first == std::string::npos) return "";
-  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
-}
 
 std::string Join(const std::vector<std::string>& names) {
   std::string out;
@@ -239,7 +235,7 @@ std::string FormatOutcome(const ExpectationOutcome& o) {
 std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
                         const std::vector<std::pair<std::string, std::string>>& properties,
                         const std::string& suite) {
-  using harness::XmlEscape;
+  using util::XmlEscape;
   const auto failures = std::count_if(outcomes.begin(), outcomes.end(),
                                       [](const ExpectationOutcome& o) { return !o.passed; });
   std::ostringstream os;

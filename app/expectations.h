@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/evaluation/evaluation.h"
 
 namespace geoloc::app {
 

@@ -3,7 +3,7 @@
 // in the module is hidden (app/CMakeLists.txt), so its copies of geoloc's
 // code and its libraries never mix with the executable's.
 #include "commands.h"
-#include "geoloc/harness/linked_imaging.h"
+#include "geoloc/harness/imaging/linked_imaging.h"
 #include "imaging_commands.h"
 
 namespace {

@@ -8,9 +8,9 @@
 
 #include "commands.h"
 #include "exit_codes.h"
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/imaging_module.h"
-#include "geoloc/harness/run_distributor.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/montecarlo/run_distributor.h"
+#include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/version.h"
 #include "imaging_commands.h"

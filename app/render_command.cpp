@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "exit_codes.h"
-#include "geoloc/harness/atomic_file.h"
+#include "geoloc/harness/io/atomic_file.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "imaging_commands.h"

@@ -7,9 +7,9 @@
 #include <set>
 
 #include "exit_codes.h"
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/monte_carlo_run.h"
-#include "geoloc/harness/study_report.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/montecarlo/monte_carlo_run.h"
+#include "geoloc/harness/study/study_report.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
 #include "input_paths.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "geoloc/harness/sweep.h"
+#include "geoloc/harness/study/sweep.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::app {

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <mutex>
 
-#include "geoloc/harness/sweep.h"
+#include "geoloc/harness/study/sweep.h"
 
 namespace geoloc::app {
 

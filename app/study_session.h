@@ -12,8 +12,8 @@
 #include <string>
 #include <thread>
 
-#include "geoloc/harness/run_distributor.h"
-#include "geoloc/harness/run_journal.h"
+#include "geoloc/harness/montecarlo/run_distributor.h"
+#include "geoloc/harness/montecarlo/run_journal.h"
 
 namespace geoloc::app {
 

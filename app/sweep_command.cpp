@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/sweep.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/study/sweep.h"
 #include "study_command.h"
 
 namespace geoloc::app {

@@ -2,7 +2,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE geoloc_harness_imaging benchmark::benchmark geoloc_warnings)
+  target_link_libraries(${name} PRIVATE geoloc_harness_imaging geoloc_harness benchmark::benchmark geoloc_warnings)
   target_compile_definitions(${name} PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 # The loiter altitude stage against its former formulation, kept with the tests.

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/renderer/osmesa_frame_renderer.h"
 #include "geoloc/scenes/scenario_loader.h"

@@ -7,9 +7,9 @@
 
 #include "geoloc/estimator/calibration.h"
 #include "geoloc/estimator/joint_estimator.h"
-#include "geoloc/harness/estimator_config.h"
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/sources/estimator_config.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
 

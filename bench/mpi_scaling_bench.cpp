@@ -25,11 +25,11 @@
 #include <sstream>
 #include <string>
 
-#include "geoloc/harness/imaging_module.h"
-#include "geoloc/harness/linked_imaging.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/monte_carlo_run.h"
-#include "geoloc/harness/run_journal.h"
+#include "geoloc/harness/imaging/linked_imaging.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/montecarlo/monte_carlo_run.h"
+#include "geoloc/harness/montecarlo/run_journal.h"
+#include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace {

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/detection_stats.h"
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
+#include "geoloc/harness/evaluation/detection_stats.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/imaging/source_config.h"
 #include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"

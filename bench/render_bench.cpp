@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/harness/imaging/tag_grid_check.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/renderer/tag_view.h"
 #include "geoloc/scenes/scenario_loader.h"

@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/sweep.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/study/sweep.h"
 #include "geoloc/scenes/camera_model.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"

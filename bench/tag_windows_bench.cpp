@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace {

@@ -8,12 +8,12 @@ include(GNUInstallDirs)
 
 install(TARGETS geoloc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The image module that geoloc loads for the commands that form images
-# (harness/imaging_module.h), and where geoloc looks for it.
+# (harness/sources/imaging_module.h), and where geoloc looks for it.
 set(GEOLOC_INSTALL_MODULEDIR ${CMAKE_INSTALL_LIBDIR}/geoloc)
 install(TARGETS geoloc_imaging LIBRARY DESTINATION ${GEOLOC_INSTALL_MODULEDIR})
 file(RELATIVE_PATH GEOLOC_MODULE_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_PREFIX}/${GEOLOC_INSTALL_MODULEDIR}")
-target_compile_definitions(geoloc_harness PRIVATE GEOLOC_MODULE_FROM_BIN="${GEOLOC_MODULE_FROM_BIN}")
+target_compile_definitions(geoloc_harness_sources PRIVATE GEOLOC_MODULE_FROM_BIN="${GEOLOC_MODULE_FROM_BIN}")
 set(GEOLOC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/geoloc)
 install(DIRECTORY scenes/paper scenes/tags scenes/datasets scenes/templates
         DESTINATION ${GEOLOC_INSTALL_DATADIR}/scenes

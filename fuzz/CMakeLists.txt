@@ -11,8 +11,8 @@ endif()
 # those of the harness. The test programs of the same tree link them too:
 # the sanitizer runtime defines the coverage callbacks as no-ops there. Third-party libraries (yaml-cpp, tinygltf,
 # OpenImageIO) are Debian's and uninstrumented.
-foreach(lib geoloc_estimator geoloc_scenes geoloc_heightmap_io geoloc_renderer geoloc_harness
-            geoloc_harness_imaging)
+foreach(lib geoloc_util geoloc_estimator geoloc_scenes geoloc_heightmap_io geoloc_renderer
+            ${GEOLOC_HARNESS_MODULES})
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 

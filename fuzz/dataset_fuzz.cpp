@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "fuzz_util.h"
-#include "geoloc/harness/dataset.h"
+#include "geoloc/harness/dataset/dataset.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/input_file.h"
 

@@ -1,99 +1,52 @@
-# The pipeline: fly, simulate sensors, (render, detect,) estimate, score.
+# The pipeline: fly, simulate sensors, (render, detect,) estimate, score,
+# write. One folder a concept, one static library a folder, each with its
+# public headers (include/geoloc/harness/<module>/) and its private ones
+# (src/). The order below is the only order they depend in:
 #
-# Two libraries, so that a command that forms no image loads no image
-# library (harness/imaging_module.h):
-#  * geoloc_harness, the synthetic core: flights, sensors, the synthetic
-#    source, evaluation, Monte Carlo, sweeps, budgets, journals, outputs.
-#    It links no renderer, AprilTag, OpenImageIO, Embree or OSMesa and
-#    includes no renderer header; rendered runs reach the image pipeline
-#    only through Imaging(), which loads the geoloc_imaging module (app/)
-#    on first use.
-#  * geoloc_harness_imaging: what needs images: the rendered and recorded
-#    sources, the AprilTag detector, datasets (frames are images), the tag
-#    grid check. Linked into the geoloc_imaging module, and directly into
-#    the tests and benchmarks.
-add_library(geoloc_harness
-  src/atomic_file.cpp
-  src/budget.cpp
-  src/csv_table.cpp
-  src/detection_stats.cpp
-  src/estimator_config.cpp
-  src/evaluation.cpp
-  src/feasibility.cpp
-  src/geo_exports.cpp
-  src/geodetic.cpp
-  src/imaging_module.cpp
-  src/journal_checksum.cpp
-  src/monte_carlo.cpp
-  src/monte_carlo_run.cpp  # one run, as every process of a distributed study computes it
-  src/report.cpp
-  src/run_journal.cpp
-  src/run_outputs.cpp
-  src/sensor_simulator.cpp
-  src/statistics.cpp
-  src/study_figures.cpp  # a sweep's or budget's points: the figures as JSON
-  src/study_journal.cpp  # the study journal directory
-  src/study_outputs.cpp  # sweep.json, sweep.csv, the text table
-  src/study_runner.cpp   # RunStudy: the points in turn
-  src/study_text.cpp
-  src/sweep_axes.cpp     # --vary and the grid
-  src/synthetic_source.cpp
-  src/terrain_model.cpp  # the terrain baseline's model, the shared-plane error
-  src/time_offset.cpp
-  src/html_report.cpp
-  src/top_view.cpp
-  src/report_tables.cpp
-  src/study_report.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/vega_scripts.cpp
-)
-target_include_directories(geoloc_harness PUBLIC include)
-target_link_libraries(geoloc_harness
-  PUBLIC geoloc_estimator geoloc_scenes geoloc_random nlohmann_json::nlohmann_json
-  PRIVATE geoloc_geographiclib Threads::Threads ZLIB::ZLIB ${CMAKE_DL_LIBS} geoloc_warnings)
+#   io          staged files and directories, CSV tables, checksums, the HTML page
+#   sources     observations, the sensor simulator, the synthetic source, the
+#               estimators' configuration, the image module's entry table
+#   evaluation  estimation and scoring of a run, feasibility, detection statistics
+#   montecarlo  the runs of a study, their journal and distribution, the text tables
+#   outputs     a run's files: CSV, estimate.json, report.md, GeoJSON/KML/CoT, top view
+#   study       sweeps and budgets, their journal, outputs and report.html
+#   dataset     recorded flights: reader, writer, the time-offset search
+#   imaging     what needs images: the AprilTag detector, the frame pipeline,
+#               the rendered and recorded sources, the tag grid check, a run's
+#               report.html with its frame crops
+#   pipeline    one flight end to end (geoloc run, geoloc estimate)
+#
+# The modules up to study form the synthetic core: they link no renderer,
+# AprilTag, OpenImageIO, Embree or OSMesa, and reach the image pipeline only
+# through Imaging() (sources/imaging_module.h), which loads the
+# geoloc_imaging module (app/) on first use. dataset, imaging and pipeline
+# are linked into that module, and directly into the tests and benchmarks.
+function(geoloc_harness_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;PUBLIC;PRIVATE")
+  add_library(geoloc_harness_${name} ${arg_SOURCES})
+  target_include_directories(geoloc_harness_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(geoloc_harness_${name} PUBLIC ${arg_PUBLIC}
+                        PRIVATE geoloc_warnings ${arg_PRIVATE})
+  set_target_properties(geoloc_harness_${name} PROPERTIES EXPORT_NAME harness_${name})
+endfunction()
 
-add_library(geoloc_harness_imaging
-  src/apriltag_detector.cpp
-  src/dataset_reader.cpp
-  src/dataset_writer.cpp
-  src/frame_pipeline.cpp
-  src/linked_imaging.cpp
-  src/recorded_source.cpp
-  src/rendered_source.cpp
-  src/run_report_html.cpp  # frame crops: renderer image I/O (PNG data URIs)
-  src/source_config.cpp
-  src/tag_grid_check.cpp
-)
-target_include_directories(geoloc_harness_imaging PUBLIC include)
-target_link_libraries(geoloc_harness_imaging
-  PUBLIC geoloc_harness geoloc_renderer
-  PRIVATE geoloc_geographiclib Threads::Threads geoloc_warnings apriltag::apriltag
-          apriltag::apriltag-utils geoloc_heightmap_io)
+set(GEOLOC_HARNESS_MODULES io sources evaluation montecarlo outputs study dataset imaging)
+list(TRANSFORM GEOLOC_HARNESS_MODULES PREPEND geoloc_harness_)
+set(GEOLOC_HARNESS_MODULES ${GEOLOC_HARNESS_MODULES} PARENT_SCOPE)
+add_subdirectory(io)
+add_subdirectory(sources)
+add_subdirectory(evaluation)
+add_subdirectory(montecarlo)
+add_subdirectory(outputs)
+add_subdirectory(study)
+add_subdirectory(dataset)
+add_subdirectory(imaging)
 
-# The report's JavaScript (html_report.h), embedded from web/node_modules
-# (web/package.json, installed by scripts/install-deps.sh with npm ci).
-set(GEOLOC_NODE_MODULES ${PROJECT_SOURCE_DIR}/web/node_modules)
-set(vega_packages vega vega-lite vega-embed)
-set(vega_inputs "")
-foreach(package IN LISTS vega_packages)
-  foreach(file build/${package}.min.js package.json)
-    if(NOT EXISTS ${GEOLOC_NODE_MODULES}/${package}/${file})
-      message(FATAL_ERROR "${GEOLOC_NODE_MODULES}/${package}/${file} is missing: the HTML "
-                          "reports inline it. Run scripts/install-deps.sh (or: npm ci --prefix "
-                          "${PROJECT_SOURCE_DIR}/web), then configure again.")
-    endif()
-    list(APPEND vega_inputs ${GEOLOC_NODE_MODULES}/${package}/${file})
-  endforeach()
-endforeach()
-add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/vega_scripts.cpp
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/generated/vega_scripts.cpp
-          "-DPACKAGES=${vega_packages}" -DNODE_MODULES=${GEOLOC_NODE_MODULES}
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedScripts.cmake
-  DEPENDS ${vega_inputs} ${PROJECT_SOURCE_DIR}/cmake/EmbedScripts.cmake
-  COMMENT "Embedding Vega, Vega-Lite and vega-embed for report.html"
-  VERBATIM)
-# Half a megabyte in one literal: more than the C standard's minimum, which
-# -Wpedantic warns about; GCC and Clang take it.
-set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/generated/vega_scripts.cpp PROPERTIES
-  COMPILE_OPTIONS -Wno-overlength-strings
-  INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The synthetic core, for programs that want all of it (app/'s geoloc, tests).
+add_library(geoloc_harness INTERFACE)
+target_link_libraries(geoloc_harness INTERFACE geoloc_harness_io geoloc_harness_sources
+  geoloc_harness_evaluation geoloc_harness_montecarlo geoloc_harness_outputs
+  geoloc_harness_study)
+set_target_properties(geoloc_harness PROPERTIES EXPORT_NAME harness)

@@ -10,6 +10,7 @@ add_library(geoloc_scenes
   src/checked_yaml.cpp
   src/dataset_manifest.cpp
   src/flight_reader.cpp
+  src/geodetic.cpp
   src/input_file.cpp
   src/line_arc_path.cpp
   src/message_number.cpp
@@ -30,7 +31,7 @@ add_library(geoloc_scenes
 )
 target_include_directories(geoloc_scenes PUBLIC include)
 target_link_libraries(geoloc_scenes
-  PUBLIC geoloc_geometry Eigen3::Eigen
+  PUBLIC geoloc_geometry geoloc_util Eigen3::Eigen
   PRIVATE geoloc_opencv yaml-cpp geoloc_random geoloc_geographiclib geoloc_warnings)
 
 # The heightmap terrain reader (GDAL: 16-bit PNG/TIFF, GeoTIFF), apart from

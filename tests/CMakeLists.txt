@@ -16,6 +16,7 @@ function(geoloc_module_tests module)
   endif()
 endfunction()
 
+geoloc_module_tests(util geoloc_util)
 geoloc_module_tests(geometry geoloc_geometry)
 geoloc_module_tests(estimator geoloc_estimator geoloc_random)
 # estimator/gimbal_noise_test.cpp checks the private ray model's gimbal
@@ -42,7 +43,7 @@ endif()
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
                     TinyGLTF::TinyGLTF GDAL::GDAL)
 # The tests link the image pipeline directly (no module to load).
-geoloc_module_tests(harness geoloc_harness_imaging)
+geoloc_module_tests(harness geoloc_harness_imaging geoloc_harness)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.
 geoloc_module_tests(app geoloc_harness)
 target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)

@@ -5,16 +5,12 @@
 #include <cstdint>
 
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/util/text.h"
 
 namespace geoloc::scenes::checked_yaml {
 namespace {
 
-std::string Trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t");
-  if (first == std::string::npos) return "";
-  const auto last = s.find_last_not_of(" \t");
-  return s.substr(first, last - first + 1);
-}
+using util::Trim;
 
 // Strict UTF-8 (RFC 3629): no overlong forms, surrogates or code points past
 // U+10FFFF. Outputs are JSON, which needs it; checked on load, not when the

@@ -9,12 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/scenes/geodetic.h"
 #include "scenario_blocks.h"
 
 namespace geoloc::scenes {
 
 // North and east of a latitude/longitude pair in the block, through the
-// origin's LocalCartesian (ENU: x east, y north); `lat_key`, `lon_key` name
+// origin (geodetic.h); `lat_key`, `lon_key` name
 // the keys, which must both be there and must not come with north/east.
 void ReadGeodetic(const checked_yaml::Block& b, const std::string& lat_key,
                   const std::string& lon_key, const std::string& north_key,
@@ -58,12 +59,10 @@ void ReadGeodetic(const checked_yaml::Block& b, const std::string& lat_key,
   }
   // The point at the origin's ellipsoidal height: the horizontal position
   // in the local plane; the altitude stays altitude_m above that plane.
-  const GeographicLib::LocalCartesian local(origin->latitude_deg, origin->longitude_deg,
-                                            origin->height_m);
-  double x_east = 0.0, y_north = 0.0, z_up = 0.0;
-  local.Forward(latitude_deg, longitude_deg, origin->height_m, x_east, y_north, z_up);
-  *north_m = y_north;
-  *east_m = x_east;
+  const Eigen::Vector3d p_in_nav =
+      NedFromWgs84(*origin, Wgs84{latitude_deg, longitude_deg, origin->height_m});
+  *north_m = p_in_nav.x();
+  *east_m = p_in_nav.y();
 }
 
 namespace {

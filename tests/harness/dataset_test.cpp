@@ -1,7 +1,7 @@
 // The dataset format (docs/dataset-format.md): calibration files in ROS's
 // and OpenCV's layouts, the manifest, the CSV files, the checks between
 // them, and a simulated flight written and read back.
-#include "geoloc/harness/dataset.h"
+#include "geoloc/harness/dataset/dataset.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 #include <fstream>
 
 #include "geoloc/geometry/rotation.h"
-#include "geoloc/harness/recorded_source.h"
-#include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/harness/imaging/recorded_source.h"
+#include "geoloc/harness/sources/sensor_simulator.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/camera_calibration_io.h"
 #include "geoloc/scenes/camera_pose.h"

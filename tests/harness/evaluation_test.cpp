@@ -1,6 +1,6 @@
 // End-to-end synthetic mode against analytic truth: noise-free recovery,
 // failure counting, determinism across thread counts.
-#include "geoloc/harness/evaluation.h"
+#include "geoloc/harness/evaluation/evaluation.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/report.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/montecarlo/report.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_loader.h"
 

@@ -2,7 +2,7 @@
 // by hand: the frames a forward camera sees the GOI from the pinhole's
 // vertical field of view, a tag's size f x size / range, the paper's stereo
 // pairs counted over exact baselines, and the three failures of issue 16.
-#include "geoloc/harness/feasibility.h"
+#include "geoloc/harness/evaluation/feasibility.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <string>
 
-#include "geoloc/harness/imaging_module.h"
-#include "geoloc/harness/linked_imaging.h"
+#include "geoloc/harness/imaging/linked_imaging.h"
+#include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/terrain.h"
 

@@ -3,7 +3,7 @@
 // bytes and observations for any number of detectors; errors of rendering
 // surface from Next(); skipped frames restart the pipeline at the frame
 // asked for.
-#include "geoloc/harness/frame_pipeline.h"
+#include "geoloc/harness/imaging/frame_pipeline.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/imaging/source_config.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

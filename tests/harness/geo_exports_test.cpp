@@ -2,7 +2,7 @@
 // RFC 7946, and the numbers behind the KML and CoT (error ellipse, CE90,
 // LE90, simulated time). The XML files are parsed with a real XML parser in
 // tests/cli/exports.sh.
-#include "geoloc/harness/geo_exports.h"
+#include "geoloc/harness/outputs/geo_exports.h"
 
 #include <gtest/gtest.h>
 
@@ -16,13 +16,15 @@
 #include <vector>
 
 #include "geoloc/estimator/consistency.h"
-#include "geoloc/harness/geodetic.h"
-#include "geoloc/harness/run_outputs.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/outputs/run_outputs.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/random/random.h"
+#include "geoloc/scenes/geodetic.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {
+
+using scenes::Wgs84;
 namespace {
 
 using nlohmann::json;
@@ -260,12 +262,6 @@ TEST(CursorOnTarget, PrefersJointFusedThenJointThenPaper) {
   EXPECT_EQ(BestTargetEstimate(r)->name, "paper");
   r.methods[1].ok = false;
   EXPECT_EQ(BestTargetEstimate(r), nullptr);  // "usual" is never reported as the fix
-}
-
-TEST(XmlEscape, EscapesTheFiveAndDropsControlCharacters) {
-  EXPECT_EQ(XmlEscape("a&b<c>d\"e'f"), "a&amp;b&lt;c&gt;d&quot;e&apos;f");
-  EXPECT_EQ(XmlEscape(std::string("x\x01y\tz")), "x?y\tz");
-  EXPECT_EQ(XmlEscape("caf\xc3\xa9"), "caf\xc3\xa9");  // UTF-8 passes through
 }
 
 TEST(RunOutputs, EstimateJsonNamesVersionSeedAndHeightDatum) {

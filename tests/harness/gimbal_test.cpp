@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "geoloc/geometry/rotation.h"
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/sensor_simulator.h"
-#include "geoloc/harness/synthetic_source.h"
-#include "geoloc/harness/time_offset.h"
+#include "geoloc/harness/dataset/time_offset.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/sources/sensor_simulator.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/renderer/scene_mesh.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"

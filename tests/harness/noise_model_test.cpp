@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "geoloc/geometry/rotation.h"
-#include "geoloc/harness/estimator_config.h"
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/sources/estimator_config.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

@@ -22,10 +22,10 @@
 #include <tuple>
 #include <vector>
 
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/imaging/source_config.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/detection_stats.h"
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/evaluation/detection_stats.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

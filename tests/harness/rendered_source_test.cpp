@@ -1,11 +1,11 @@
-#include "geoloc/harness/rendered_source.h"
+#include "geoloc/harness/imaging/rendered_source.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/renderer/frame_renderer.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"

@@ -12,12 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "geoloc/harness/geo_exports.h"
-#include "geoloc/harness/html_report.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/run_report_html.h"
-#include "geoloc/harness/study_report.h"
-#include "geoloc/harness/top_view.h"
+#include "geoloc/harness/imaging/run_report_html.h"
+#include "geoloc/harness/io/html_report.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/outputs/geo_exports.h"
+#include "geoloc/harness/outputs/top_view.h"
+#include "geoloc/harness/study/study_report.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

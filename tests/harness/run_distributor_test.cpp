@@ -4,7 +4,7 @@
 // record's text, as the MPI ranks do. The outputs are the bytes of a run
 // without it; a failed process stops the study with DistributedError, every
 // run that came back journaled, and --resume completes it to the same bytes.
-#include "geoloc/harness/run_distributor.h"
+#include "geoloc/harness/montecarlo/run_distributor.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,9 +14,9 @@
 #include <fstream>
 #include <string>
 
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/monte_carlo_run.h"
-#include "geoloc/harness/run_journal.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/montecarlo/monte_carlo_run.h"
+#include "geoloc/harness/montecarlo/run_journal.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

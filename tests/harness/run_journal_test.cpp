@@ -1,7 +1,7 @@
 // The study journal: records read back bit for bit, torn and damaged lines
 // dropped, another study's journal refused, and a Monte Carlo stopped part
 // way and resumed gives byte-identical outputs without recomputing a run.
-#include "geoloc/harness/run_journal.h"
+#include "geoloc/harness/montecarlo/run_journal.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,10 +13,10 @@
 #include <fstream>
 #include <limits>
 
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/imaging_module.h"
-#include "geoloc/harness/linked_imaging.h"
-#include "geoloc/harness/monte_carlo.h"
+#include "geoloc/harness/imaging/linked_imaging.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

@@ -1,4 +1,4 @@
-#include "geoloc/harness/run_outputs.h"
+#include "geoloc/harness/outputs/run_outputs.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

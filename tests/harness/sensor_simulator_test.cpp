@@ -1,4 +1,4 @@
-#include "geoloc/harness/sensor_simulator.h"
+#include "geoloc/harness/sources/sensor_simulator.h"
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/geodetic.h"
-#include "geoloc/harness/statistics.h"
+#include "geoloc/harness/evaluation/statistics.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/scenes/geodetic.h"
 
 namespace geoloc::harness {
+
+using scenes::Wgs84;
 namespace {
 
 TEST(Statistics, RmsStdMaxOfAKnownSample) {

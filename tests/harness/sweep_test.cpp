@@ -2,7 +2,7 @@
 // budget.h) against independent truth: the Cramer-Rao bound, the noise-free
 // recovery of the estimator's own tests, the additivity of variances in the
 // linear regime, and a resumed study's bytes against an uninterrupted one's.
-#include "geoloc/harness/sweep.h"
+#include "geoloc/harness/study/sweep.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/atomic_file.h"
-#include "geoloc/harness/budget.h"
+#include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/study/budget.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

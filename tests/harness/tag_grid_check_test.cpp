@@ -1,7 +1,7 @@
 // CheckTagView checks its options before anything renders, in the options'
 // words (the CLI's `geoloc check --threads` has its own message), and the
 // grid's summary holds each backend to the bounds docs/renderer.md states.
-#include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/harness/imaging/tag_grid_check.h"
 
 #include <gtest/gtest.h>
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/apriltag_detector.h"
-#include "geoloc/harness/rendered_source.h"
-#include "geoloc/harness/source_config.h"
-#include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
+#include "geoloc/harness/imaging/rendered_source.h"
+#include "geoloc/harness/imaging/source_config.h"
+#include "geoloc/harness/imaging/tag_grid_check.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/renderer/tag_view.h"
 #include "geoloc/scenes/camera_pose.h"

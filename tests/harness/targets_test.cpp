@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/evaluation.h"
-#include "geoloc/harness/feasibility.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/run_journal.h"
-#include "geoloc/harness/run_outputs.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/evaluation/feasibility.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/montecarlo/run_journal.h"
+#include "geoloc/harness/outputs/run_outputs.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

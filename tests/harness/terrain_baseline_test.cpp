@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/imaging_module.h"
-#include "geoloc/harness/linked_imaging.h"
-#include "geoloc/harness/monte_carlo.h"
-#include "geoloc/harness/terrain_model.h"
+#include "geoloc/harness/evaluation/terrain_model.h"
+#include "geoloc/harness/imaging/linked_imaging.h"
+#include "geoloc/harness/montecarlo/monte_carlo.h"
+#include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/trajectory.h"

@@ -1,11 +1,11 @@
 // FitTimeOffset against an offset put into synthetic observations: frames
 // whose times run 0.25 s late against the navigation log.
-#include "geoloc/harness/time_offset.h"
+#include "geoloc/harness/dataset/time_offset.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/trajectory.h"
 

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "geoloc/harness/geo_exports.h"
-#include "geoloc/harness/run_outputs.h"
-#include "geoloc/harness/synthetic_source.h"
+#include "geoloc/harness/outputs/geo_exports.h"
+#include "geoloc/harness/outputs/run_outputs.h"
+#include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/scenario_loader.h"
 
 namespace geoloc::harness {

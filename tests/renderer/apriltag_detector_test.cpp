@@ -1,7 +1,7 @@
 // The detector wrapper, checked without the renderer: tags drawn directly in
 // pixel space (exact area coverage) are found where they were drawn, in
 // OpenCV's pixel convention (AprilTag's +0.5 px removed).
-#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
 #include "geoloc/renderer/image_io.h"
 #include "renderer_test_support.h"
 

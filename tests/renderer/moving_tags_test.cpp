@@ -15,8 +15,8 @@
 #include <tuple>
 #include <vector>
 
-#include "geoloc/harness/apriltag_detector.h"
-#include "geoloc/harness/frame_pipeline.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
+#include "geoloc/harness/imaging/frame_pipeline.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/renderer/osmesa_frame_renderer.h"
 #include "geoloc/scenes/camera_pose.h"

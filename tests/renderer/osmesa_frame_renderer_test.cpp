@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "geoloc/harness/tag_grid_check.h"
+#include "geoloc/harness/imaging/tag_grid_check.h"
 #include "geoloc/renderer/osmesa_context.h"
 #include "geoloc/renderer/tag_view.h"
 #include "geoloc/scenes/scenario_loader.h"

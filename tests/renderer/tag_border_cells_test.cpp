@@ -3,7 +3,7 @@
 // library's own families are the truth.
 #include <gtest/gtest.h>
 
-#include "geoloc/harness/feasibility.h"
+#include "geoloc/harness/evaluation/feasibility.h"
 #include "geoloc/renderer/apriltag_family.h"
 
 namespace geoloc {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "geoloc/harness/apriltag_detector.h"
+#include "geoloc/harness/imaging/apriltag_detector.h"
 #include "geoloc/renderer/tag_view.h"
 
 namespace geoloc::renderer {
