@@ -185,8 +185,8 @@ int Run(const MonteCarloArgs& a) {
 
 CommandRunner AddMonteCarloCommand(CLI::App& app) {
   auto args = std::make_shared<MonteCarloArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("montecarlo", "Synthetic Monte Carlo: Tables II-V of the paper");
+  CLI::App* cmd = app.add_subcommand(
+      "montecarlo", "Monte Carlo of one scenario, synthetic or rendered: Tables II-V of the paper");
   cmd->add_option("scenario", args->scenario_path, "Scenario YAML file")->required();
   cmd->add_option("--runs", args->options.runs, "Monte Carlo runs")
       ->check(CLI::Range(1, harness::kMaxMonteCarloRuns))

@@ -7,7 +7,7 @@ foreach(src ${bench_sources})
 endforeach()
 # The loiter altitude stage against its former formulation, kept with the tests.
 target_include_directories(loiter_altitude_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimator)
-# The MPI scale-out (issue 15) launches the geoloc executable under mpirun.
+# The MPI scale-out launches the geoloc executable under mpirun.
 target_compile_definitions(mpi_scaling_bench PRIVATE GEOLOC_BINARY="$<TARGET_FILE:geoloc>"
                            GEOLOC_MPIEXEC="${GEOLOC_MPIEXEC}"
                            GEOLOC_BENCH_HAVE_MPI=$<BOOL:$<TARGET_EXISTS:geoloc_distributed>>)

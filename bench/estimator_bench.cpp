@@ -1,5 +1,5 @@
-// Per-run cost of the estimators on the paper's scenarios (issue 6: the
-// joint estimator on ~400 loiter bearings, goal under 5 ms).
+// Per-run cost of the estimators on the paper's scenarios (the joint
+// estimator on ~400 loiter bearings: goal under 5 ms).
 //   ./build/release/bench/estimator_bench
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Speed of the loiter altitude stage (issue 14): EstimateLoiterAltitude,
+// Speed of the loiter altitude stage: EstimateLoiterAltitude,
 // eqs (12)-(14), on the paper's loiter (Sec. IV: 45 m, 73 m radius, 3.44
 // m/s, 4 Hz, side camera at 45 degrees; about 400 bearings and 20,000
 // pairs over S_pt), against the 3 x 3 LU formulation it replaced

@@ -1,4 +1,4 @@
-// Scale-out of the studies over MPI ranks (issue 15, docs/distributed.md):
+// Scale-out of the studies over MPI ranks (docs/distributed.md):
 // the figures its model is made of, and the strong scaling on this machine.
 //  * BM_Mpirun/ranks:K: `mpirun -n K geoloc montecarlo` of a short rendered
 //    study (the bundled tag overflight at 1 spp and 2 Hz, kRenderedRuns

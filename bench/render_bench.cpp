@@ -127,7 +127,7 @@ BENCHMARK(BM_BareEmbree)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The same-work loop (issue 14): the renderer's rays through rtcIntersect16,
+// The same-work loop: the renderer's rays through rtcIntersect16,
 // one bilinear texture tap per hit, the film (EmbreeTracer::TraceAndTap).
 // The renderer's rate over this loop's, same spp and threads, is printed
 // after the table.
@@ -235,7 +235,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
                     render / get(bare));
       }
     }
-    // The acceptance figure of issue 14: the renderer's rays per second over
+    // The goal: the renderer's rays per second over
     // the same-work loop's (goal >= 0.9), same spp and threads, this run.
     for (const int spp : {1, 4}) {
       for (const int threads : {1, 2}) {

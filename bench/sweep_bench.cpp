@@ -1,4 +1,4 @@
-// Speed of `geoloc sweep` (issue 13): an 11-point synthetic sweep (sigma_px
+// Speed of `geoloc sweep`: an 11-point synthetic sweep (sigma_px
 // 0 to 5 px by 0.5) of 200 runs of each paper scenario, methods paper and
 // joint, on all cores, with the journal directory the command keeps. The goal
 // is both sweeps in under 15 s on the 2-core development machine.
@@ -9,7 +9,7 @@
 // (one thread) of the loiter by method set (usual alone is the simulation
 // and the observations; paper adds the Sec. III calibration, joint the
 // Ceres joint calibration), and the camera model's projections and
-// undistortions per point (before issue 13's fix) against batched (now).
+// undistortions one point a call (the baseline) against batched (as used).
 //   ./build/release/bench/sweep_bench
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -122,8 +122,8 @@ void BM_LoiterRunCost(benchmark::State& state) {
 // The camera model's share of a synthetic run: the GOI's and the target's
 // truth pixels of every frame of the paper's loiter, projected and
 // undistorted, one OpenCV call per point (how the synthetic source and
-// CollectObservations called it before issue 13's fix: the baseline) and
-// one call for all (ProjectAll, NormalizedFromPixels: now). Same pixels.
+// CollectObservations would call it one point at a time: the baseline) and
+// one call for all (ProjectAll, NormalizedFromPixels: as used). Same pixels.
 struct CameraWork {
   scenes::CameraModel camera;
   std::vector<Eigen::Vector3d> p_in_camera;

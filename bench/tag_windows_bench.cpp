@@ -1,5 +1,5 @@
-// Rendered Monte Carlo in tag windows against full frames (issue 14,
-// docs/renderer.md "Tag windows"), in one run on the shared machine:
+// Rendered Monte Carlo in tag windows against full frames
+// (docs/renderer.md "Tag windows"), in one run on the shared machine:
 //
 // * BM_Speed/S: the rendered Monte Carlo of the bundled tag scenario S
 //   (0 overflight, 1 loiter), `kSpeedRuns` runs, render.region full and tags

@@ -1,5 +1,6 @@
-# The paper's method and better ones: pure math on Eigen (Ceres Solver, private,
-# for the joint estimator and the target fusion), nothing of ours.
+# The paper's method and better ones: math on Eigen over geoloc_geometry's
+# rotations and frames (Ceres Solver, private, for the joint estimator and
+# the target fusion); nothing above geometry.
 add_library(geoloc_estimator
   src/status.cpp
   src/geolocation_equation.cpp

@@ -19,8 +19,8 @@ constexpr double kCentreRmsBoundPx = 0.1;
 constexpr double kCentreMaxBoundPx = 0.3;
 constexpr double kCornerRmsBoundPx = 0.3;
 // The two backends against each other: twice as tight as either must be
-// against the truth. (A per-view 0.1 px bound against the analytic centre,
-// as before 2026-12-21, sat below that floor; three views missed it.)
+// against the truth. A per-view 0.1 px bound against the analytic centre
+// would sit below the detector's floor.
 constexpr double kBetweenRmsBoundPx = kCentreRmsBoundPx / 2;
 constexpr double kBetweenMaxBoundPx = kCentreMaxBoundPx / 2;
 constexpr double kGreyDiffBound = 1.0;

@@ -34,7 +34,7 @@ SyntheticObservationSource::SyntheticObservationSource(const scenes::Scenario& s
       frame_count_(scenes::FrameCount(scenario)) {
   // Every frame's truth pose and its pixels of the GOI and the target up
   // front, all points in one projection call: per point, the call's set-up
-  // cost more than the projection (issue 13). The pixels are Project's,
+  // cost more than the projection. The pixels are Project's,
   // bit for bit, and the noise is still drawn frame by frame in Observe.
   truth_.reserve(frame_count_);
   points_per_frame_ = 2 + scenario.other_targets.size();

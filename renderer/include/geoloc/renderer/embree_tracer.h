@@ -51,7 +51,7 @@ class EmbreeTracer {
   // scene (no moving tag). Returns the number of rays that hit, so the work
   // cannot be optimised away.
   long long TraceOnly(const geometry::Rigid3d& nav_from_camera, bool packets) const;
-  // The same-work loop of issue 14 (render_bench): the same primary rays,
+  // A same-work loop for render_bench: the same primary rays,
   // tiles, threads and sample order as Render on the whole window, through
   // rtcIntersect16, then one bilinear tap of level 0 of the surface's texture
   // per hit (MipTexture::BilinearGrey; its factor where it has none), the

@@ -59,8 +59,8 @@ class CameraModel {
   // in front of the camera (z <= 0).
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_in_camera) const;
   // The same for many points at once: one OpenCV call, whose per-call set-up
-  // (matrix conversions) dominated a synthetic run when made per point
-  // (issue 13). OpenCV projects each point alone, so each pixel is the one
+  // (matrix conversions) would dominate a synthetic run if made per point.
+  // OpenCV projects each point alone, so each pixel is the one
   // Project gives, bit for bit.
   std::vector<std::optional<Eigen::Vector2d>> ProjectAll(
       const std::vector<Eigen::Vector3d>& p_in_camera) const;

@@ -1,6 +1,6 @@
 #pragma once
-// Render and detect frames on several threads, handed back in frame order
-// (issue 14, "Full frames faster"). One thread renders frames first, first
+// Render and detect frames on several threads, handed back in frame order.
+// One thread renders frames first, first
 // + 1, ... in turn (the renderer's own workers trace each frame); `detectors`
 // threads, each with its own AprilTagDetector (AprilTag's nthreads stays as
 // the options say: its internal pool races in its union-find,

@@ -1,8 +1,8 @@
 #pragma once
 // The image pipeline as a separately loaded module. Image formation
 // (Embree, OSMesa), image I/O (OpenImageIO) and AprilTag detection pull
-// in some 260 shared libraries, whose
-// loading and relocation took 0.5-0.8 s at every start (issue 14). They are
+// in some 260 shared libraries, whose loading and relocation would cost
+// every start (docs/performance.md, "Start-up, the loiter altitude stage and the sweep"). They are
 // linked into one module, geoloc_imaging.so (app/CMakeLists.txt), which the
 // command line loads only when a command forms or reads images: `geoloc
 // --help` and a synthetic montecarlo, sweep or budget never load it.
