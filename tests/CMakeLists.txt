@@ -10,9 +10,10 @@ target_compile_definitions(geoloc_test_support INTERFACE
 function(geoloc_module_tests module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(sources)
-    add_executable(geoloc_${module}_tests ${sources})
-    target_link_libraries(geoloc_${module}_tests PRIVATE geoloc_test_support geoloc_warnings ${ARGN})
-    gtest_discover_tests(geoloc_${module}_tests DISCOVERY_TIMEOUT 60)
+    string(REPLACE "/" "_" program geoloc_${module}_tests)  # harness/io: geoloc_harness_io_tests
+    add_executable(${program} ${sources})
+    target_link_libraries(${program} PRIVATE geoloc_test_support geoloc_warnings ${ARGN})
+    gtest_discover_tests(${program} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 
@@ -42,8 +43,17 @@ endif()
 # analytic grey level of a flat ground (through MakeFrameRenderer only).
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
                     TinyGLTF::TinyGLTF GDAL::GDAL)
-# The tests link the image pipeline directly (no module to load).
-geoloc_module_tests(harness geoloc_harness_imaging geoloc_harness)
+# One program per harness module, from tests/harness/<module>/*.cpp. The
+# image tier's (and the tests that fly rendered or read terrain files) link
+# the image pipeline directly (no module to load: linked_imaging.h).
+geoloc_module_tests(harness/io geoloc_harness_io)
+geoloc_module_tests(harness/sources geoloc_harness)
+geoloc_module_tests(harness/evaluation geoloc_harness_imaging geoloc_harness)
+geoloc_module_tests(harness/montecarlo geoloc_harness_imaging geoloc_harness)
+geoloc_module_tests(harness/outputs geoloc_harness)
+geoloc_module_tests(harness/study geoloc_harness_imaging geoloc_harness)
+geoloc_module_tests(harness/dataset geoloc_harness_imaging geoloc_harness)
+geoloc_module_tests(harness/imaging geoloc_harness_imaging geoloc_harness)
 # The `geoloc run --expect` evaluator is app code, compiled into its test.
 geoloc_module_tests(app geoloc_harness)
 target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)

@@ -160,7 +160,7 @@ void PressTagPads(const std::vector<TagSpec>& tags, HeightGrid* grid) {
 
 std::string CheckTagsOnTerrain(const std::vector<TagSpec>& tags, const Terrain& unpressed) {
   // A plane ground keeps its old meaning: tags may float above it (a target
-  // raised on a box, tests/harness/target_height_test.cpp).
+  // raised on a box, tests/harness/evaluation/target_height_test.cpp).
   if (!unpressed.has_heights() || unpressed.kind() == GroundKind::kPlane) return "";
   for (size_t i = 0; i < tags.size(); ++i) {
     const TagSpec& t = tags[i];

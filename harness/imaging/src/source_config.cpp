@@ -22,7 +22,7 @@ RenderedSourceOptions RenderedSourceOptionsFor(const scenes::Scenario& s, int re
   // machine (frames are CPU-bound at about 61 ms a frame, docs/performance.md).
   // Tag windows: one, overlapped; a window frame is a few ms of work, and the
   // pipeline's hand-offs made a rendered Monte Carlo 1.5x slower. The
-  // results do not depend on it (tests/harness/frame_pipeline_test.cpp).
+  // results do not depend on it (tests/harness/imaging/frame_pipeline_test.cpp).
   const int cores =
       render_threads > 0 ? render_threads : static_cast<int>(std::thread::hardware_concurrency());
   o.detectors = s.render.region == scenes::RenderRegion::kTags ? 1 : std::clamp(cores - 1, 1, 4);

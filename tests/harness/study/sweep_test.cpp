@@ -152,7 +152,7 @@ TEST(Sweep, PixelNoiseAtFlightTestNoiseIsMonotoneAndTheJointMeetsTheCrlb) {
 }
 
 // Acceptance: the noise-free point recovers what the estimator's noise-free
-// tests pin (tests/harness/evaluation_test.cpp): the truth to 1e-6 with the
+// tests pin (tests/harness/evaluation/evaluation_test.cpp): the truth to 1e-6 with the
 // iterated linearisation, the paper's single linearisation's residual bias.
 TEST(Sweep, NoiseFreePointMatchesTheEstimatorsNoiseFreeTests) {
   for (const char* maneuver : {"overflight", "loiter"}) {
