@@ -26,9 +26,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 # Warnings for our targets only (third-party headers are SYSTEM includes).
+# Installed empty (Geoloc::warnings, a link-only dependency of the exported
+# static libraries): a program built against the package picks its own.
 add_library(geoloc_warnings INTERFACE)
-target_compile_options(geoloc_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${GEOLOC_WERROR}>:-Werror>)
+target_compile_options(geoloc_warnings INTERFACE
+                       "$<BUILD_INTERFACE:-Wall;-Wextra;-Wpedantic;$<$<BOOL:${GEOLOC_WERROR}>:-Werror>>")
+set_target_properties(geoloc_warnings PROPERTIES EXPORT_NAME warnings)
 if(GEOLOC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

@@ -40,10 +40,12 @@ find_package(GeographicLib REQUIRED)                              # ${Geographic
 add_library(geoloc_geographiclib INTERFACE)
 target_include_directories(geoloc_geographiclib SYSTEM INTERFACE ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(geoloc_geographiclib INTERFACE ${GeographicLib_LIBRARIES})
+set_target_properties(geoloc_geographiclib PROPERTIES EXPORT_NAME geographiclib)
 
 add_library(geoloc_opencv INTERFACE)
 target_include_directories(geoloc_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(geoloc_opencv INTERFACE ${OpenCV_LIBS})
+set_target_properties(geoloc_opencv PROPERTIES EXPORT_NAME opencv)
 
 if(GEOLOC_BUILD_TESTS)
   find_package(GTest REQUIRED)                                    # GTest::gtest_main, GTest::gmock

@@ -15,7 +15,7 @@ file(RELATIVE_PATH GEOLOC_MODULE_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}"
      "${CMAKE_INSTALL_PREFIX}/${GEOLOC_INSTALL_MODULEDIR}")
 target_compile_definitions(geoloc_harness_sources PRIVATE GEOLOC_MODULE_FROM_BIN="${GEOLOC_MODULE_FROM_BIN}")
 set(GEOLOC_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/geoloc)
-install(DIRECTORY scenes/paper scenes/tags scenes/datasets scenes/templates
+install(DIRECTORY scenes/paper scenes/tags scenes/datasets scenes/templates scenes/studies
         DESTINATION ${GEOLOC_INSTALL_DATADIR}/scenes
         PATTERN make.sh EXCLUDE)  # remakes the example from a source tree
 install(DIRECTORY assets/ DESTINATION ${GEOLOC_INSTALL_DATADIR}/assets
@@ -38,6 +38,8 @@ target_compile_definitions(geoloc_imaging PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC
 # and `geoloc scenario new`, in the executable, its templates.
 target_compile_definitions(geoloc PRIVATE GEOLOC_DATA_FROM_BIN="${GEOLOC_DATA_FROM_BIN}")
 
+include(cmake/InstallPackage.cmake)
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME geoloc)
 set(CPACK_PACKAGE_VENDOR "Geoloc")
@@ -52,4 +54,8 @@ set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # geoloc_VERSION_ARCH.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: from the libraries geoloc links (dpkg-shlibdeps)
+# The package is the command and its data: the install's default component.
+# The headers, static libraries and CMake package (component Development,
+# cmake/InstallPackage.cmake) are for `cmake --install` only.
+set(CPACK_INSTALL_CMAKE_PROJECTS "${PROJECT_BINARY_DIR};${PROJECT_NAME};Unspecified;/")
 include(CPack)

@@ -15,5 +15,7 @@ add_library(geoloc_estimator
   src/target_fusion.cpp
   src/terrain_geolocation.cpp
 )
-target_include_directories(geoloc_estimator PUBLIC include)
+target_include_directories(geoloc_estimator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(geoloc_estimator PROPERTIES EXPORT_NAME estimator)
 target_link_libraries(geoloc_estimator PUBLIC geoloc_geometry Eigen3::Eigen PRIVATE geoloc_warnings Ceres::ceres)

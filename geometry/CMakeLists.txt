@@ -7,5 +7,7 @@ add_library(geoloc_geometry
   src/rigid3.cpp
   src/rotation.cpp
 )
-target_include_directories(geoloc_geometry PUBLIC include)
+target_include_directories(geoloc_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(geoloc_geometry PROPERTIES EXPORT_NAME geometry)
 target_link_libraries(geoloc_geometry PUBLIC Eigen3::Eigen PRIVATE geoloc_warnings)

@@ -31,7 +31,9 @@ add_library(geoloc_renderer
   src/texture.cpp
   src/texture_lanes.cpp
 )
-target_include_directories(geoloc_renderer PUBLIC include)
+target_include_directories(geoloc_renderer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(geoloc_renderer PROPERTIES EXPORT_NAME renderer)
 target_link_libraries(geoloc_renderer
   PUBLIC geoloc_scenes geoloc_geometry Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE embree TBB::tbb PkgConfig::OSMESA OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF

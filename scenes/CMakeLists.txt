@@ -29,7 +29,9 @@ add_library(geoloc_scenes
   src/trajectory.cpp
   src/waypoint_path.cpp
 )
-target_include_directories(geoloc_scenes PUBLIC include)
+target_include_directories(geoloc_scenes PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(geoloc_scenes PROPERTIES EXPORT_NAME scenes)
 target_link_libraries(geoloc_scenes
   PUBLIC geoloc_geometry geoloc_util Eigen3::Eigen
   PRIVATE geoloc_opencv yaml-cpp geoloc_random geoloc_geographiclib geoloc_warnings)
@@ -38,5 +40,7 @@ target_link_libraries(geoloc_scenes
 # geoloc_scenes so that the commands that read no heightmap load no GDAL:
 # the image module links it (OpenImageIO pulls GDAL in there already).
 add_library(geoloc_heightmap_io src/heightmap_reader.cpp)
-target_include_directories(geoloc_heightmap_io PUBLIC include)
+target_include_directories(geoloc_heightmap_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(geoloc_heightmap_io PROPERTIES EXPORT_NAME heightmap_io)
 target_link_libraries(geoloc_heightmap_io PUBLIC geoloc_scenes PRIVATE GDAL::GDAL geoloc_warnings)
