@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (fuzz/, in the "asan" preset's tree: clang++,
 # ASan+UBSan; after `GEOLOC_ASAN=1 bash scripts/test.sh` they are already
 # built) and runs each for SECONDS (default 30) on a working copy of its seed
-# corpus.
+# corpus, as many targets at a time as there are cores (FUZZ_JOBS overrides).
 #   bash scripts/fuzz.sh          # CI: 30 s a target
 #   bash scripts/fuzz.sh 600      # a long session
 # Prints each target's executions and coverage; exits 1 when any target
@@ -51,41 +51,73 @@ TARGETS=(
   "dataset_fuzz dataset dataset.dict 16384 -"
 )
 
-failed=0
-summary=()
-for entry in "${TARGETS[@]}"; do
-  read -r target seeds dict max_len asan_extra <<<"$entry"
-  asan_options="${ASAN_OPTIONS:-}"
+# fuzz_one ENTRY: runs one target; its summary line goes to $LOGS/<target>.summary
+# and its exit status to $LOGS/<target>.rc.
+fuzz_one() {
+  local target seeds dict max_len asan_extra
+  read -r target seeds dict max_len asan_extra <<<"$1"
+  local asan_options="${ASAN_OPTIONS:-}"
   if [ "$asan_extra" != "-" ]; then asan_options="${asan_options:+$asan_options:}$asan_extra"; fi
-  corpus="$WORK/$seeds"
+  local corpus="$WORK/$seeds"
   mkdir -p "$corpus"
   cp -n fuzz/corpus/"$seeds"/* "$corpus"/ 2>/dev/null || true   # seeds; keeps earlier finds
-  log="$LOGS/$target.log"
+  local log="$LOGS/$target.log"
   echo "fuzz: $target for ${SECONDS_PER_TARGET} s (corpus $corpus, log $log)"
-  rc=0
+  local rc=0
   ASAN_OPTIONS="$asan_options" "$BIN/$target" "$corpus" \
       -dict="fuzz/$dict" -max_len="$max_len" \
       -max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$ARTIFACTS/$target-" \
       >"$log" 2>&1 || rc=$?
+  local execs cov ft
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || true)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2 || true)
   ft=$(grep -oE ' ft: [0-9]+' "$log" | tail -1 | cut -d' ' -f3 || true)
   if [ -z "$execs" ]; then   # stopped before the final stats: the last status line
     execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
   fi
+  local line
   line=$(printf '%-22s executions %-10s cov %-6s ft %-6s' "$target" "${execs:-?}" "${cov:-?}" "${ft:-?}")
   if [ "$rc" -ne 0 ]; then
-    failed=1
+    local what artifact
     what=$(grep -m1 -E '==[0-9]+==ERROR|ERROR: libFuzzer|runtime error:|SUMMARY:' "$log" || true)
     artifact=$(grep -o "Test unit written to [^ ]*" "$log" | tail -1 | sed 's/Test unit written to //' || true)
     line="$line FAILED (exit $rc): ${what:-see $log}${artifact:+; artifact $artifact}"
-    echo "fuzz: $target FAILED; the end of $log:" >&2
-    tail -n 40 "$log" >&2
   else
     line="$line ok"
   fi
-  summary+=("$line")
+  echo "$line" >"$LOGS/$target.summary"
+  echo "$rc" >"$LOGS/$target.rc"
+}
+
+# The targets run FUZZ_JOBS at a time (default: one a core): each is one
+# libFuzzer process on one core, so each still fuzzes for SECONDS_PER_TARGET,
+# and on 2 cores the five take 3 rounds of SECONDS_PER_TARGET, not 5.
+jobs_max="${FUZZ_JOBS:-$(nproc)}"
+if ! [[ "$jobs_max" =~ ^[0-9]+$ ]] || [ "$jobs_max" -lt 1 ]; then
+  echo "fuzz.sh: FUZZ_JOBS must be a whole number >= 1, not '$jobs_max'" >&2
+  exit 2
+fi
+running=0
+for entry in "${TARGETS[@]}"; do
+  if [ "$running" -ge "$jobs_max" ]; then wait -n || true; running=$((running - 1)); fi
+  fuzz_one "$entry" &
+  running=$((running + 1))
+done
+wait || true
+
+failed=0
+summary=()
+for entry in "${TARGETS[@]}"; do
+  read -r target _ <<<"$entry"
+  rc=$(cat "$LOGS/$target.rc" 2>/dev/null || echo 1)
+  summary+=("$(cat "$LOGS/$target.summary" 2>/dev/null || echo "$target: no result")")
+  if [ "$rc" -ne 0 ]; then
+    failed=1
+    echo "fuzz: $target FAILED; the end of $LOGS/$target.log:" >&2
+    tail -n 40 "$LOGS/$target.log" >&2
+  fi
+  rm -f "$LOGS/$target.rc" "$LOGS/$target.summary"
 done
 rm -rf "$TMPDIR"
 
