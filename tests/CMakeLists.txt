@@ -96,9 +96,11 @@ endif()
 # Interrupted work (SIGINT, SIGKILL at random points) resumes to the same
 # bytes and never leaves a half-written --out. Rendered Monte Carlo in the
 # release build; the sanitizer build, where rendering is slow, interrupts a
-# synthetic one through the same journal and publishing code.
+# synthetic one through the same journal and publishing code: 80 loiter runs
+# (about 0.2 s a run there, 8 s a study on 2 threads) keep the kill points,
+# drawn over 3/4 of the study, mostly inside it, with many runs in flight.
 if(GEOLOC_SANITIZE)
-  set(interrupt_study synthetic 200)
+  set(interrupt_study synthetic 80)
 else()
   set(interrupt_study rendered 8)
 endif()
@@ -205,6 +207,23 @@ add_test(NAME geoloc_readme_example
          COMMAND bash -c "out=$(\"$0\") || { echo \"$out\"; exit 1; }; echo \"$out\"; \
 grep -q '^61 GOI bearings: yaw bias 30.000000 deg, h -45.000000 m (ok)$' <<<\"$out\""
                  $<TARGET_FILE:geoloc_readme_example>)
+
+# `ctest -j` starts the tests of highest COST first. A fresh clone (CI) has
+# no timings of an earlier run (Testing/Temporary/CTestCostData.txt), and the
+# command-line scripts, the longest tests of the sanitizer suite and
+# registered last, would start last and run alone on one core at the end.
+# Their rough seconds in the sanitizer build (the release build's report
+# and install, which the sanitizer build does not run) put them first.
+foreach(cost_test geoloc_cli_dataset:140 geoloc_cli_interrupt:90 geoloc_cli_mpi:70
+                  geoloc_cli_report:90 geoloc_cli_install:60 geoloc_cli_sweep:50
+                  geoloc_cli_exports:30 geoloc_cli_bad_input:20 geoloc_cli_scenario_check:10)
+  string(REPLACE ":" ";" cost_test ${cost_test})
+  list(GET cost_test 0 name)
+  list(GET cost_test 1 seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endforeach()
 
 # The sanitizer build's command-line tests run with AddressSanitizer and
 # UBSan but without LeakSanitizer: at the exit of a rendered `geoloc run`

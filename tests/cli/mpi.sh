@@ -14,8 +14,10 @@
 #    mpirun's MPMD syntax) stops the study with exit 9 naming the rank.
 # With `refused` (a build without MPI): under mpirun the command exits 7
 # saying how to get the MPI build, and writes nothing. With `synthetic` (the
-# sanitizer build, where rendering is slow) a synthetic loiter of 100 runs
-# (0.2 s a run there) stands in for the rendered study in 1b, 2 and 3.
+# sanitizer build, where rendering is slow) a synthetic loiter of 60 runs
+# (0.2 s a run there: 6 s on 2 ranks, long enough for the kills and the
+# SIGTERM of 2 to land before its last run) stands in for the rendered study
+# in 1b, 2 and 3.
 # As root, OpenMPI needs its run-as-root switches (set below).
 set -u
 geoloc="$1"; src="$2"; work="$3"; mpirun="$4"; what="${5:-distributed}"; kind="${6:-rendered}"
@@ -41,7 +43,7 @@ light=(--set render.spp=1 --set camera.frame_rate_hz=2)
 if [ "$kind" = rendered ]; then
   runs=8; study=("$tags" --mode rendered --runs $runs --threads 1 "${light[@]}")
 else
-  runs=100; study=("$src/scenes/paper/loiter.yaml" --runs $runs --threads 1)
+  runs=60; study=("$src/scenes/paper/loiter.yaml" --runs $runs --threads 1)
 fi
 
 if [ "$what" = refused ]; then

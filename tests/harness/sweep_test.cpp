@@ -344,7 +344,24 @@ std::map<std::string, std::map<std::string, std::pair<double, double>>> LoiterBu
 // additive once its cause is removed (the iterated linearisation; least
 // squares for the fusion).
 TEST(Budget, VariancesAddUpOnTheLoiterAtFlightTestNoise) {
-  const auto r = LoiterBudget({"estimator.methods=[usual,paper,joint,joint_fused]"}, 50);
+#ifdef GEOLOC_SANITIZE
+  // Under the sanitizers (about 10x slower here) a few runs a point take the
+  // same code (every budget point, both ratios, the CSV, JSON and table);
+  // the 20% bounds need the release suite's 50 and 20 runs: the plain
+  // ratio's spread is about 1/sqrt(runs).
+  const int runs = 6, linear_runs = 4;
+  const bool check_ratios = false;
+#else
+  const int runs = 50, linear_runs = 20;
+  const bool check_ratios = true;
+#endif
+  const auto r = LoiterBudget({"estimator.methods=[usual,paper,joint,joint_fused]"}, runs);
+  JointMethodOptions least_squares;
+  least_squares.fusion.loss = estimator::RobustLoss::kNone;
+  const auto linear =
+      LoiterBudget({"estimator.methods=[paper,joint_fused]", "estimator.linearization=iterated"},
+                   linear_runs, least_squares);
+  if (!check_ratios) return;
   for (const auto& [method, qs] : r) {
     for (const auto& [q, ratio] : qs) {
       const bool nonlinear = (method == "paper" && q == "yaw_bias_deg") ||
@@ -356,12 +373,6 @@ TEST(Budget, VariancesAddUpOnTheLoiterAtFlightTestNoise) {
   }
   EXPECT_LT(r.at("paper").at("yaw_bias_deg").second, 1.0);
   EXPECT_GT(r.at("joint_fused").at("horizontal_m").second, 1.0);
-
-  JointMethodOptions least_squares;
-  least_squares.fusion.loss = estimator::RobustLoss::kNone;
-  const auto linear =
-      LoiterBudget({"estimator.methods=[paper,joint_fused]", "estimator.linearization=iterated"},
-                   20, least_squares);
   for (const auto& [method, qs] : linear) {
     for (const auto& [q, ratio] : qs) {
       EXPECT_GT(ratio.second, 0.8) << method << " " << q << " (iterated, least squares)";
