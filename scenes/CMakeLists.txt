@@ -9,6 +9,7 @@ add_library(geoloc_scenes
   src/camera_pose.cpp
   src/checked_yaml.cpp
   src/dataset_manifest.cpp
+  src/enum_names.cpp
   src/flight_reader.cpp
   src/geodetic.cpp
   src/input_file.cpp
@@ -20,6 +21,7 @@ add_library(geoloc_scenes
   src/scenario_loader.cpp
   src/scenario_path.cpp
   src/scenario_printer.cpp
+  src/tag_geometry.cpp
   src/target_check.cpp
   src/target_reader.cpp
   src/target_track.cpp

@@ -7,6 +7,7 @@
 
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/scenes/camera_pose.h"
+#include "geoloc/scenes/enum_names.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::renderer {
@@ -16,18 +17,6 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json Px(const ProjectedPoint& p) {
   if (!p.in_front) return nullptr;
   return {p.px.x(), p.px.y()};
-}
-
-const char* RoleName(scenes::TagRole role) {
-  switch (role) {
-    case scenes::TagRole::kGoi:
-      return "goi";
-    case scenes::TagRole::kTarget:
-      return "target";
-    case scenes::TagRole::kClutter:
-      break;
-  }
-  return "clutter";
 }
 
 const scenes::CameraIntrinsics& CheckedIntrinsics(const scenes::Scenario& s) {
@@ -251,7 +240,7 @@ nlohmann::json FrameSetup::Sidecar(
     tags.push_back({{"index", tag.index},
                     {"family", tag.spec.family},
                     {"id", tag.spec.id},
-                    {"role", RoleName(tag.spec.role)},
+                    {"role", scenes::TagRoleName(tag.spec.role)},
                     {"size_m", tag.spec.size_m},
                     {"centre_in_nav_m", Vec(tag.centre_in_nav)},
                     {"corners_in_nav_m", corners_nav},

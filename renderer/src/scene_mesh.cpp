@@ -10,6 +10,7 @@
 #include "geoloc/renderer/gltf_terrain.h"
 #include "geoloc/scenes/heightmap_reader.h"
 #include "geoloc/scenes/message_number.h"
+#include "geoloc/scenes/tag_geometry.h"
 #include "segment_triangle.h"
 
 namespace geoloc::renderer {
@@ -198,17 +199,12 @@ SceneMesh BuildSceneMesh(const scenes::Scenario& scenario) {
     tag.index = static_cast<int>(i);
     tag.total_width_cells = family->total_width();
     tag.width_at_border_cells = family->width_at_border();
-    const Eigen::Matrix3d yaw = YawRotation(spec.yaw_deg);
-    tag.right_in_nav = yaw * Eigen::Vector3d(0, 1, 0);  // east at yaw 0
-    tag.down_in_nav = yaw * Eigen::Vector3d(-1, 0, 0);  // south at yaw 0
+    const scenes::TagAxes axes = scenes::TagAxesInNav(spec.yaw_deg);
+    tag.right_in_nav = axes.right_in_nav;  // east at yaw 0
+    tag.down_in_nav = axes.down_in_nav;    // south at yaw 0
     tag.centre_in_nav = spec.p_in_nav - Eigen::Vector3d(0, 0, kTagLiftM);
+    tag.corners_in_nav = scenes::TagCorners(spec, tag.centre_in_nav);
     const double half_quad = 0.5 * spec.size_m;
-    const int tcx[4] = {-1, 1, 1, -1};  // AprilTag's order: (-1, 1), (1, 1), (1, -1), (-1, -1)
-    const int tcy[4] = {1, 1, -1, -1};
-    for (int k = 0; k < 4; ++k) {
-      tag.corners_in_nav[k] =
-          tag.centre_in_nav + half_quad * (tcx[k] * tag.right_in_nav + tcy[k] * tag.down_in_nav);
-    }
     const double half_print = half_quad * tag.total_width_cells / tag.width_at_border_cells;
     std::vector<Eigen::Vector3d> positions;
     std::vector<Eigen::Vector2f> uvs;

@@ -108,12 +108,7 @@ const std::vector<std::string>& GimbalReportKeys() {
 }
 
 void ReadCameraMount(const Block& cam, CameraSpec* camera) {
-  cam.Enum<CameraMountKind>("mount",
-                            {{"forward", CameraMountKind::kForward},
-                             {"side", CameraMountKind::kSide},
-                             {"fixed", CameraMountKind::kFixed},
-                             {"gimbal", CameraMountKind::kGimbal}},
-                            &camera->mount);
+  cam.Enum("mount", CameraMountNames(), &camera->mount);
   const bool fixed = camera->mount == CameraMountKind::kFixed;
   const bool gimbal = camera->mount == CameraMountKind::kGimbal;
   for (const char* key : {"azimuth_deg", "roll_deg"}) {

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "geoloc/scenes/enum_names.h"
+
 namespace geoloc::scenes::checked_yaml {
 
 // "a, b, c".
@@ -57,8 +59,9 @@ class Context {
   std::map<std::string, std::vector<std::string>>* keys_ = nullptr;  // RecordKeysInto
 };
 
+// A key's allowed words (enum_names.h holds the format's tables).
 template <typename E>
-using EnumValues = std::vector<std::pair<std::string, E>>;
+using EnumValues = NameTable<E>;
 
 // One YAML map of the format, with the keys it may hold. Unknown and
 // duplicate keys are rejected when it is made. A reader leaves `*out` as it

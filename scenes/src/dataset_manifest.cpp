@@ -86,10 +86,7 @@ void ReadTags(const Block& top, DatasetManifest* m) {
     t.Require("id");
     t.Int("id", &tag.id);
     t.Double("size_m", &tag.size_m);
-    t.Enum<TagRole>(
-        "role",
-        {{"goi", TagRole::kGoi}, {"target", TagRole::kTarget}, {"clutter", TagRole::kClutter}},
-        &tag.role);
+    t.Enum("role", TagRoleNames(), &tag.role);
     tag.where = t.WhereIs("id");
     if (tag.family.empty()) t.Fail("family", t.PathOf("family") + " must name an AprilTag family");
     if (tag.id < 0)
@@ -105,15 +102,15 @@ void ReadTags(const Block& top, DatasetManifest* m) {
                     ? &m->goi_tag
                     : (tag.role == TagRole::kTarget ? &m->target_tag : nullptr);
     if (slot && *slot >= 0) {
-      t.Fail("role", t.PathOf("role") + ": a second tag with role " +
-                         (tag.role == TagRole::kGoi ? "goi" : "target") + " (the first is at " +
-                         m->tags[*slot].where + "); one tag marks each");
+      t.Fail("role", t.PathOf("role") + ": a second tag with role " + TagRoleName(tag.role) +
+                         " (the first is at " + m->tags[*slot].where + "); one tag marks each");
     }
     if (slot) *slot = static_cast<int>(m->tags.size());
     m->tags.push_back(tag);
   }
   if (m->goi_tag < 0 || m->target_tag < 0) {
-    top.Fail("tags", std::string("tags: no tag has role: ") + (m->goi_tag < 0 ? "goi" : "target") +
+    top.Fail("tags", std::string("tags: no tag has role: ") +
+                         TagRoleName(m->goi_tag < 0 ? TagRole::kGoi : TagRole::kTarget) +
                          "; give the GOI's tag role: goi and the target's role: target");
   }
 }
@@ -135,9 +132,7 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
   top.String("name", &m.name);
   if (top.Has("maneuver")) {
     m.has_maneuver = true;
-    top.Enum<Maneuver>("maneuver",
-                       {{"overflight", Maneuver::kOverflight}, {"loiter", Maneuver::kLoiter}},
-                       &m.maneuver);
+    top.Enum("maneuver", ManeuverNames(), &m.maneuver);
   }
   m.origin_where = top.WhereIs("geodetic_origin");
   if (top.Has("geodetic_origin")) {
@@ -180,12 +175,7 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
     c.String("calibration", &m.calibration_file);
     m.calibration_where = c.WhereIs("calibration");
     c.Require("mount", " (forward, side, fixed or gimbal)");
-    c.Enum<CameraMountKind>("mount",
-                            {{"forward", CameraMountKind::kForward},
-                             {"side", CameraMountKind::kSide},
-                             {"fixed", CameraMountKind::kFixed},
-                             {"gimbal", CameraMountKind::kGimbal}},
-                            &m.mount);
+    c.Enum("mount", CameraMountNames(), &m.mount);
     // As the scenario's camera (docs/scenario-format.md, `camera`).
     for (const char* key : {"azimuth_deg", "roll_deg"}) {
       if (m.mount != CameraMountKind::kFixed && c.Has(key)) {

@@ -170,10 +170,7 @@ void ReadWorld(const Block& w, WorldSpec* world) {
     t.Double("size_m", &tag.size_m);
     ReadPoint(t, &tag.p_in_nav);
     t.Double("yaw_deg", &tag.yaw_deg);
-    t.Enum<TagRole>(
-        "role",
-        {{"goi", TagRole::kGoi}, {"target", TagRole::kTarget}, {"clutter", TagRole::kClutter}},
-        &tag.role);
+    t.Enum("role", TagRoleNames(), &tag.role);
     t.Double("black_albedo", &tag.black_albedo);
     t.Double("white_albedo", &tag.white_albedo);
     world->tags.push_back(tag);
@@ -226,9 +223,7 @@ Scenario Read(const Context& ctx, const YAML::Node& root) {
   Scenario s;
   top.String("name", &s.name);
   top.Require("maneuver");
-  top.Enum<Maneuver>("maneuver",
-                     {{"overflight", Maneuver::kOverflight}, {"loiter", Maneuver::kLoiter}},
-                     &s.maneuver);
+  top.Enum("maneuver", ManeuverNames(), &s.maneuver);
 
   if (top.Has("geodetic_origin")) {
     const Block g = top.Child("geodetic_origin", {"latitude_deg", "longitude_deg", "height_m"});

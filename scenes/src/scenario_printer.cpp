@@ -4,6 +4,8 @@
 #include <sstream>
 #include <string>
 
+#include "geoloc/scenes/enum_names.h"
+
 namespace geoloc::scenes {
 namespace {
 
@@ -111,18 +113,20 @@ void TargetFields(Writer& w, const TargetSpec& t) {
 void PrintMount(Writer& w, const CameraSpec& c) {
   switch (c.mount) {
     case CameraMountKind::kForward:
-      w.Value("mount", "forward", "preset: fixed, azimuth 0, roll 0 (looks ahead)");
+      w.Value("mount", CameraMountName(c.mount), "preset: fixed, azimuth 0, roll 0 (looks ahead)");
       break;
     case CameraMountKind::kSide:
-      w.Value("mount", "side", "preset: fixed, azimuth 90 deg, roll 0 (looks to starboard)");
+      w.Value("mount", CameraMountName(c.mount),
+              "preset: fixed, azimuth 90 deg, roll 0 (looks to starboard)");
       break;
     case CameraMountKind::kFixed:
-      w.Value("mount", "fixed");
+      w.Value("mount", CameraMountName(c.mount));
       w.Number("azimuth_deg", c.azimuth_deg, "deg clockwise from body x, seen from above");
       w.Number("roll_deg", c.roll_deg, "deg about the optical axis");
       break;
     case CameraMountKind::kGimbal: {
-      w.Value("mount", "gimbal", "pan/tilt per frame; the estimator uses the reported angles");
+      w.Value("mount", CameraMountName(c.mount),
+              "pan/tilt per frame; the estimator uses the reported angles");
       const GimbalSpec& g = c.gimbal;
       w.Open("gimbal");
       switch (g.mode) {
@@ -178,7 +182,7 @@ std::string PrintResolvedScenario(const Scenario& s) {
   Writer w;
   w.Comment("resolved: every key with its value, defaults filled in (docs/scenario-format.md)");
   w.Value("name", Quoted(s.name));
-  w.Value("maneuver", s.maneuver == Maneuver::kOverflight ? "overflight" : "loiter");
+  w.Value("maneuver", ManeuverName(s.maneuver));
   w.Open("geodetic_origin");
   w.Number("latitude_deg", s.geodetic_origin.latitude_deg, "deg, WGS84");
   w.Number("longitude_deg", s.geodetic_origin.longitude_deg, "deg, WGS84");
@@ -406,9 +410,7 @@ std::string PrintResolvedScenario(const Scenario& s) {
       w.Number("size_m", t.size_m, "m, the black border square");
       Point(w, t.p_in_nav);
       w.Number("yaw_deg", t.yaw_deg, "deg clockwise from north");
-      w.Value("role", t.role == TagRole::kGoi      ? "goi"
-                      : t.role == TagRole::kTarget ? "target"
-                                                   : "clutter");
+      w.Value("role", TagRoleName(t.role));
       w.Number("black_albedo", t.black_albedo);
       w.Number("white_albedo", t.white_albedo);
     }

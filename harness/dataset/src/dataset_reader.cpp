@@ -413,7 +413,7 @@ Dataset ReadDataset(const std::string& dataset, const DatasetReadOptions& option
   CheckFrameSizes(d);
 
   // The single shot: the frame nearest shot_time_s (the later on a tie, as
-  // lround rounds a scenario's).
+  // geometry::NearestSample rounds a scenario's).
   const double shot = m.shot_time_s - t0;
   if (shot < d.frames.front().time_s || shot > d.frames.back().time_s) {
     throw InputError(m.shot_where + ": shot_time_s " + Num(m.shot_time_s) +

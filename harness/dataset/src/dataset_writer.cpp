@@ -13,7 +13,9 @@
 #include "geoloc/harness/dataset/dataset.h"
 #include "geoloc/harness/evaluation/evaluation.h"
 #include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/io/csv_table.h"
 #include "geoloc/scenes/camera_pose.h"
+#include "geoloc/scenes/enum_names.h"
 #include "geoloc/scenes/geodetic.h"
 
 namespace geoloc::harness {
@@ -49,35 +51,6 @@ std::string Quoted(const std::string& s) {
     }
   }
   return out + "\"";
-}
-
-// A CSV field: quoted when it holds a comma, a quote or spaces at its ends.
-std::string CsvField(const std::string& s) {
-  const bool plain = s.find_first_of(",\"\r\n") == std::string::npos && !s.empty() &&
-                     s.front() != ' ' && s.back() != ' ' && s.front() != '#';
-  if (plain) return s;
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-const char* RoleName(scenes::TagRole r) {
-  return r == scenes::TagRole::kGoi ? "goi"
-                                    : (r == scenes::TagRole::kTarget ? "target" : "clutter");
-}
-
-const char* MountName(scenes::CameraMountKind mount) {
-  switch (mount) {
-    case scenes::CameraMountKind::kForward:
-      return "forward";
-    case scenes::CameraMountKind::kSide:
-      return "side";
-    case scenes::CameraMountKind::kFixed:
-      return "fixed";
-    case scenes::CameraMountKind::kGimbal:
-      break;
-  }
-  return "gimbal";
 }
 
 std::string Methods(const std::vector<std::string>& methods) {
@@ -150,8 +123,7 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
   os << "# A flight dataset: docs/dataset-format.md. geoloc estimate DIR reads it.\n";
   os << "geoloc_dataset: " << scenes::kDatasetFormatVersion << "\n";
   os << "name: " << Quoted(s.name) << "\n";
-  os << "maneuver: " << (s.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter")
-     << "\n";
+  os << "maneuver: " << scenes::ManeuverName(s.maneuver) << "\n";
   const scenes::GeodeticOrigin& g = s.geodetic_origin;
   os << "geodetic_origin: {latitude_deg: " << Exact(g.latitude_deg)
      << ", longitude_deg: " << Exact(g.longitude_deg) << ", height_m: " << Exact(g.height_m)
@@ -164,7 +136,7 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
      << "  speed_mps: " << Exact(s.flight.speed_mps) << "  # the flight's nominal ground speed\n";
   os << "camera:\n"
      << "  calibration: camera_info.yaml\n"
-     << "  mount: " << MountName(s.camera.mount) << "\n";
+     << "  mount: " << scenes::CameraMountName(s.camera.mount) << "\n";
   if (s.camera.mount == scenes::CameraMountKind::kFixed) {
     os << "  azimuth_deg: " << Exact(s.camera.azimuth_deg) << "\n"
        << "  roll_deg: " << Exact(s.camera.roll_deg) << "\n";
@@ -218,8 +190,9 @@ std::string Manifest(const scenes::Scenario& s, double shot_time_s, const std::s
     const bool other_target =
         t.role == scenes::TagRole::kTarget && static_cast<int>(k) != primary_tag;
     os << "  - {family: " << Quoted(t.family) << ", id: " << t.id << ", size_m: " << Exact(t.size_m)
-       << ", role: " << (other_target ? "clutter" : RoleName(t.role)) << "}"
-       << (other_target ? "  # a targets: item's tag (a dataset has one target)" : "") << "\n";
+       << ", role: " << scenes::TagRoleName(other_target ? scenes::TagRole::kClutter : t.role)
+       << "}" << (other_target ? "  # a targets: item's tag (a dataset has one target)" : "")
+       << "\n";
   }
   auto point = [](const Eigen::Vector3d& p) {
     return "{north_m: " + Exact(p.x()) + ", east_m: " + Exact(p.y()) + ", down_m: " + Exact(p.z()) +
@@ -267,7 +240,7 @@ void DatasetWriter::AddFrame(int frame_index, double time_s, const renderer::Ima
   } catch (const std::runtime_error& e) {
     throw OutputError(e.what());
   }
-  frames_csv_ += CsvField(name) + "," + Exact(time_s) + "\n";
+  frames_csv_ += csv::Field(name) + "," + Exact(time_s) + "\n";
   ++frames_;
 }
 
@@ -275,8 +248,7 @@ void DatasetWriter::Finish(const scenes::Scenario& scenario, const NavTimeline& 
                            const std::string& provenance) {
   // The frame geoloc run takes for the single shot (CollectObservations),
   // written as its exact time so that the nearest frame is the same one.
-  const int shot =
-      static_cast<int>(std::lround(scenario.target.shot_time_s * scenario.camera.frame_rate_hz));
+  const int shot = ShotFrame(scenario, scenario.target.shot_time_s);
   const double shot_time_s = scenes::FrameTime(scenario, shot);
   const fs::path dir(directory_);
   StagedFile((dir / "frames.csv").string(), "--export-dataset").Commit(frames_csv_);

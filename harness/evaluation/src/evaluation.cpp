@@ -10,6 +10,7 @@
 #include "geoloc/estimator/target_fusion.h"
 #include "geoloc/estimator/target_geolocation.h"
 #include "geoloc/estimator/terrain_geolocation.h"
+#include "geoloc/geometry/frame_timing.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/evaluation/feasibility.h"
 #include "geoloc/harness/evaluation/terrain_model.h"
@@ -23,7 +24,8 @@
 
 namespace geoloc::harness {
 int ShotFrame(const scenes::Scenario& scenario, double shot_time_s) {
-  return static_cast<int>(std::lround(shot_time_s * scenario.camera.frame_rate_hz));
+  return geometry::NearestSample(shot_time_s, scenario.camera.frame_rate_hz,
+                                 scenes::FrameCount(scenario));
 }
 
 Observations CollectObservations(const scenes::Scenario& scenario, ObservationSource& source,
@@ -191,8 +193,7 @@ class FailureWords {
 
   // Why the shot frame has no measurement of the target.
   std::string MissingShot() {
-    const int shot = static_cast<int>(
-        std::lround(scenario_.target.shot_time_s * scenario_.camera.frame_rate_hz));
+    const int shot = ShotFrame(scenario_, scenario_.target.shot_time_s);
     std::string m = "the target is not detected at the shot frame " + std::to_string(shot) +
                     " (t = " + Num(obs_.target_shot_time_s) +
                     " s; target.shot_time_s snaps to the nearest frame)";

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "geoloc/estimator/relative_altitude.h"
+#include "geoloc/geometry/frame_timing.h"
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/evaluation/terrain_model.h"
 #include "geoloc/harness/sources/estimator_config.h"
@@ -17,6 +18,7 @@
 #include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/message_number.h"
+#include "geoloc/scenes/tag_geometry.h"
 #include "geoloc/scenes/trajectory.h"
 
 namespace geoloc::harness {
@@ -69,22 +71,6 @@ Flight FlyTruth(const scenes::Scenario& s) {
   return f;
 }
 
-// The border square's corners, as the renderer places them (scene_mesh.cpp:
-// right = east and "down" = south at yaw 0, turned clockwise by yaw).
-std::array<Eigen::Vector3d, 4> TagCorners(const scenes::TagSpec& tag) {
-  const double a = geometry::DegToRad(tag.yaw_deg);
-  const Eigen::Vector3d right(-std::sin(a), std::cos(a), 0.0);
-  const Eigen::Vector3d down(-std::cos(a), -std::sin(a), 0.0);
-  const double half = 0.5 * tag.size_m;
-  const int cx[4] = {-1, 1, 1, -1};
-  const int cy[4] = {1, 1, -1, -1};
-  std::array<Eigen::Vector3d, 4> corners;
-  for (int k = 0; k < 4; ++k) {
-    corners[k] = tag.p_in_nav + half * (cx[k] * right + cy[k] * down);
-  }
-  return corners;
-}
-
 // Sees one object over every frame; `tag` is null for a point; `terrain`
 // (null: none) hides what it stands in front of. `follows`: the moving
 // target the object rides with (a moving target or its tag), translated by
@@ -105,7 +91,7 @@ ObjectFeasibility Observe(const Flight& f, const std::string& name, const Eigen:
     o.size_m = tag->size_m;
     o.min_size_px = options.min_px_per_cell * TagBorderCells(tag->family);
     o.floor_size_px = options.floor_px_per_cell * TagBorderCells(tag->family);
-    corners = TagCorners(*tag);
+    corners = scenes::TagCorners(*tag, tag->p_in_nav);
   }
   const std::array<Eigen::Vector3d, 4> start_corners = corners;
   for (int k = 0; k < static_cast<int>(f.poses.size()); ++k) {
@@ -377,10 +363,8 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
   r.rendered = rendered;
   r.frame_count = static_cast<int>(f.poses.size());
   r.duration_s = scenes::Trajectory(s.flight).duration_s();
-  // The frame nearest shot_time_s, as evaluation.cpp takes it.
   r.shot_frame =
-      std::clamp(static_cast<int>(std::lround(s.target.shot_time_s * s.camera.frame_rate_hz)), 0,
-                 r.frame_count - 1);
+      geometry::NearestSample(s.target.shot_time_s, s.camera.frame_rate_hz, r.frame_count);
   r.shot_frame_time_s = scenes::FrameTime(s, r.shot_frame);
   auto warn = [&r](bool fatal, const std::string& subject, const std::string& message) {
     r.warnings.push_back({fatal, subject, message});
@@ -538,9 +522,7 @@ FeasibilityReport AnalyzeFeasibility(const scenes::Scenario& s, bool rendered,
     if (t.role != scenes::TargetRole::kSecondary) continue;
     const std::string key = s.TargetKey(j + 1);
     const std::vector<int>& frames = other_frames[j];
-    const int shot =
-        std::clamp(static_cast<int>(std::lround(t.shot_time_s * s.camera.frame_rate_hz)), 0,
-                   r.frame_count - 1);
+    const int shot = geometry::NearestSample(t.shot_time_s, s.camera.frame_rate_hz, r.frame_count);
     if (frames.empty()) {
       warn(false, key,
            key + " (\"" + t.name + "\") is " +

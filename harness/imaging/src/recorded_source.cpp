@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "geoloc/geometry/rotation.h"
+#include "geoloc/harness/imaging/detection_match.h"
 #include "geoloc/harness/imaging/source_config.h"
 #include "geoloc/scenes/input_file.h"
 
@@ -68,19 +69,9 @@ PointSighting RecordedObservationSource::Sight(
     int tag_index, const std::vector<AprilTagDetection>& detections) const {
   const scenes::DatasetTag& tag = dataset_.manifest.tags[tag_index];
   PointSighting s;
-  const AprilTagDetection* found = nullptr;
-  for (const AprilTagDetection& d : detections) {
-    if (d.family == tag.family && d.id == tag.id) found = &d;
-  }
-  if (!found) {
+  // The detected corners serve report.html's crops; nothing estimates from them.
+  if (!MatchTagDetection(detections, tag.family, tag.id, options_.max_hamming, &s)) {
     s.failure = "not_detected";
-  } else if (found->hamming > options_.max_hamming) {
-    s.failure = "high_hamming";
-  } else {
-    s.detected = true;
-    s.measured_px = found->centre_px;
-    s.detected_corners = true;  // report.html's crops; nothing estimates from them
-    s.detected_corners_px = found->corners_px;
   }
   return s;
 }

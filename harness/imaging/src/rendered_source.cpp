@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "geoloc/harness/imaging/detection_match.h"
 #include "geoloc/harness/imaging/source_config.h"
 #include "geoloc/renderer/embree_frame_renderer.h"
 #include "geoloc/scenes/camera_pose.h"
@@ -117,19 +118,7 @@ PointSighting RenderedObservationSource::Sight(
     s.truth_corners = s.truth_corners && p.corners[i].in_front;
     s.truth_corners_px[i] = p.corners[i].px;
   }
-  const AprilTagDetection* found = nullptr;
-  for (const AprilTagDetection& d : detections) {
-    if (d.family == tag.spec.family && d.id == tag.spec.id) found = &d;
-  }
-  if (found && found->hamming > options_.max_hamming) {
-    s.failure = "high_hamming";
-    return s;
-  }
-  if (found) {
-    s.detected = true;
-    s.measured_px = found->centre_px;
-    s.detected_corners = true;
-    s.detected_corners_px = found->corners_px;
+  if (MatchTagDetection(detections, tag.spec.family, tag.spec.id, options_.max_hamming, &s)) {
     return s;
   }
   if (!p.centre.in_image) {

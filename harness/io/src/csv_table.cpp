@@ -152,4 +152,18 @@ double Number(const Table& t, const Row& row, int index) {
   return v;
 }
 
+std::string Field(std::string_view text) {
+  const bool plain =
+      text.find_first_of(",\"\r\n") == std::string_view::npos &&
+      (text.empty() || (text.front() != ' ' && text.front() != '\t' && text.back() != ' ' &&
+                        text.back() != '\t' && text.front() != '#'));
+  if (plain) return std::string(text);
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
 }  // namespace geoloc::harness::csv

@@ -12,12 +12,14 @@
 #include "geoloc/estimator/cramer_rao.h"
 #include "geoloc/estimator/yaw_bias_wls.h"
 #include "geoloc/geometry/rotation.h"
+#include "geoloc/harness/io/csv_table.h"
 #include "geoloc/harness/montecarlo/monte_carlo_run.h"
 #include "geoloc/harness/montecarlo/run_distributor.h"
 #include "geoloc/harness/montecarlo/run_journal.h"
 #include "geoloc/harness/sources/estimator_config.h"
 #include "geoloc/harness/sources/synthetic_source.h"
 #include "geoloc/scenes/camera_pose.h"
+#include "geoloc/scenes/enum_names.h"
 #include "geoloc/scenes/input_file.h"
 
 namespace geoloc::harness {
@@ -388,7 +390,7 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   nlohmann::json j;
   j["scenario"] = r.scenario_name;
   j["source"] = scenario.source_path;
-  j["maneuver"] = r.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
+  j["maneuver"] = scenes::ManeuverName(r.maneuver);
   j["mode"] = r.options.mode;
   if (r.options.mode == "rendered") {
     j["render_region"] = scenes::RenderRegionName(r.render_region);
@@ -479,7 +481,7 @@ std::string RunsCsv(const MonteCarloResult& r) {
     os << x.run_index << ',' << x.goi_bearings << ',' << x.target_bearings << ','
        << x.calibration.iterations;
     for (const MethodResult& m : x.methods) {
-      os << ',' << m.ok << ',' << m.reason << ',' << m.target_error_ned_m.x() << ','
+      os << ',' << m.ok << ',' << csv::Field(m.reason) << ',' << m.target_error_ned_m.x() << ','
          << m.target_error_ned_m.y() << ',' << -m.target_error_ned_m.z();
       if (m.calibrates) os << ',' << m.h_error_m << ',' << m.yaw_bias_error_deg;
     }

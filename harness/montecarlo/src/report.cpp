@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <string>
 
+#include "geoloc/scenes/enum_names.h"
+
 namespace geoloc::harness {
 namespace {
 
@@ -69,8 +71,7 @@ void Capped(std::ostream& os, const MethodStats& m, int runs) {
 
 void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
   const int n = r.options.runs;
-  os << "Scenario " << r.scenario_name << " ("
-     << (r.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter") << "), " << n
+  os << "Scenario " << r.scenario_name << " (" << scenes::ManeuverName(r.maneuver) << "), " << n
      << " Monte Carlo runs, seed " << r.options.seed << ", mean " << r.mean_goi_bearings
      << " GOI bearings per run\n\n";
 

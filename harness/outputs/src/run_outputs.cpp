@@ -13,6 +13,7 @@
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/evaluation/terrain_model.h"
 #include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/io/csv_table.h"
 #include "geoloc/scenes/geodetic.h"
 
 namespace geoloc::harness {
@@ -26,9 +27,9 @@ using geometry::RadToDeg;
 // known: in_view, the truth pixel and the error are left empty.
 void Sighting(std::ostream& os, const FrameObservation& f, const char* object,
               const PointSighting& s, bool truth_pixels) {
-  os << f.frame_index << ',' << f.time_s << ',' << object << ',';
+  os << f.frame_index << ',' << f.time_s << ',' << csv::Field(object) << ',';
   if (truth_pixels) os << s.in_view;
-  os << ',' << s.detected << ',' << s.failure << ',';
+  os << ',' << s.detected << ',' << csv::Field(s.failure) << ',';
   if (s.in_view && truth_pixels) {
     os << s.truth_px.x() << ',' << s.truth_px.y();
   } else {
@@ -132,8 +133,9 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     for (const TargetResult& t : result.targets) {
       for (const TargetFrameResult& f : t.frames) {
         for (const TargetFrameFix& x : f.fixes) {
-          os << t.name << ',' << scenes::TargetRoleName(t.role) << ',' << f.frame << ',' << f.time_s
-             << ',' << x.method << ',' << x.ok << ',' << x.reason << ',';
+          os << csv::Field(t.name) << ',' << scenes::TargetRoleName(t.role) << ',' << f.frame << ','
+             << f.time_s << ',' << csv::Field(x.method) << ',' << x.ok << ','
+             << csv::Field(x.reason) << ',';
           if (x.ok) {
             os << x.p_in_nav.x() << ',' << x.p_in_nav.y() << ',' << x.p_in_nav.z();
           } else {

@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include "geoloc/harness/io/csv_table.h"
+
 namespace geoloc::harness {
 namespace {
 
@@ -282,8 +284,8 @@ std::string BudgetCsv(const StudyResult& r) {
         if (!budget["methods"][method].contains(q)) continue;
         const json& b = budget["methods"][method][q];
         const double sum = b["sum_of_sources"]["variance"].get<double>();
-        os << CsvField(label) << ',' << mode << ',' << method << ',' << q << ','
-           << b["unit"].get<std::string>() << ',';
+        os << CsvField(label) << ',' << csv::Field(mode) << ',' << csv::Field(method) << ',' << q
+           << ',' << b["unit"].get<std::string>() << ',';
         if (!record) {  // the sum of the single sources
           os << ",,,," << CsvField(std::sqrt(b["sum_of_sources"]["mean_square"].get<double>()))
              << ",,," << CsvField(b["sum_of_sources"]["mean_square"]) << ','

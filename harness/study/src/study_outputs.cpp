@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "geoloc/harness/io/csv_table.h"
 #include "geoloc/harness/io/journal_checksum.h"
 #include "geoloc/harness/study/sweep.h"
 #include "geoloc/scenes/input_file.h"
@@ -14,7 +15,6 @@
 namespace geoloc::harness {
 
 using nlohmann::json;
-using study::Csv;
 using study::Field;
 
 std::string CsvField(const nlohmann::json& value) { return Field(value); }
@@ -89,7 +89,7 @@ std::string StudyCsv(const StudyResult& r) {
   for (const SweepAxis& a : r.axes) {
     for (const std::string& k : a.keys) keys.push_back(k);
   }
-  for (const std::string& k : keys) os << ',' << Csv(k);
+  for (const std::string& k : keys) os << ',' << csv::Field(k);
   os << ",mode,method,quantity,unit,succeeded,capped,failed,count,rms,rms_se,mean,std,max,"
         "crlb_sigma\n";
   for (const PointResult& pr : r.results) {
@@ -99,16 +99,16 @@ std::string StudyCsv(const StudyResult& r) {
     const StudyPoint& point = r.points.at(index);
     size_t axis = 0;
     for (const SweepAxis& a : r.axes) {
-      for (size_t k = 0; k < a.keys.size(); ++k) prefix += "," + Csv(point.values.at(axis));
+      for (size_t k = 0; k < a.keys.size(); ++k) prefix += "," + csv::Field(point.values.at(axis));
       ++axis;
     }
-    prefix += "," + rec["mode"].get<std::string>();
+    prefix += "," + Field(rec["mode"]);
     for (const json& name : rec["methods"]) {
       const json& m = rec["figures"][name.get<std::string>()];
       for (const auto& [q, unit] : StudyQuantities()) {
         if (!m["quantities"].contains(q)) continue;
         const json& f = m["quantities"][q];
-        os << prefix << ',' << name.get<std::string>() << ',' << q << ',' << unit << ','
+        os << prefix << ',' << Field(name) << ',' << q << ',' << unit << ','
            << Field(m["succeeded"]) << ',' << Field(m["capped"]) << ',' << Field(m["failed"]) << ','
            << Field(f["count"]) << ',' << Field(f["rms"]) << ',' << Field(f["rms_se"]) << ','
            << Field(f["mean"]) << ',' << Field(f["std"]) << ',' << Field(f["max"]) << ','

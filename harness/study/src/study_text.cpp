@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "geoloc/harness/io/csv_table.h"
+
 namespace geoloc::harness::study {
 
 using nlohmann::json;
@@ -74,17 +76,7 @@ std::string Field(const json& j) {
     return os.str();
   }
   if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
-  return Csv(j.get<std::string>());
-}
-
-std::string Csv(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string q = "\"";
-  for (char c : text) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
+  return csv::Field(j.get<std::string>());
 }
 
 json Finite(double v) { return std::isfinite(v) ? json(v) : json(); }

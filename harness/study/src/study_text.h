@@ -19,9 +19,8 @@ nlohmann::json Typed(const std::string& text);
 std::vector<std::string> SplitTopLevel(const std::string& text, char sep);
 // "%.12g", with float dust next to zero (below 1e-12 * scale) swept away.
 std::string RangeValue(double v, double scale);
-// RFC 4180 quoting when the text needs it.
-std::string Csv(const std::string& text);
-// A JSON value as one CSV field (numbers at 10 digits, null empty).
+// A JSON value as one CSV field (numbers at 10 digits, null empty, text
+// quoted by csv::Field).
 std::string Field(const nlohmann::json& j);
 // The number, or null when it is not finite.
 nlohmann::json Finite(double v);

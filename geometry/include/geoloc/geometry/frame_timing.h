@@ -13,5 +13,10 @@ namespace geoloc::geometry {
 int SampleCount(double duration_s, double rate_hz);
 // t_k, seconds.
 double SampleTime(int k, double rate_hz);
+// The sample nearest time_s among the `count` samples (count >= 1):
+// round(time_s * rate_hz), a time halfway between two samples taking the
+// later one, then clamped to [0, count - 1] so that a time before the start
+// or after the last sample takes the first or the last sample.
+int NearestSample(double time_s, double rate_hz, int count);
 
 }  // namespace geoloc::geometry

@@ -1,11 +1,16 @@
 #pragma once
-// A strict reader of the dataset's CSV files (private to geoloc_harness):
-// a header line of column names, then one record per line, every field
-// placed by line and column for errors ("frames.csv:12:9: ..."). Fields are
-// separated by commas and may be double-quoted (RFC 4180, "" inside quotes
-// is one quote); blank lines and lines starting with '#' are skipped.
+// The CSV of every file geoloc reads or writes. Reading: a strict reader of
+// the dataset's CSV files: a header line of column names, then one record
+// per line, every field placed by line and column for errors
+// ("frames.csv:12:9: ..."). Fields are separated by commas and may be
+// double-quoted (RFC 4180, "" inside quotes is one quote); blank lines and
+// lines starting with '#' are skipped. Writing: every CSV output
+// (detections.csv, targets.csv, the Monte Carlo's runs, sweep.csv,
+// budget.csv, an exported dataset's frames.csv) puts its text fields
+// through Field, the one quoting rule.
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geoloc::harness::csv {
@@ -49,5 +54,12 @@ Table Parse(const std::string& text, const std::string& path, std::size_t max_ro
 // The cell as a finite number; throws scenes::InputError at its place,
 // naming the column.
 double Number(const Table& table, const Row& row, int index);
+
+// `text` as one CSV field: as it is, or in double quotes with each quote
+// doubled when it holds a comma, a quote, a CR or an LF (RFC 4180), or when
+// Parse would not read it back unquoted: it starts or ends with a space or
+// a tab (trimmed) or starts with '#' (a comment line when first). Parse
+// reads every field this writes back to `text`.
+std::string Field(std::string_view text);
 
 }  // namespace geoloc::harness::csv
