@@ -10,6 +10,7 @@
 #include "geoloc/harness/io/atomic_file.h"
 #include "geoloc/harness/montecarlo/monte_carlo_run.h"
 #include "geoloc/harness/study/study_report.h"
+#include "geoloc/scenes/camera_pose.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/version.h"
 #include "input_paths.h"
@@ -54,8 +55,18 @@ std::string StudyReport(const harness::StudyResult& r, const nlohmann::json& stu
   try {
     const std::vector<scenes::Scenario> scenarios =
         harness::LoadStudyPoints(r.scenario_path, r.overrides, r.axes, r.points);
-    run = harness::RerunStudyRun(scenarios.at(0), r.points.at(0).mode, 0, r.options.seed, 0,
-                                 r.options.threads, r.options.joint_methods);
+    const harness::MonteCarloOptions point = harness::StudyPointOptions(r.options, r.points.at(0));
+    harness::RunWatch watch;
+    watch.stop = &InterruptFlag();
+    std::unique_ptr<ReportRunProgress> progress;
+    if (point.mode == "rendered") {  // minutes at large frames; a synthetic run is instant
+      progress = std::make_unique<ReportRunProgress>("geoloc " + r.command,
+                                                     scenes::FrameCount(scenarios.at(0)));
+      watch.on_frame = [&progress](const harness::FrameObservation&) { progress->Frame(); };
+    }
+    run = harness::RerunStudyRun(scenarios.at(0), point, 0, 0, watch);
+  } catch (const harness::RunInterrupted&) {
+    throw;                             // the command stops (RunStudyCommand)
   } catch (const std::exception& e) {  // as a Monte Carlo run that throws: reported, not fatal
     run.failure = e.what();
   }
@@ -109,6 +120,16 @@ int ServeRuns(const StudyArgs& a, const StudyCommand& c, StudySession& session) 
         return plan;
       },
       InstallInterruptHandler());
+}
+
+// The end of a stopped study's message: how to resume it, or that it cannot.
+void SayHowToResume(const std::string& journal_dir, bool resumed, const std::string& kept) {
+  if (journal_dir.empty()) {
+    std::cerr << "no journal was kept, so nothing can be resumed\n";
+  } else {
+    std::cerr << kept << " in " << journal_dir << "; resume with: " << CommandLine()
+              << (resumed ? "" : " --resume") << "\n";
+  }
 }
 
 }  // namespace
@@ -175,12 +196,7 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
     result = harness::RunStudy(a.scenario_path, a.overrides.All(), c.axes, points, options);
   } catch (const harness::DistributedError& e) {
     std::cerr << who << ": " << e.what() << "; ";
-    if (options.journal_dir.empty()) {
-      std::cerr << "no journal was kept, so nothing can be resumed\n";
-    } else {
-      std::cerr << "every finished point and run is in " << options.journal_dir
-                << "; resume with: " << CommandLine() << (a.resume ? "" : " --resume") << "\n";
-    }
+    SayHowToResume(options.journal_dir, a.resume, "every finished point and run is");
     return kExitRankFailed;
   }
   if (result.journal_dropped > 0) {
@@ -193,15 +209,20 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
   if (result.interrupted) {
     std::cerr << who << ": interrupted after " << result.results.size() << " of " << points.size()
               << " points; ";
-    if (options.journal_dir.empty()) {
-      std::cerr << "no journal was kept, so nothing can be resumed\n";
-    } else {
-      std::cerr << "the finished points and runs are in " << options.journal_dir
-                << "; resume with: " << CommandLine() << (a.resume ? "" : " --resume") << "\n";
-    }
+    SayHowToResume(options.journal_dir, a.resume, "the finished points and runs are");
     return kExitInterrupted;
   }
-  const std::vector<std::string> files = c.write(result, scenario, staged.staging(), std::cout);
+  std::vector<std::string> files;
+  try {
+    files = c.write(result, scenario, staged.staging(), std::cout);
+  } catch (const harness::RunInterrupted&) {
+    // While report.html's run was computed: --out is left as it was (the
+    // staging directory goes), the journal holds every point.
+    std::cerr << who << ": interrupted while computing report.html's run; --out " << a.out_dir
+              << " was not written; ";
+    SayHowToResume(options.journal_dir, a.resume, "every point is");
+    return kExitInterrupted;
+  }
   staged.Publish();
   std::string names;
   for (const std::string& f : files) names += (names.empty() ? "" : ",") + f;

@@ -13,6 +13,8 @@
 #    --version prints them, the resolved scenario, which loads), the CSV's
 #    columns, the budget's files; report.html byte-identical after resuming.
 # 3. Bad input: exit 2, a message naming the option, nothing written.
+# 4. A rendered sweep's report.html run: progress on stderr; SIGTERM while
+#    it renders exits 130 with --out not written, and --resume finishes it.
 # The kill points come from $RANDOM seeded by INTERRUPT_SEED (printed).
 set -u
 geoloc="$1"; src="$2"; work="$3"; swept="${4:-loiter}"
@@ -202,7 +204,34 @@ rc=$?
 [ "$rc" -eq 2 ] && grep -q "belongs to another study" "$work/other.log" && [ ! -e "$work/bad" ]
 check "bad input: --resume into another study's journal" $? "exit $rc: $(tail -1 "$work/other.log")"
 
-# 4. Every bundled study's command (scenes/studies/README.md) loads every
+# 4. SIGTERM while report.html's run (a rendered point's run 0, through the
+#    Monte Carlo's run) renders: exit 130, no --out and no staging left, the
+#    journal kept; --resume reuses the point and writes the outputs.
+tags_sweep=(sweep "$src/scenes/tags/overflight_tags.yaml" --mode rendered --vary sensors.sigma_px=1
+  --runs 1 --threads 2 --set camera.width_px=1600 --set camera.height_px=1200
+  --out "$work/report_term")
+rm -rf "$work/report_term" "$work/report_term.journal"
+"$geoloc" "${tags_sweep[@]}" >"$work/report_term.out" 2>"$work/report_term.log" &
+pid=$!  # geoloc itself, which the signal must reach
+for _ in $(seq 1 1200); do  # until the report's run shows progress (at most 120 s)
+  grep -q "report.html's run: [0-9]*/[0-9]* frames" "$work/report_term.log" && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.1
+done
+kill -TERM "$pid" 2>/dev/null
+wait "$pid"; rc=$?
+[ "$rc" -eq 130 ] && [ ! -e "$work/report_term" ] && ! ls -a "$work" | grep -q 'staging' &&
+  grep -q "interrupted while computing report.html's run.*resume with:.*--resume" \
+    "$work/report_term.log" && [ -d "$work/report_term.journal" ]
+check "SIGTERM during report.html's run: exit 130, --out not written" $? \
+  "exit $rc: $(tail -2 "$work/report_term.log")"
+"$geoloc" "${tags_sweep[@]}" --resume >"$work/report_resume.out" 2>"$work/report_resume.log"
+rc=$?
+[ "$rc" -eq 0 ] && [ -s "$work/report_term/report.html" ] &&
+  grep -q "reused 0 run(s) from the journal and 1 finished point(s)" "$work/report_resume.log"
+check "the interrupted report resumes" $? "exit $rc: $(tail -2 "$work/report_resume.log")"
+
+# 5. Every bundled study's command (scenes/studies/README.md) loads every
 #    point: --plan checks them all and runs nothing.
 while IFS= read -r cmd; do
   args=$(sed -e 's/^geoloc //' -e 's/ --out [^ ]*//' <<<"$cmd")

@@ -119,7 +119,7 @@ TEST(RerunStudyRun, GivesTheMonteCarloRunsEstimates) {
   const MonteCarloResult mc = RunMonteCarlo(s, o);
   ASSERT_EQ(mc.runs.size(), 3u);
   for (std::uint64_t i : {0u, 2u}) {
-    const RepresentativeRun r = RerunStudyRun(s, "synthetic", 0, o.seed, i, 1);
+    const RepresentativeRun r = RerunStudyRun(s, o, 0, i);
     ASSERT_EQ(r.result.methods.size(), mc.runs[i].methods.size());
     for (size_t m = 0; m < r.result.methods.size(); ++m) {
       const MethodResult& a = r.result.methods[m];

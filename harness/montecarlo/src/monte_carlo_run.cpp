@@ -1,6 +1,8 @@
 #include "geoloc/harness/montecarlo/monte_carlo_run.h"
 
 #include <new>
+#include <string>
+#include <utility>
 
 #include "geoloc/harness/sources/imaging_module.h"
 #include "geoloc/harness/sources/synthetic_source.h"
@@ -25,31 +27,52 @@ MonteCarloRun::MonteCarloRun(const scenes::Scenario& scenario, const MonteCarloO
   rendered_scenario_.render.region = RenderedStudyRegion(scenario);
 }
 
-RunRecord MonteCarloRun::operator()(int i) const {
+void MonteCarloRun::Compute(RunRecord& r, const RunWatch& watch) const {
+  const bool watched = watch.observations || watch.on_frame || watch.stop;
+  if (!rendered_ && scenario_.other_targets.empty() && !watched) {
+    r.result = RunSynthetic(scenario_, options_.seed, r.run_index, options_.joint_methods);
+    return;
+  }
+  std::function<void(const FrameObservation&)> on_frame;
+  if (watched) {
+    on_frame = [&watch](const FrameObservation& f) {
+      if (watch.on_frame) watch.on_frame(f);
+      if (watch.stop && watch.stop->load()) throw RunInterrupted();
+    };
+  }
+  Observations obs;
+  if (rendered_) {
+    const std::unique_ptr<ObservationSource> source = imaging_->make_rendered_source(
+        rendered_scenario_, options_.seed, r.run_index, options_.threads);
+    obs = CollectObservations(scenario_, *source, on_frame);
+    r.detection = SummarizeDetections(obs);
+  } else {
+    // As RunSynthetic: the options checked before the flight is simulated.
+    if (const std::string bad = options_.joint_methods.Check(); !bad.empty()) {
+      throw scenes::InputError(bad);
+    }
+    SyntheticObservationSource source(scenario_, options_.seed, r.run_index);
+    obs = CollectObservations(scenario_, source, on_frame);
+  }
+  r.result = EstimateAndScore(scenario_, obs, r.run_index, options_.joint_methods);
+  if (!scenario_.other_targets.empty()) {
+    // The secondary targets' shots too (MonteCarloResult::targets).
+    ScoreTargets(scenario_, obs, r.result, options_.joint_methods, /*per_frame=*/false);
+  }
+  if (watch.observations) *watch.observations = std::move(obs);
+}
+
+RunRecord MonteCarloRun::operator()(int i, const RunWatch& watch) const {
   RunRecord r;
   r.run_index = static_cast<std::uint64_t>(i);
   // A run's failure is a counted outcome, and an exception must never
-  // escape a worker thread (std::terminate).
+  // escape a worker thread (std::terminate): only a watched run's
+  // RunInterrupted does, which the Monte Carlo's workers never watch for.
   try {
-    if (rendered_) {
-      const std::unique_ptr<ObservationSource> source = imaging_->make_rendered_source(
-          rendered_scenario_, options_.seed, r.run_index, options_.threads);
-      const Observations obs = CollectObservations(scenario_, *source);
-      r.detection = SummarizeDetections(obs);
-      r.result = EstimateAndScore(scenario_, obs, r.run_index, options_.joint_methods);
-      if (!scenario_.other_targets.empty()) {
-        ScoreTargets(scenario_, obs, r.result, options_.joint_methods, /*per_frame=*/false);
-      }
-    } else if (!scenario_.other_targets.empty()) {
-      // The secondary targets' shots too (MonteCarloResult::targets).
-      SyntheticObservationSource source(scenario_, options_.seed, r.run_index);
-      const Observations obs = CollectObservations(scenario_, source);
-      r.result = EstimateAndScore(scenario_, obs, r.run_index, options_.joint_methods);
-      ScoreTargets(scenario_, obs, r.result, options_.joint_methods, /*per_frame=*/false);
-    } else {
-      r.result = RunSynthetic(scenario_, options_.seed, r.run_index, options_.joint_methods);
-    }
+    Compute(r, watch);
     return r;
+  } catch (const RunInterrupted&) {
+    throw;
   } catch (const scenes::InputError& e) {
     r.failure_cause = "bad_input";
     r.failure_message = e.what();

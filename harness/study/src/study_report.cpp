@@ -1,37 +1,31 @@
 #include "geoloc/harness/study/study_report.h"
 
 #include <cmath>
-#include <memory>
+#include <utility>
 
 #include "geoloc/harness/io/html_report.h"
 #include "geoloc/harness/outputs/report_tables.h"
 #include "geoloc/harness/outputs/top_view.h"
-#include "geoloc/harness/sources/imaging_module.h"
-#include "geoloc/harness/sources/synthetic_source.h"
 
 namespace geoloc::harness {
 
 using nlohmann::json;
 
-RepresentativeRun RerunStudyRun(const scenes::Scenario& scenario, const std::string& mode,
-                                int point, std::uint64_t seed, std::uint64_t run_index, int threads,
-                                const JointMethodOptions& joint_methods) {
+RepresentativeRun RerunStudyRun(const scenes::Scenario& scenario, const MonteCarloOptions& options,
+                                int point, std::uint64_t run_index, const RunWatch& watch) {
   RepresentativeRun run;
   run.point = point;
   run.run_index = run_index;
-  run.mode = mode;
+  run.mode = options.mode;
   run.scenario = scenario;
-  // As RunMonteCarlo computes run `run_index` (monte_carlo.cpp).
-  if (mode == "rendered") {
-    // Through the image module, as the Monte Carlo's rendered runs are.
-    const std::unique_ptr<ObservationSource> source =
-        Imaging().make_rendered_source(scenario, seed, run_index, threads);
-    run.observations = CollectObservations(scenario, *source);
+  RunWatch kept = watch;
+  kept.observations = &run.observations;
+  RunRecord record = MonteCarloRun(scenario, options)(static_cast<int>(run_index), kept);
+  if (record.failed) {
+    run.failure = record.failure_message;
   } else {
-    SyntheticObservationSource source(scenario, seed, run_index);
-    run.observations = CollectObservations(scenario, source);
+    run.result = std::move(record.result);
   }
-  run.result = EstimateAndScore(scenario, run.observations, run_index, joint_methods);
   return run;
 }
 

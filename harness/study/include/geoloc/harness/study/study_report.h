@@ -11,14 +11,16 @@
 #include <string>
 
 #include "geoloc/harness/evaluation/evaluation.h"
+#include "geoloc/harness/montecarlo/monte_carlo_run.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::harness {
 
 // One run of a study point, computed again with its observations kept (a
 // study keeps no run's track): run `run_index` of the point's Monte Carlo,
-// drawn from (seed, run_index) as the study drew it, so its estimates are
-// the study's run's.
+// computed by the Monte Carlo's own run (MonteCarloRun: drawn from (seed,
+// run_index), a rendered one over the study's render region, the targets
+// scored), so its estimates are the study's run's.
 struct RepresentativeRun {
   int point = 0;
   std::uint64_t run_index = 0;
@@ -31,12 +33,15 @@ struct RepresentativeRun {
   std::string failure;
 };
 
-// `scenario`: the point's (LoadStudyPoints); `threads`: the renderer's
-// (rendered mode; 0 = all cores). Throws as RunMonteCarlo's runs do
-// (scenes::InputError for a bad scenario or option).
-RepresentativeRun RerunStudyRun(const scenes::Scenario& scenario, const std::string& mode,
-                                int point, std::uint64_t seed, std::uint64_t run_index, int threads,
-                                const JointMethodOptions& joint_methods = {});
+// `scenario`: the point's (LoadStudyPoints); `options`: the point's Monte
+// Carlo options (StudyPointOptions: mode, seed, the renderer's threads,
+// joint methods). A run that fails is `failure`, as the study counted it.
+// `watch.on_frame` sees every frame as it is observed; when `watch.stop` is
+// raised the run stops after the frame in hand and RunInterrupted is thrown.
+// Throws as MonteCarloRun's constructor does (scenes::InputError for a
+// rendered point without a world, ImagingModuleError).
+RepresentativeRun RerunStudyRun(const scenes::Scenario& scenario, const MonteCarloOptions& options,
+                                int point, std::uint64_t run_index, const RunWatch& watch = {});
 
 // The quantities the curves and bars show, in order: horizontal_m, up_m,
 // h_m, yaw_bias_deg (a method lacking one has no curve for it).
