@@ -5,7 +5,7 @@
 #    libraries.
 #  * geoloc_imaging.so, a module beside it that main.cpp (run, estimate,
 #    render, check) and RunMonteCarlo (rendered mode) load on first use:
-#    the image commands, geoloc_harness_imaging and the renderer, with
+#    the image commands, geoloc_harness_pipeline and _imaging and the renderer, with
 #    Embree, OSMesa, OpenImageIO, AprilTag and OpenCV. It exports one
 #    symbol, geoloc_imaging_module_v1; the rest is hidden.
 add_executable(geoloc main.cpp montecarlo_command.cpp sweep_command.cpp budget_command.cpp
@@ -23,10 +23,11 @@ target_compile_definitions(geoloc PRIVATE GEOLOC_SOURCE_DIR="${PROJECT_SOURCE_DI
 target_include_directories(geoloc PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 add_library(geoloc_imaging MODULE imaging_module_entry.cpp run_command.cpp estimate_command.cpp
-                                  render_command.cpp check_command.cpp expectations.cpp)
+                                  render_command.cpp check_command.cpp)
 set_target_properties(geoloc_imaging PROPERTIES PREFIX "" OUTPUT_NAME geoloc_imaging
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(geoloc_imaging PRIVATE geoloc_harness_imaging geoloc_harness CLI11::CLI11 ZLIB::ZLIB
+target_link_libraries(geoloc_imaging PRIVATE geoloc_harness_pipeline geoloc_harness_imaging
+                      geoloc_harness CLI11::CLI11 ZLIB::ZLIB
                       geoloc_warnings)
 # Our static libraries' symbols stay inside the module (--exclude-libs), and
 # a module with an unresolved symbol fails here, not at dlopen (-z defs).

@@ -14,7 +14,7 @@
 #include "geoloc/harness/montecarlo/monte_carlo_run.h"
 #include "geoloc/harness/montecarlo/report.h"
 #include "geoloc/scenes/scenario_loader.h"
-#include "input_paths.h"
+#include "geoloc/scenes/scenario_path.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "study_session.h"
@@ -87,7 +87,7 @@ int Run(const MonteCarloArgs& a) {
   }
   // Outputs are claimed before any run: a wrong path fails now, not after
   // the study, and no output may overwrite an input.
-  const std::vector<std::string> inputs = InputPaths(a.scenario_path, scenario);
+  const std::vector<std::string> inputs = scenes::ScenarioInputPaths(a.scenario_path, scenario);
   harness::MonteCarloOptions options = a.options;
   options.journal_path = JournalPath(a);
   std::optional<harness::StagedFile> json_out, csv_out;

@@ -11,8 +11,8 @@
 #include "geoloc/harness/montecarlo/monte_carlo_run.h"
 #include "geoloc/harness/study/study_report.h"
 #include "geoloc/scenes/scenario_loader.h"
+#include "geoloc/scenes/scenario_path.h"
 #include "geoloc/version.h"
-#include "input_paths.h"
 #include "interrupt.h"
 #include "study_progress.h"
 #include "study_session.h"
@@ -145,7 +145,7 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
   }
   // Outputs are claimed before any run: a wrong path fails now, and no
   // output may overwrite an input.
-  const std::vector<std::string> inputs = InputPaths(a.scenario_path, scenario);
+  const std::vector<std::string> inputs = scenes::ScenarioInputPaths(a.scenario_path, scenario);
   harness::RefuseDirectoryHoldingInputs(a.out_dir, inputs, "--out");
   if (!a.no_journal) {
     options.journal_dir = a.journal_dir.empty() ? a.out_dir + ".journal" : a.journal_dir;

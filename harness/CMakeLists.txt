@@ -14,7 +14,8 @@
 #   imaging     what needs images: the AprilTag detector, the frame pipeline,
 #               the rendered and recorded sources, the tag grid check, a run's
 #               report.html with its frame crops
-#   pipeline    one flight end to end (geoloc run, geoloc estimate)
+#   pipeline    one flight end to end (geoloc run, geoloc estimate): the
+#               observations, estimation, outputs, --expect and JUnit
 #
 # The modules up to study form the synthetic core: they link no renderer,
 # AprilTag, OpenImageIO, Embree or OSMesa, and reach the image pipeline only
@@ -32,7 +33,7 @@ function(geoloc_harness_module name)
   set_target_properties(geoloc_harness_${name} PROPERTIES EXPORT_NAME harness_${name})
 endfunction()
 
-set(GEOLOC_HARNESS_MODULES io sources evaluation montecarlo outputs study dataset imaging)
+set(GEOLOC_HARNESS_MODULES io sources evaluation montecarlo outputs study dataset imaging pipeline)
 list(TRANSFORM GEOLOC_HARNESS_MODULES PREPEND geoloc_harness_)
 set(GEOLOC_HARNESS_MODULES ${GEOLOC_HARNESS_MODULES} PARENT_SCOPE)
 add_subdirectory(io)
@@ -43,6 +44,7 @@ add_subdirectory(outputs)
 add_subdirectory(study)
 add_subdirectory(dataset)
 add_subdirectory(imaging)
+add_subdirectory(pipeline)
 
 # The synthetic core, for programs that want all of it (app/'s geoloc, tests).
 add_library(geoloc_harness INTERFACE)

@@ -43,11 +43,7 @@ endif()
 geoloc_module_tests(renderer geoloc_renderer geoloc_harness_imaging geoloc_random ZLIB::ZLIB
                     TinyGLTF::TinyGLTF GDAL::GDAL)
 # The tests link the image pipeline directly (no module to load).
-geoloc_module_tests(harness geoloc_harness_imaging geoloc_harness)
-# The `geoloc run --expect` evaluator is app code, compiled into its test.
-geoloc_module_tests(app geoloc_harness)
-target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)
-target_include_directories(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+geoloc_module_tests(harness geoloc_harness_pipeline geoloc_harness_imaging geoloc_harness)
 
 # The command line on bad input: clear messages, non-zero exits, no outputs.
 add_test(NAME geoloc_cli_bad_input

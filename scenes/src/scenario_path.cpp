@@ -12,4 +12,16 @@ std::string ResolveScenarioPath(const Scenario& scenario, const std::string& pat
       .string();
 }
 
+std::vector<std::string> ScenarioInputPaths(const std::string& scenario_path,
+                                            const Scenario& scenario) {
+  std::vector<std::string> paths = {scenario_path};
+  if (!scenario.has_world) return paths;
+  const WorldSpec& w = scenario.world;
+  for (const std::string* p : {&w.ground.texture, &w.ground.gltf}) {
+    if (!p->empty()) paths.push_back(ResolveScenarioPath(scenario, *p));
+  }
+  for (const ModelSpec& m : w.models) paths.push_back(ResolveScenarioPath(scenario, m.gltf));
+  return paths;
+}
+
 }  // namespace geoloc::scenes

@@ -1,17 +1,16 @@
 #include "geoloc/harness/imaging/linked_imaging.h"
 
-#include "geoloc/harness/imaging/rendered_source.h"
 #include "geoloc/harness/imaging/source_config.h"
 #include "geoloc/renderer/gltf_terrain.h"
 
 namespace geoloc::harness {
 namespace {
 
-std::unique_ptr<ObservationSource> MakeRenderedSource(const scenes::Scenario& scenario,
-                                                      std::uint64_t seed, std::uint64_t run_index,
-                                                      int render_threads) {
-  return std::make_unique<RenderedObservationSource>(
-      scenario, seed, run_index, RenderedSourceOptionsFor(scenario, render_threads));
+std::unique_ptr<ObservationSource> MakeAnyRenderedSource(const scenes::Scenario& scenario,
+                                                         std::uint64_t seed,
+                                                         std::uint64_t run_index,
+                                                         int render_threads) {
+  return MakeRenderedSource(scenario, seed, run_index, render_threads);
 }
 
 }  // namespace
@@ -19,7 +18,7 @@ std::unique_ptr<ObservationSource> MakeRenderedSource(const scenes::Scenario& sc
 const ImagingModule& LinkedImagingModule() {
   static const ImagingModule module = [] {
     ImagingModule m;
-    m.make_rendered_source = MakeRenderedSource;
+    m.make_rendered_source = MakeAnyRenderedSource;
     m.load_terrain = renderer::LoadScenarioTerrain;  // heightmaps (GDAL) and glTF grounds
     return m;
   }();

@@ -164,18 +164,19 @@ std::vector<FrameSnapshot> FrameSnapshotCollector::Pick() const {
 }
 
 std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& obs,
-                          const RunResult& result, const std::string& mode,
-                          const std::string& failure, const RunProvenance& provenance,
-                          const std::string& scenario_text,
+                          const RunResult& result, SourceMode mode, const std::string& failure,
+                          const RunProvenance& provenance, const std::string& scenario_text,
                           const std::vector<FrameSnapshot>& snapshots) {
-  HtmlReport page(std::string(mode == "recorded" ? "geoloc estimate: " : "geoloc run: ") +
-                  scenario.name + (failure.empty() ? "" : ": FAILED"));
+  HtmlReport page(
+      std::string(mode == SourceMode::kRecorded ? "geoloc estimate: " : "geoloc run: ") +
+      scenario.name + (failure.empty() ? "" : ": FAILED"));
   if (!failure.empty()) page.Paragraph("FAILED: " + failure + ".");
-  page.Paragraph("Scenario " + scenario.source_path + ", " + mode + " frames, seed " +
-                 std::to_string(provenance.seed) + "; geoloc " + provenance.version + " (" +
-                 provenance.source_revision + "). " + std::to_string(obs.frames_flown) +
-                 " frames flown, GOI seen in " + std::to_string(result.goi_bearings) +
-                 ", target in " + std::to_string(result.target_bearings) +
+  page.Paragraph("Scenario " + scenario.source_path + ", " + SourceModeName(mode) +
+                 " frames, seed " + std::to_string(provenance.seed) + "; geoloc " +
+                 provenance.version + " (" + provenance.source_revision + "). " +
+                 std::to_string(obs.frames_flown) + " frames flown, GOI seen in " +
+                 std::to_string(result.goi_bearings) + ", target in " +
+                 std::to_string(result.target_bearings) +
                  "; single shot at t = " + FixedText(obs.target_shot_time_s, 2) + " s.");
   page.Heading("Estimates");
   page.Table(MethodTableHeader(obs.truth_known), MethodTableRows(result, obs.truth_known));
@@ -223,7 +224,7 @@ std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& 
                                                   {{"field", "error_px"}, {"format", ".3f"}}})}}}};
     page.Figure(
         "detection-error", "Detection error per frame", spec,
-        mode == "synthetic"
+        mode == SourceMode::kSynthetic
             ? "Synthetic frames: the pixel noise added to the analytic projection."
             : "|detected - analytic| centre of the GOI's and the target's tags, pixels, "
               "in every frame in which they were detected in view (detections.csv's error_px).");

@@ -29,4 +29,12 @@ RenderedSourceOptions RenderedSourceOptionsFor(const scenes::Scenario& s, int re
   return o;
 }
 
+std::unique_ptr<RenderedObservationSource> MakeRenderedSource(const scenes::Scenario& scenario,
+                                                              std::uint64_t seed,
+                                                              std::uint64_t run_index,
+                                                              int render_threads) {
+  return std::make_unique<RenderedObservationSource>(
+      scenario, seed, run_index, RenderedSourceOptionsFor(scenario, render_threads));
+}
+
 }  // namespace geoloc::harness

@@ -13,6 +13,7 @@
 #include "geoloc/geometry/rotation.h"
 #include "geoloc/harness/evaluation/terrain_model.h"
 #include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/sources/source_mode.h"
 #include "geoloc/scenes/geodetic.h"
 
 namespace geoloc::harness {
@@ -78,7 +79,8 @@ std::vector<FrameFixSummary> SummarizeFrameFixes(const TargetResult& t) {
 
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& obs,
                             const RunResult& result, const std::string& mode,
-                            const std::string& failure, const RunProvenance& provenance) {
+                            const std::string& failure, const RunProvenance& provenance,
+                            const nlohmann::json& extra_estimate_json) {
   RunOutputs out;
   {
     std::ostringstream os;
@@ -246,14 +248,16 @@ RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations
     c["h_trace_m"] = cal.h_trace_m;
     j["calibration"] = c;
   }
+  for (const auto& [key, value] : extra_estimate_json.items()) j[key] = value;
   if (failure.empty()) {
     out.estimate_json = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   }
 
   std::ostringstream md;
   md << std::fixed << std::setprecision(2);
-  md << (mode == "recorded" ? "# geoloc estimate: " : "# geoloc run: ") << scenario.name
-     << (failure.empty() ? "" : ": FAILED") << "\n\n";
+  md << (SourceModeFromName(mode) == SourceMode::kRecorded ? "# geoloc estimate: "
+                                                           : "# geoloc run: ")
+     << scenario.name << (failure.empty() ? "" : ": FAILED") << "\n\n";
   if (!failure.empty()) {
     md << "**FAILED: " << failure
        << ".** No estimate.json was written; detections.csv and measurements.csv hold what was "

@@ -10,6 +10,7 @@
 
 #include "geoloc/harness/evaluation/evaluation.h"
 #include "geoloc/harness/outputs/run_outputs.h"
+#include "geoloc/harness/sources/source_mode.h"
 #include "geoloc/renderer/image_io.h"
 #include "geoloc/scenes/scenario.h"
 
@@ -57,9 +58,8 @@ class FrameSnapshotCollector {
 // The page. `scenario_text`: the resolved scenario (shown escaped);
 // `snapshots`: FrameSnapshotCollector::Pick() (rendered mode; empty otherwise).
 std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& observations,
-                          const RunResult& result, const std::string& mode,
-                          const std::string& failure, const RunProvenance& provenance,
-                          const std::string& scenario_text,
+                          const RunResult& result, SourceMode mode, const std::string& failure,
+                          const RunProvenance& provenance, const std::string& scenario_text,
                           const std::vector<FrameSnapshot>& snapshots);
 
 }  // namespace geoloc::harness

@@ -6,6 +6,7 @@
 // measurements and a report marked FAILED saying why, but no estimate.json,
 // so nothing that reads estimates mistakes it for a result.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "geoloc/harness/evaluation/evaluation.h"
@@ -38,10 +39,12 @@ struct RunProvenance {
 };
 
 // `failure`: "" for a run that located the target; else why not, and the
-// outputs are those of a failed run.
+// outputs are those of a failed run. `extra_estimate_json`: an object whose
+// keys join estimate.json's top level (geoloc estimate's "dataset" block).
 RunOutputs FormatRunOutputs(const scenes::Scenario& scenario, const Observations& observations,
                             const RunResult& result, const std::string& mode,
-                            const std::string& failure = "", const RunProvenance& provenance = {});
+                            const std::string& failure = "", const RunProvenance& provenance = {},
+                            const nlohmann::json& extra_estimate_json = nlohmann::json::object());
 
 // Writes the files into the existing directory `dir` (the staging directory
 // of the run). Throws OutputError naming the file on I/O errors.

@@ -10,7 +10,7 @@
 
 #include "geoloc/harness/evaluation/evaluation.h"
 
-namespace geoloc::app {
+namespace geoloc::harness {
 
 enum class CompareOp { kLess, kLessEqual, kGreater, kGreaterEqual, kEqual };
 const char* CompareOpText(CompareOp op);  // "<", "<=", ">", ">=", "=="
@@ -44,8 +44,7 @@ void CheckExpectationMethods(const std::vector<Expectation>& expectations,
 
 // Throws scenes::InputError when an expectation needs truth that is not
 // known (a dataset without truth: or part of it); `ok` needs none.
-void CheckExpectationTruth(const std::vector<Expectation>& expectations,
-                           const harness::TruthKnown& known);
+void CheckExpectationTruth(const std::vector<Expectation>& expectations, const TruthKnown& known);
 
 struct ExpectationOutcome {
   Expectation expectation;
@@ -58,8 +57,7 @@ struct ExpectationOutcome {
 // A failed method fails its expectations (only `ok` is measured: 0); a
 // calibration field of a method that does not calibrate fails too, as does
 // a field whose truth the run does not know (result.truth_known).
-ExpectationOutcome EvaluateExpectation(const Expectation& expectation,
-                                       const harness::RunResult& result);
+ExpectationOutcome EvaluateExpectation(const Expectation& expectation, const RunResult& result);
 
 // "PASS joint_fused.horizontal_error_m < 6: measured 1.234".
 std::string FormatOutcome(const ExpectationOutcome& outcome);
@@ -73,4 +71,4 @@ std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
                         const std::vector<std::pair<std::string, std::string>>& properties,
                         const std::string& suite = "geoloc run");
 
-}  // namespace geoloc::app
+}  // namespace geoloc::harness

@@ -1,4 +1,4 @@
-#include "expectations.h"
+#include "geoloc/harness/pipeline/expectations.h"
 
 #include <algorithm>
 #include <charconv>
@@ -9,7 +9,7 @@
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/util/text.h"
 
-namespace geoloc::app {
+namespace geoloc::harness {
 namespace {
 
 using util::Trim;
@@ -80,7 +80,7 @@ bool IsCalibrationField(const std::string& field) {
 }
 
 // The field's value for a method that succeeded.
-double FieldValue(const std::string& field, const harness::MethodResult& m) {
+double FieldValue(const std::string& field, const MethodResult& m) {
   const Eigen::Vector3d& e = m.target_error_ned_m;
   if (field == "horizontal_error_m") return std::hypot(e.x(), e.y());
   if (field == "vertical_error_m") return std::abs(e.z());
@@ -187,7 +187,7 @@ void CheckExpectationMethods(const std::vector<Expectation>& expectations,
 }
 
 // The truth a field is scored against is known ("" when it is), else what is missing.
-std::string MissingTruth(const std::string& field, const harness::TruthKnown& known) {
+std::string MissingTruth(const std::string& field, const TruthKnown& known) {
   if (field == "ok") return "";
   if (field == "yaw_bias_error_deg" || field == "abs_yaw_bias_error_deg") {
     return known.yaw_bias ? "" : "truth.yaw_bias_deg";
@@ -196,8 +196,7 @@ std::string MissingTruth(const std::string& field, const harness::TruthKnown& kn
   return known.points ? "" : "truth.goi and truth.target";
 }
 
-void CheckExpectationTruth(const std::vector<Expectation>& expectations,
-                           const harness::TruthKnown& known) {
+void CheckExpectationTruth(const std::vector<Expectation>& expectations, const TruthKnown& known) {
   for (const Expectation& x : expectations) {
     if (const std::string missing = MissingTruth(x.field, known); !missing.empty()) {
       Bad(x.Name(), x.field + " is scored against the truth, and the dataset has no " + missing +
@@ -206,10 +205,10 @@ void CheckExpectationTruth(const std::vector<Expectation>& expectations,
   }
 }
 
-ExpectationOutcome EvaluateExpectation(const Expectation& x, const harness::RunResult& result) {
+ExpectationOutcome EvaluateExpectation(const Expectation& x, const RunResult& result) {
   ExpectationOutcome o;
   o.expectation = x;
-  const harness::MethodResult* m = result.Find(x.method);
+  const MethodResult* m = result.Find(x.method);
   if (!m) {
     o.detail = x.method + " did not run";
   } else if (!m->ok && x.field != "ok") {
@@ -267,4 +266,4 @@ std::string JUnitReport(const std::vector<ExpectationOutcome>& outcomes,
   return os.str();
 }
 
-}  // namespace geoloc::app
+}  // namespace geoloc::harness

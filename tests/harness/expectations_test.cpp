@@ -1,6 +1,6 @@
 // `geoloc run --expect`: the grammar, the known names in every error, each
 // field's value and sign, and how a failed method counts.
-#include "expectations.h"
+#include "geoloc/harness/pipeline/expectations.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario.h"
 
-namespace geoloc::app {
+namespace geoloc::harness {
 namespace {
 
 const std::vector<std::string> kMethods = scenes::EstimatorSpec::AllMethods();
@@ -70,18 +70,18 @@ TEST(CheckExpectationMethods, AMethodTheScenarioDoesNotRunIsBadInput) {
   EXPECT_THROW(CheckExpectationMethods(xs, {"paper"}), scenes::InputError);
 }
 
-harness::RunResult Result() {
-  harness::RunResult r;
-  harness::MethodResult paper;
+RunResult Result() {
+  RunResult r;
+  MethodResult paper;
   paper.name = "paper";
   paper.ok = paper.calibrates = true;
   paper.target_error_ned_m = Eigen::Vector3d(3.0, -4.0, 2.0);  // 2 m low: up error -2
   paper.yaw_bias_error_deg = -1.5;
   paper.h_error_m = 0.25;
-  harness::MethodResult usual;
+  MethodResult usual;
   usual.name = "usual";
   usual.ok = true;
-  harness::MethodResult joint;
+  MethodResult joint;
   joint.name = "joint";
   joint.calibrates = true;
   joint.reason = "no_convergence";
@@ -111,7 +111,7 @@ TEST(EvaluateExpectation, EachFieldWithItsSign) {
 }
 
 TEST(EvaluateExpectation, ComparesWithEachOperator) {
-  const harness::RunResult r = Result();
+  const RunResult r = Result();
   auto passes = [&](const std::string& text) {
     return EvaluateExpectation(ParseExpectation(text, kMethods), r).passed;
   };
@@ -126,7 +126,7 @@ TEST(EvaluateExpectation, ComparesWithEachOperator) {
 }
 
 TEST(EvaluateExpectation, AFailedOrNonCalibratingMethodFails) {
-  const harness::RunResult r = Result();
+  const RunResult r = Result();
   const ExpectationOutcome failed =
       EvaluateExpectation(ParseExpectation("joint.horizontal_error_m < 1e9", kMethods), r);
   EXPECT_FALSE(failed.passed);
@@ -152,4 +152,4 @@ TEST(SignedBoundNote, WarnsOfAnUpperBoundOnASignedError) {
 }
 
 }  // namespace
-}  // namespace geoloc::app
+}  // namespace geoloc::harness
