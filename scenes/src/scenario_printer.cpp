@@ -446,7 +446,9 @@ std::string PrintResolvedScenario(const Scenario& s) {
     w.Bool("depth_exr", r.depth_exr);
     w.Bool("id_mask", r.id_mask);
     if (r.region == RenderRegion::kDefault) {
-      w.Comment("region: not set: full for run and render, tags for montecarlo, sweep, budget");
+      w.Comment(
+          "region: not set: tags for run (full with --save-frames, --export-dataset), "
+          "montecarlo, sweep, budget; full for render and with renderer osmesa");
     } else {
       w.Value("region", RenderRegionName(r.region));
     }

@@ -5,7 +5,8 @@
 # the same bits), also with the camera given as OpenCV FileStorage YAML;
 # bad datasets fail with the file, line and column and no output; a time
 # offset put into a dataset is found, and --time-offset removes its effect;
-# the bundled example estimates.
+# the bundled example estimates; a rendered run traces tag windows unless an
+# output needs whole frames, with full frames' estimates.
 #   dataset.sh GEOLOC_BINARY SOURCE_DIR WORK_DIR
 set -u
 geoloc="$1"; src="$2"; work="$3"
@@ -268,6 +269,31 @@ d = json.load(open(sys.argv[1]))['dataset']
 assert d['maneuver'] == 'overflight' and d['maneuver_source'].startswith('from the track'), d
 assert d['navigation_rate_hz'] == 4 and d['calibration_format'] == 'ros_camera_info', d
 assert abs(d['speed_mps'] - 3.44) < 0.05, d['speed_mps']
+EOF
+
+# --- geoloc run's tag windows: without --save-frames or --export-dataset a
+# rendered run traces only the windows around the tags (render.region: tags;
+# the rule: tests/harness/run_render_region_test.cpp). Its report.html frame
+# crops (taken around the tags, inside the windows), detections,
+# measurements, targets and estimate.json (but for source_revision) are those
+# of full frames ---------------------------------------------------------------
+run windows 0 -- run "$tags" "${small[@]}" --out "$work/win"
+run windows_full 0 -- run "$tags" "${small[@]}" --set render.region=full --out "$work/win_full"
+if "$py" - "$work/win" "$work/win_full" <<'EOF'; then ok "run: tag windows give full frames' outputs"; else fail "run: tag windows"; fi
+import json, os, re, sys
+win, full = sys.argv[1:3]
+def crops(d):
+    html = open(os.path.join(d, 'report.html')).read()
+    return re.findall(r'data:image/png;base64,[A-Za-z0-9+/=]+', html)
+assert len(crops(win)) >= 2, 'report.html shows no frame'
+assert crops(win) == crops(full), 'the frame crops differ from full frames'
+for f in ('detections.csv', 'measurements.csv', 'targets.csv'):
+    assert open(os.path.join(win, f)).read() == open(os.path.join(full, f)).read(), f
+def estimate(d):
+    j = json.load(open(os.path.join(d, 'estimate.json')))
+    j.pop('source_revision')
+    return j
+assert estimate(win) == estimate(full), 'estimate.json differs from full frames'
 EOF
 
 if [ "$failures" -gt 0 ]; then echo "$failures dataset check(s) failed"; exit 1; fi
