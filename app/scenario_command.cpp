@@ -12,6 +12,7 @@
 #include "geoloc/harness/evaluation/feasibility.h"
 #include "geoloc/harness/evaluation/terrain_model.h"
 #include "geoloc/harness/io/atomic_file.h"
+#include "geoloc/harness/sources/source_mode.h"
 #include "geoloc/scenes/input_file.h"
 #include "geoloc/scenes/scenario_loader.h"
 #include "geoloc/scenes/scenario_printer.h"
@@ -33,7 +34,9 @@ struct NewArgs {
 
 int RunCheck(const CheckArgs& a) {
   const scenes::Scenario s = scenes::LoadScenario(a.scenario, a.overrides.All());
-  const bool rendered = a.mode == "rendered" || (a.mode == "auto" && s.has_world);
+  // CLI11 checked the name.
+  const bool rendered = harness::ResolveSourceMode(*harness::SourceModeFromName(a.mode),
+                                                   s.has_world) == harness::SourceMode::kRendered;
   if (rendered && !s.has_world) {
     throw scenes::InputError(a.scenario +
                              ": --mode rendered needs a world: block (tags to detect); use "
@@ -85,7 +88,9 @@ CommandRunner AddScenarioCommand(CLI::App& app) {
   c->add_option("--mode", check->mode,
                 "Judge for the rendered mode (tags detected) or the synthetic one; auto: rendered "
                 "for a scenario with a world:")
-      ->check(CLI::IsMember({"auto", "rendered", "synthetic"}));
+      ->check(CLI::IsMember(
+          harness::SourceModeNames({harness::SourceMode::kAuto, harness::SourceMode::kRendered,
+                                    harness::SourceMode::kSynthetic})));
   check->overrides.AddTo(c);
 
   auto created = std::make_shared<NewArgs>();
