@@ -54,10 +54,7 @@ geoloc_module_tests(harness/outputs geoloc_harness)
 geoloc_module_tests(harness/study geoloc_harness_imaging geoloc_harness)
 geoloc_module_tests(harness/dataset geoloc_harness_imaging geoloc_harness)
 geoloc_module_tests(harness/imaging geoloc_harness_imaging geoloc_harness)
-# The `geoloc run --expect` evaluator is app code, compiled into its test.
-geoloc_module_tests(app geoloc_harness)
-target_sources(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app/expectations.cpp)
-target_include_directories(geoloc_app_tests PRIVATE ${PROJECT_SOURCE_DIR}/app)
+geoloc_module_tests(harness/pipeline geoloc_harness_pipeline geoloc_harness)
 
 # The command line on bad input: clear messages, non-zero exits, no outputs.
 add_test(NAME geoloc_cli_bad_input
