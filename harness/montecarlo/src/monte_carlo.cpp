@@ -109,38 +109,6 @@ CramerRaoFigures ComputeCrlb(const scenes::Scenario& scenario) {
   return out;
 }
 
-nlohmann::json StatsJson(const ErrorStats& e) {
-  return {{"rms", e.rms}, {"std", e.std}, {"max", e.max}, {"mean", e.mean}, {"count", e.count}};
-}
-
-nlohmann::json MethodJson(const MethodStats& m) {
-  nlohmann::json j = {{"north_m", StatsJson(m.north_m)},
-                      {"east_m", StatsJson(m.east_m)},
-                      {"succeeded", m.succeeded},
-                      {"capped", m.capped},
-                      {"failed", {{"count", 0}, {"reasons", nlohmann::json::object()}}}};
-  if (m.calibrates) {
-    j["up_m"] = StatsJson(m.up_m);
-    j["h_m"] = StatsJson(m.h_m);
-    j["yaw_bias_deg"] = StatsJson(m.yaw_bias_deg);
-  }
-  if (m.nees.dof > 0) {
-    j["nees"] = {{"mean", m.nees.mean},
-                 {"dof", m.nees.dof},
-                 {"runs", m.nees.runs},
-                 {"non_finite", m.nees.non_finite},
-                 {"band_95", {m.nees.band.lower, m.nees.band.upper}},
-                 {"consistent", m.nees.consistent}};
-  }
-  int failed = 0;
-  for (const auto& [reason, count] : m.failures) {
-    j["failed"]["reasons"][reason] = count;
-    failed += count;
-  }
-  j["failed"]["count"] = failed;
-  return j;
-}
-
 // Every run's method results (one list per run, in run order) as the
 // statistics of each method, in the runs' method order.
 std::vector<MethodStats> AggregateMethods(
@@ -206,124 +174,165 @@ scenes::RenderRegion RenderedStudyRegion(const scenes::Scenario& scenario) {
                                                                : scenes::RenderRegion::kTags;
 }
 
-MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options) {
-  if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
-  MonteCarloResult out;
-  out.scenario_name = scenario.name;
-  out.maneuver = scenario.maneuver;
-  out.options = options;
-  const auto start = std::chrono::steady_clock::now();
+namespace {
 
-  std::vector<std::optional<RunRecord>> records(options.runs);
-  const bool rendered = options.mode == "rendered";
-  std::optional<RunJournal> journal;
-  if (!options.journal_path.empty()) {
-    // A rendered study's runs depend on the region it traced (the default
-    // changed from full to tags): a journal of the other region is another
-    // study's, not one to resume.
-    nlohmann::json study = options.study;
-    if (rendered && study.is_object()) {
-      study["render_region"] = scenes::RenderRegionName(RenderedStudyRegion(scenario));
-    }
-    journal.emplace(options.journal_path, study, options.resume);
-    out.journal_dropped = journal->dropped_records();
-    for (const auto& [index, record] : journal->loaded()) {
-      if (index < records.size()) {
-        records[index] = record;
-        ++out.runs_resumed;
-      }
+// Opens options.journal_path (when set) as `journal` (a RunJournal is not
+// movable) and puts the runs it holds into `records`, counting them in
+// out.runs_resumed and the records it dropped in out.journal_dropped.
+// `journal` stays empty when the path is.
+void OpenJournal(const scenes::Scenario& scenario, const MonteCarloOptions& options,
+                 std::vector<std::optional<RunRecord>>& records, MonteCarloResult& out,
+                 std::optional<RunJournal>& journal) {
+  if (options.journal_path.empty()) return;
+  // A rendered study's runs depend on the region it traced (the default
+  // changed from full to tags): a journal of the other region is another
+  // study's, not one to resume.
+  nlohmann::json study = options.study;
+  if (options.mode == "rendered" && study.is_object()) {
+    study["render_region"] = scenes::RenderRegionName(RenderedStudyRegion(scenario));
+  }
+  journal.emplace(options.journal_path, study, options.resume);
+  out.journal_dropped = journal->dropped_records();
+  for (const auto& [index, record] : journal->loaded()) {
+    if (index < records.size()) {
+      records[index] = record;
+      ++out.runs_resumed;
     }
   }
-  const MonteCarloRun compute(scenario, options);
-  if (rendered) out.render_region = RenderedStudyRegion(scenario);
-  std::atomic<int> finished{out.runs_resumed};
-  std::atomic<int> computed{0};
-  if (options.on_run && out.runs_resumed > 0) options.on_run(out.runs_resumed);
-  std::atomic<bool> halted{false};  // another process failed: claim no more
-  auto stopped = [&] { return (options.stop && options.stop->load()) || halted.load(); };
-  std::atomic<int> next{0};
+}
+
+// The runs of one study as they are handed out and come back, shared by this
+// process's threads and the distributor's (every member is thread-safe).
+// `records` holds every finished run by its index; those already there (from
+// the journal) are never handed out.
+class RunSchedule {
+ public:
+  RunSchedule(const MonteCarloOptions& options, std::vector<std::optional<RunRecord>>& records,
+              RunJournal* journal, int resumed)
+      : options_(options), records_(records), journal_(journal), finished_(resumed) {}
+
+  // True once options.stop is set or another process failed.
+  bool Stopped() const { return (options_.stop && options_.stop->load()) || halted_.load(); }
+  // Another process failed: claim no more.
+  void Halt() { halted_ = true; }
+  // True when Claim would hand out nothing more.
+  bool Exhausted() const { return Stopped() || next_.load() >= options_.runs; }
+
   // The next run to compute, skipping those from the journal; -1 when none
-  // is left or the study is stopping. The local threads and the distributor
-  // (the other processes) take runs from here alike.
-  auto claim = [&]() -> int {
-    for (int i = next++; i < options.runs; i = next++) {
-      if (stopped()) return -1;
-      if (!records[i]) return i;
+  // is left or the study is stopping.
+  int Claim() {
+    for (int i = next_++; i < options_.runs; i = next_++) {
+      if (Stopped()) return -1;
+      if (!records_[i]) return i;
     }
     return -1;
-  };
-  std::mutex journal_error_mutex;
-  std::exception_ptr journal_error;
+  }
+
   // A finished run, from this process or another: journaled as it arrives
-  // (a kill loses only the runs in flight), kept by its index.
-  auto finish = [&](RunRecord r) {
+  // (a kill loses only the runs in flight), kept by its index, reported to
+  // options.on_run. A journal write's error is kept for RethrowJournalError.
+  void Finish(RunRecord r) {
     try {
-      if (journal) journal->Append(r);
+      if (journal_) journal_->Append(r);
     } catch (...) {
-      const std::lock_guard<std::mutex> lock(journal_error_mutex);
-      if (!journal_error) journal_error = std::current_exception();
+      const std::lock_guard<std::mutex> lock(journal_error_mutex_);
+      if (!journal_error_) journal_error_ = std::current_exception();
     }
     const size_t i = r.run_index;
-    records[i] = std::move(r);
-    ++computed;
-    const int done = ++finished;
-    if (options.on_run) options.on_run(done);
-  };
-  auto worker = [&] {
-    for (int i = claim(); i >= 0; i = claim()) finish(compute(i));
-  };
-  // The other processes, served from a thread of their own while this
-  // process's threads compute.
-  std::exception_ptr remote_error;
-  std::thread serving;
-  if (options.distributor) {
-    RunQueue queue;
-    queue.claim = claim;
-    queue.exhausted = [&] { return stopped() || next.load() >= options.runs; };
-    queue.deliver = [&](RunRecord r) {
-      if (r.run_index >= records.size() || records[r.run_index]) {
-        throw DistributedError("a process returned run " + std::to_string(r.run_index) +
-                               ", which was not handed out");
-      }
-      finish(std::move(r));
-    };
-    queue.halt = [&] { halted = true; };
-    serving = std::thread([&, queue] {
-      try {
-        options.distributor->Serve(options.task, queue);
-      } catch (...) {
-        remote_error = std::current_exception();
-        halted = true;
-      }
-    });
+    records_[i] = std::move(r);
+    ++computed_;
+    const int done = ++finished_;
+    if (options_.on_run) options_.on_run(done);
   }
+
+  // A run from another process: Finish, after checking that it was handed
+  // out (throws DistributedError otherwise).
+  void Deliver(RunRecord r) {
+    if (r.run_index >= records_.size() || records_[r.run_index]) {
+      throw DistributedError("a process returned run " + std::to_string(r.run_index) +
+                             ", which was not handed out");
+    }
+    Finish(std::move(r));
+  }
+
+  // Call once every thread has joined.
+  void RethrowJournalError() const {
+    if (journal_error_) std::rethrow_exception(journal_error_);
+  }
+  int computed() const { return computed_; }
+  int finished() const { return finished_; }
+
+ private:
+  const MonteCarloOptions& options_;
+  std::vector<std::optional<RunRecord>>& records_;
+  RunJournal* journal_;
+  std::atomic<int> next_{0};
+  std::atomic<int> computed_{0};
+  std::atomic<int> finished_;
+  std::atomic<bool> halted_{false};
+  std::mutex journal_error_mutex_;
+  std::exception_ptr journal_error_;
+};
+
+// Serves the other processes (options.distributor) from a thread of its own
+// while this process's threads compute; what Serve throws goes to
+// `remote_error` and halts the schedule. No thread without a distributor.
+std::thread ServeOtherProcesses(const MonteCarloOptions& options, RunSchedule& schedule,
+                                std::exception_ptr& remote_error) {
+  if (!options.distributor) return {};
+  RunQueue queue;
+  queue.claim = [&schedule] { return schedule.Claim(); };
+  queue.exhausted = [&schedule] { return schedule.Exhausted(); };
+  queue.deliver = [&schedule](RunRecord r) { schedule.Deliver(std::move(r)); };
+  queue.halt = [&schedule] { schedule.Halt(); };
+  return std::thread([&options, &schedule, &remote_error, queue] {
+    try {
+      options.distributor->Serve(options.task, queue);
+    } catch (...) {
+      remote_error = std::current_exception();
+      schedule.Halt();
+    }
+  });
+}
+
+// Computes every run of `schedule` not yet finished, on this process's
+// threads and the other processes, then syncs the journal. Rethrows a
+// journal write's error, or (after the sync) another process's.
+void ComputeRuns(const MonteCarloOptions& options, const MonteCarloRun& compute,
+                 RunSchedule& schedule, RunJournal* journal) {
+  auto worker = [&] {
+    for (int i = schedule.Claim(); i >= 0; i = schedule.Claim()) schedule.Finish(compute(i));
+  };
+  std::exception_ptr remote_error;
+  std::thread serving = ServeOtherProcesses(options, schedule, remote_error);
   // Rendered runs go one after another (the renderer's threads work inside
   // a frame); synthetic runs in parallel.
   const int threads =
-      rendered ? 1
-               : std::max(1, std::min(options.runs,
-                                      options.threads > 0
-                                          ? options.threads
-                                          : static_cast<int>(std::thread::hardware_concurrency())));
+      compute.rendered()
+          ? 1
+          : std::max(1, std::min(options.runs,
+                                 options.threads > 0
+                                     ? options.threads
+                                     : static_cast<int>(std::thread::hardware_concurrency())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (serving.joinable()) serving.join();
-  if (journal_error) std::rethrow_exception(journal_error);
+  schedule.RethrowJournalError();
   if (remote_error) {  // every run that came back is journaled: sync it, then report
     if (journal) journal->Sync();
     std::rethrow_exception(remote_error);
   }
   if (journal) journal->Sync();
-  out.runs_computed = computed;
-  out.runs_finished = finished;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (out.runs_finished < options.runs) {
-    out.interrupted = true;
-    return out;
-  }
+}
 
+// The results of the runs that did not fail, in run order; the failed ones
+// are counted by cause in out.run_failures (the first ten messages kept),
+// and a rendered study's detection counts accumulated into out.detection.
+std::vector<RunResult> TakeRunResults(std::vector<std::optional<RunRecord>>& records,
+                                      const MonteCarloOptions& options, bool rendered,
+                                      MonteCarloResult& out) {
   std::vector<RunResult> runs;
   runs.reserve(options.runs);
   for (std::optional<RunRecord>& r : records) {
@@ -339,8 +348,15 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
     if (rendered) Accumulate(out.detection, r->detection);
     runs.push_back(std::move(r->result));
   }
+  return runs;
+}
 
-  // Gather in run order, so the statistics do not depend on scheduling.
+// The study's figures from its runs, gathered in run order so that they do
+// not depend on scheduling: every method's statistics (the primary target's
+// and each secondary's shot), the mean bearing counts, the first paper run's
+// iteration trace and the Cramér–Rao bound.
+void AggregateRuns(const scenes::Scenario& scenario, const std::vector<RunResult>& runs,
+                   MonteCarloResult& out) {
   double goi_bearings = 0.0, target_bearings = 0.0;
   bool have_trace = false;
   std::vector<const std::vector<MethodResult>*> primary;
@@ -379,113 +395,39 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   const double with_result = std::max<size_t>(1, runs.size());
   out.mean_goi_bearings = goi_bearings / with_result;
   out.mean_target_bearings = target_bearings / with_result;
+}
+
+}  // namespace
+
+MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarloOptions& options) {
+  if (const std::string bad = options.Check(); !bad.empty()) throw scenes::InputError(bad);
+  MonteCarloResult out;
+  out.scenario_name = scenario.name;
+  out.maneuver = scenario.maneuver;
+  out.options = options;
+  const auto start = std::chrono::steady_clock::now();
+
+  std::vector<std::optional<RunRecord>> records(options.runs);
+  const bool rendered = options.mode == "rendered";
+  std::optional<RunJournal> journal;
+  OpenJournal(scenario, options, records, out, journal);
+  const MonteCarloRun compute(scenario, options);
+  if (rendered) out.render_region = RenderedStudyRegion(scenario);
+  RunSchedule schedule(options, records, journal ? &*journal : nullptr, out.runs_resumed);
+  if (options.on_run && out.runs_resumed > 0) options.on_run(out.runs_resumed);
+  ComputeRuns(options, compute, schedule, journal ? &*journal : nullptr);
+  out.runs_computed = schedule.computed();
+  out.runs_finished = schedule.finished();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (out.runs_finished < options.runs) {
+    out.interrupted = true;
+    return out;
+  }
+  std::vector<RunResult> runs = TakeRunResults(records, options, rendered, out);
+  AggregateRuns(scenario, runs, out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.runs = std::move(runs);
   return out;
-}
-
-nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenario) {
-  nlohmann::json j;
-  j["scenario"] = r.scenario_name;
-  j["source"] = scenario.source_path;
-  j["maneuver"] = r.maneuver == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
-  j["mode"] = r.options.mode;
-  if (r.options.mode == "rendered") {
-    j["render_region"] = scenes::RenderRegionName(r.render_region);
-    const DetectionStats& d = r.detection;
-    nlohmann::json misses = nlohmann::json::object();
-    for (const auto& [cause, count] : d.misses) misses[cause] = count;
-    j["detection"] = {{"frames", d.frames},
-                      {"goi_in_view", d.goi_in_view},
-                      {"goi_detected", d.goi_detected},
-                      {"target_in_view", d.target_in_view},
-                      {"target_detected", d.target_detected},
-                      {"error_px", StatsJson(d.error_px)},
-                      {"error_max_px", d.error_max_px},
-                      {"misses", misses}};
-  }
-  j["runs"] = r.options.runs;
-  j["seed"] = r.options.seed;
-  {
-    int failed = 0;
-    nlohmann::json causes = nlohmann::json::object();
-    for (const auto& [cause, count] : r.run_failures) {
-      causes[cause] = count;
-      failed += count;
-    }
-    j["runs_failed"] = {
-        {"count", failed}, {"causes", causes}, {"messages", r.run_failure_messages}};
-  }
-  j["mean_goi_bearings"] = r.mean_goi_bearings;
-  j["settings"] = {
-      {"linearization", scenario.estimator.linearization == scenes::WlsLinearization::kPaperSingle
-                            ? "paper_single"
-                            : "iterated"},
-      {"rectification",
-       scenario.estimator.rectification == scenes::OverflightRectification::kMountOnly
-           ? "mount_only"
-           : "measured_attitude"},
-      {"l1", scenario.estimator.l1},
-      {"l2", scenario.estimator.l2},
-      {"sigma_px", scenario.sensors.sigma_px}};
-  j["mean_target_bearings"] = r.mean_target_bearings;
-  j["methods"] = nlohmann::json::array();
-  for (const MethodStats& m : r.methods) {
-    j["methods"].push_back(m.name);
-    j[m.name] = MethodJson(m);
-  }
-  if (r.crlb.ok) {
-    j["crlb"] = {
-        {"yaw_bias_sigma_deg", r.crlb.yaw_bias_sigma_deg},
-        {"h_sigma_m", r.crlb.h_sigma_m},
-        {"goi_sigma_ned_m",
-         {r.crlb.goi_sigma_ned_m.x(), r.crlb.goi_sigma_ned_m.y(), r.crlb.goi_sigma_ned_m.z()}},
-        {"target_fused_sigma_ned_m",
-         {r.crlb.target_sigma_ned_m.x(), r.crlb.target_sigma_ned_m.y(),
-          r.crlb.target_sigma_ned_m.z()}}};
-  } else {
-    j["crlb"] = {{"error", r.crlb.message}};
-  }
-  // The secondary targets (targets: in the scenario), each as the methods
-  // above at its own shot; absent for a one-target scenario.
-  for (const TargetStudyStats& t : r.targets) {
-    nlohmann::json b;
-    b["methods"] = nlohmann::json::array();
-    for (const MethodStats& m : t.methods) {
-      b["methods"].push_back(m.name);
-      b[m.name] = MethodJson(m);
-    }
-    j["targets"][t.name] = b;
-  }
-  j["iteration_trace"] = {
-      {"run", r.trace_run}, {"yaw_bias_deg", r.yaw_bias_trace_deg}, {"h_m", r.h_trace_m}};
-  // Thread count and wall time are deliberately absent: the JSON of a
-  // scenario and seed is byte-identical for any thread count.
-  return j;
-}
-
-std::string RunsCsv(const MonteCarloResult& r) {
-  std::ostringstream os;
-  os.precision(10);
-  os << "run,goi_bearings,target_bearings,fixed_point_steps";
-  for (const MethodStats& m : r.methods) {
-    for (const char* col : {"ok", "reason", "north_m", "east_m", "up_m"}) {
-      os << ',' << m.name << '_' << col;
-    }
-    if (m.calibrates) os << ',' << m.name << "_h_error_m," << m.name << "_yaw_bias_error_deg";
-  }
-  os << '\n';
-  for (const RunResult& x : r.runs) {
-    os << x.run_index << ',' << x.goi_bearings << ',' << x.target_bearings << ','
-       << x.calibration.iterations;
-    for (const MethodResult& m : x.methods) {
-      os << ',' << m.ok << ',' << m.reason << ',' << m.target_error_ned_m.x() << ','
-         << m.target_error_ned_m.y() << ',' << -m.target_error_ned_m.z();
-      if (m.calibrates) os << ',' << m.h_error_m << ',' << m.yaw_bias_error_deg;
-    }
-    os << '\n';
-  }
-  return os.str();
 }
 
 }  // namespace geoloc::harness
