@@ -3,7 +3,7 @@
 # run failed (feasibility.h), the terrain baseline's model, and detection
 # statistics.
 geoloc_harness_module(evaluation
-  SOURCES src/detection_stats.cpp src/evaluation.cpp src/feasibility.cpp src/statistics.cpp
-          src/terrain_model.cpp
+  SOURCES src/detection_stats.cpp src/evaluation.cpp src/evaluation_methods.cpp src/feasibility.cpp
+          src/feasibility_warnings.cpp src/statistics.cpp src/terrain_model.cpp
   PUBLIC geoloc_harness_sources
   PRIVATE geoloc_geometry)
