@@ -127,6 +127,84 @@ std::string StudyOptions::Check() const {
   return joint_methods.Check();
 }
 
+namespace {
+
+// Claims options.journal_dir for this study (study::ClaimJournalDir), keyed
+// by the command, the scenario file's CRC-32 `crc`, the overrides, the
+// points and the seed.
+void ClaimStudyJournal(const StudyOptions& options, const std::string& crc,
+                       const std::vector<std::string>& overrides,
+                       const std::vector<StudyPoint>& points) {
+  json point_keys = json::array();
+  for (const StudyPoint& p : points) {
+    point_keys.push_back({{"label", p.label}, {"overrides", p.overrides}, {"mode", p.mode}});
+  }
+  study::ClaimJournalDir(options.journal_dir,
+                         {{"geoloc_study", 1},
+                          {"command", options.command},
+                          {"scenario_crc32", crc},
+                          {"overrides", overrides},
+                          {"points", point_keys},
+                          {"seed", options.seed}},
+                         options.resume);
+}
+
+// The Monte Carlo of point `i` (`p`, with the study's and its own --set
+// `sets`): StudyPointOptions with the study's stop flag and distributor, and
+// with a journal directory its own journal, resumed.
+MonteCarloOptions PointMonteCarloOptions(const StudyOptions& options, const StudyPoint& p, size_t i,
+                                         const std::string& crc,
+                                         const std::vector<std::string>& sets) {
+  const std::string& dir = options.journal_dir;
+  MonteCarloOptions mc = StudyPointOptions(options, p);
+  mc.stop = options.stop;
+  mc.distributor = options.distributor;
+  mc.task = static_cast<int>(i);
+  if (!dir.empty()) {
+    mc.journal_path = study::PointFile(dir, i, "journal");
+    mc.study = {{"command", options.command + "_point"},
+                {"scenario_crc32", crc},
+                {"point", i},
+                {"overrides", sets},
+                {"seed", options.seed},
+                {"mode", p.mode}};
+    mc.resume = true;  // the directory's study.json was checked above
+  }
+  return mc;
+}
+
+// A finished point's record (its `identity` with the swept values, the
+// resolved scenario text, the figures and the Monte Carlo's JSON), as the
+// journal keeps it and the study's outputs read it.
+json PointRecord(const json& identity, const std::vector<SweepAxis>& axes, const StudyPoint& p,
+                 const MonteCarloResult& r, const scenes::Scenario& scenario,
+                 const StudyOptions& options, const std::string& resolved_scenario) {
+  json record = identity;
+  json values = json::object();
+  for (size_t a = 0; a < axes.size() && a < p.values.size(); ++a) {
+    for (const std::string& k : axes[a].keys) values[k] = study::Typed(p.values[a]);
+  }
+  record["values"] = values;
+  record["resolved_scenario"] = resolved_scenario;
+  record["methods"] = json::array();
+  for (const MethodStats& m : r.methods) record["methods"].push_back(m.name);
+  record["figures"] = study::FiguresJson(r);
+  record["detection"] = p.mode == "rendered" ? study::DetectionJson(r.detection) : json();
+  record["monte_carlo"] = ToJson(r, scenario);
+  if (options.keep_run_errors) record["run_errors"] = study::RunErrorsJson(r);
+  return record;
+}
+
+// Journals point `i` as done, whole or not at all (its record and the
+// record's CRC-32 on one line); then its runs' journal is not needed.
+void WriteFinishedPoint(const std::string& dir, size_t i, const json& record) {
+  const std::string body = record.dump(-1, ' ', false, json::error_handler_t::replace);
+  WriteFileAtomically(study::PointFile(dir, i, "done"), body + "\t" + Crc32Hex(body) + "\n");
+  ::unlink(study::PointFile(dir, i, "journal").c_str());
+}
+
+}  // namespace
+
 StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::string>& overrides,
                      const std::vector<SweepAxis>& axes, const std::vector<StudyPoint>& points,
                      const StudyOptions& options) {
@@ -147,21 +225,8 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
       LoadPoints(out.scenario_text, scenario_path, overrides, axes, points);
 
   const std::string crc = Crc32Hex(out.scenario_text);
-  json point_keys = json::array();
-  for (const StudyPoint& p : points) {
-    point_keys.push_back({{"label", p.label}, {"overrides", p.overrides}, {"mode", p.mode}});
-  }
   const std::string& dir = options.journal_dir;
-  if (!dir.empty()) {
-    study::ClaimJournalDir(dir,
-                           {{"geoloc_study", 1},
-                            {"command", options.command},
-                            {"scenario_crc32", crc},
-                            {"overrides", overrides},
-                            {"points", point_keys},
-                            {"seed", options.seed}},
-                           options.resume);
-  }
+  if (!dir.empty()) ClaimStudyJournal(options, crc, overrides, points);
 
   StudyProgress progress;
   progress.points = static_cast<int>(points.size());
@@ -199,20 +264,7 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
     const auto point_start = std::chrono::steady_clock::now();
     std::vector<std::string> sets = overrides;
     sets.insert(sets.end(), p.overrides.begin(), p.overrides.end());
-    MonteCarloOptions mc = StudyPointOptions(options, p);
-    mc.stop = options.stop;
-    mc.distributor = options.distributor;
-    mc.task = static_cast<int>(i);
-    if (!dir.empty()) {
-      mc.journal_path = study::PointFile(dir, i, "journal");
-      mc.study = {{"command", options.command + "_point"},
-                  {"scenario_crc32", crc},
-                  {"point", i},
-                  {"overrides", sets},
-                  {"seed", options.seed},
-                  {"mode", p.mode}};
-      mc.resume = true;  // the directory's study.json was checked above
-    }
+    MonteCarloOptions mc = PointMonteCarloOptions(options, p, i, crc, sets);
     const long long runs_before = progress.runs_done;
     const long long computed_before = progress.runs_computed;
     int calls = 0;
@@ -238,26 +290,9 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
       out.interrupted = true;
       break;
     }
-    json record = identity;
-    json values = json::object();
-    for (size_t a = 0; a < axes.size() && a < p.values.size(); ++a) {
-      for (const std::string& k : axes[a].keys) values[k] = study::Typed(p.values[a]);
-    }
-    record["values"] = values;
-    record["resolved_scenario"] =
-        scenes::ResolvedScenarioText(out.scenario_text, scenario_path, sets);
-    record["methods"] = json::array();
-    for (const MethodStats& m : r.methods) record["methods"].push_back(m.name);
-    record["figures"] = study::FiguresJson(r);
-    record["detection"] = p.mode == "rendered" ? study::DetectionJson(r.detection) : json();
-    record["monte_carlo"] = ToJson(r, scenarios[i]);
-    if (options.keep_run_errors) record["run_errors"] = study::RunErrorsJson(r);
-    if (!dir.empty()) {
-      // The finished point, whole or not at all; then its runs are not needed.
-      const std::string body = record.dump(-1, ' ', false, json::error_handler_t::replace);
-      WriteFileAtomically(study::PointFile(dir, i, "done"), body + "\t" + Crc32Hex(body) + "\n");
-      ::unlink(study::PointFile(dir, i, "journal").c_str());
-    }
+    json record = PointRecord(identity, axes, p, r, scenarios[i], options,
+                              scenes::ResolvedScenarioText(out.scenario_text, scenario_path, sets));
+    if (!dir.empty()) WriteFinishedPoint(dir, i, record);
     pr.record = std::move(record);
     pr.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - point_start).count();
