@@ -172,20 +172,8 @@ void PrintMount(Writer& w, const CameraSpec& c) {
   w.Number("depression_deg", c.depression_deg, "deg below the body x-y plane (beta)");
 }
 
-}  // namespace
-
-std::string PrintResolvedScenario(const Scenario& s) {
-  Writer w;
-  w.Comment("resolved: every key with its value, defaults filled in (docs/scenario-format.md)");
-  w.Value("name", Quoted(s.name));
-  w.Value("maneuver", s.maneuver == Maneuver::kOverflight ? "overflight" : "loiter");
-  w.Open("geodetic_origin");
-  w.Number("latitude_deg", s.geodetic_origin.latitude_deg, "deg, WGS84");
-  w.Number("longitude_deg", s.geodetic_origin.longitude_deg, "deg, WGS84");
-  w.Number("height_m", s.geodetic_origin.height_m, "m, ellipsoidal");
-  w.Close();
-
-  const CameraSpec& c = s.camera;
+// camera: the mount and the intrinsics (fov_deg resolved to fx, fy, cx, cy).
+void PrintCamera(Writer& w, const CameraSpec& c) {
   w.Open("camera");
   PrintMount(w, c);
   w.Number("frame_rate_hz", c.frame_rate_hz, "Hz");
@@ -204,27 +192,10 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Number("k3", d.k3);
   w.Close();
   w.Close();
+}
 
-  const FlightSpec& f = s.flight;
-  w.Open("flight");
-  // A switch without a default: a new path kind does not compile until it
-  // is printed here too (its keys, as docs/scenario-format.md lists them).
-  switch (f.path) {
-    case PathKind::kLine:
-      w.Value("path", "line");
-      break;
-    case PathKind::kArc:
-      w.Value("path", "arc");
-      break;
-    case PathKind::kWaypoints:
-      w.Value("path", "waypoints");
-      break;
-    case PathKind::kOrbit:
-      w.Value("path", "orbit");
-      break;
-  }
-  w.Number("altitude_m", f.altitude_m, "m above the origin (down = -altitude_m)");
-  w.Number("speed_mps", f.speed_mps, "m/s");
+// flight's block of its path kind (line, arc, waypoints or orbit).
+void PrintFlightPath(Writer& w, const FlightSpec& f) {
   if (f.path == PathKind::kLine) {
     w.Open("line");
     w.Number("start_north_m", f.line.start_north_m, "m, NED");
@@ -276,6 +247,30 @@ std::string PrintResolvedScenario(const Scenario& s) {
     }
     w.Close();
   }
+}
+
+// flight: the path, the speeds and limits, the wind and the jitter.
+void PrintFlight(Writer& w, const FlightSpec& f) {
+  w.Open("flight");
+  // A switch without a default: a new path kind does not compile until it
+  // is printed here too (its keys, as docs/scenario-format.md lists them).
+  switch (f.path) {
+    case PathKind::kLine:
+      w.Value("path", "line");
+      break;
+    case PathKind::kArc:
+      w.Value("path", "arc");
+      break;
+    case PathKind::kWaypoints:
+      w.Value("path", "waypoints");
+      break;
+    case PathKind::kOrbit:
+      w.Value("path", "orbit");
+      break;
+  }
+  w.Number("altitude_m", f.altitude_m, "m above the origin (down = -altitude_m)");
+  w.Number("speed_mps", f.speed_mps, "m/s");
+  PrintFlightPath(w, f);
   w.Number("bank_limit_deg", f.bank_limit_deg, "deg, phi_max of a coordinated turn");
   w.Bool("bank", f.bank);
   w.Open("wind", "the air's velocity");
@@ -288,7 +283,10 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Value("seed", std::to_string(f.jitter.seed));
   w.Close();
   w.Close();
+}
 
+// sensors: the simulated noise.
+void PrintSensors(Writer& w, const Scenario& s) {
   const SensorSpec& n = s.sensors;
   w.Open("sensors", "the noise that is simulated (synthetic mode; GPS, baro, AHRS in both)");
   w.Number("gps_rate_hz", n.gps_rate_hz, "Hz");
@@ -301,7 +299,10 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Number("sigma_px", n.sigma_px,
            s.has_world ? "px, 1 sigma; rendered mode: assumed, not added" : "px, 1 sigma");
   w.Close();
+}
 
+// goi, target and (when there are any) targets.
+void PrintTargets(Writer& w, const Scenario& s) {
   w.Open("goi");
   Point(w, s.goi.p_in_nav);
   w.Close();
@@ -316,7 +317,10 @@ std::string PrintResolvedScenario(const Scenario& s) {
     }
     w.Close();
   }
+}
 
+// estimator, with the noise model it assumes.
+void PrintEstimator(Writer& w, const Scenario& s) {
   const EstimatorSpec& e = s.estimator;
   w.Open("estimator");
   w.Value("linearization",
@@ -351,7 +355,10 @@ std::string PrintResolvedScenario(const Scenario& s) {
   }
   w.Close();
   w.Close();
+}
 
+// renderer and detector.
+void PrintDetector(Writer& w, const Scenario& s) {
   w.Value("renderer", s.renderer == RendererBackend::kEmbree ? "embree" : "osmesa");
   const DetectorSpec& dt = s.detector;
   w.Open("detector");
@@ -362,95 +369,125 @@ std::string PrintResolvedScenario(const Scenario& s) {
   w.Integer("max_hamming", dt.max_hamming, "bits");
   w.Integer("threads", dt.threads);
   w.Close();
+}
 
+// world.ground: its kind and the keys that go with it.
+void PrintGround(Writer& w, const GroundSpec& gr) {
+  w.Open("ground");
+  if (gr.kind != GroundKind::kGltf) {
+    w.Value("kind", gr.kind == GroundKind::kPlane         ? "plane"
+                    : gr.kind == GroundKind::kTiltedPlane ? "tilted_plane"
+                                                          : "heightmap");
+    if (gr.kind == GroundKind::kHeightmap) {
+      w.Value("file", Quoted(gr.file), "relative to the scenario file");
+      w.Number("resolution_m", gr.resolution_m, "m between samples (0: the GeoTIFF's)");
+      w.Number("height_scale_m", gr.height_scale_m, "m per count, up");
+    }
+    w.Value("texture", Quoted(gr.texture), "relative to the scenario file");
+    w.Number("texture_size_m", gr.texture_size_m, "m per texture tile");
+    w.Number("down_m", gr.down_m,
+             gr.kind == GroundKind::kHeightmap ? "m, NED, of count 0" : "m, NED");
+    w.Number("albedo", gr.albedo);
+    if (gr.kind != GroundKind::kPlane) {
+      w.Number("north_m", gr.north_m,
+               gr.kind == GroundKind::kHeightmap ? "m, the map's centre" : "m, where down_m holds");
+      w.Number("east_m", gr.east_m, "m");
+    }
+    if (gr.kind == GroundKind::kTiltedPlane) {
+      w.Number("slope_deg", gr.slope_deg, "deg");
+      w.Number("aspect_deg", gr.aspect_deg, "deg clockwise from north, downhill");
+    }
+  } else {
+    w.Value("kind", "gltf");
+    w.Value("gltf", Quoted(gr.gltf), "relative to the scenario file");
+  }
+  w.Close();
+}
+
+// world: the ground, the tags and the models.
+void PrintWorld(Writer& w, const WorldSpec& world) {
+  w.Open("world");
+  PrintGround(w, world.ground);
+  if (world.tags.empty()) w.Value("tags", "[]");
+  if (!world.tags.empty()) w.Open("tags");
+  for (const TagSpec& t : world.tags) {
+    w.Item();
+    w.Value("family", t.family);
+    w.Integer("id", t.id);
+    w.Number("size_m", t.size_m, "m, the black border square");
+    Point(w, t.p_in_nav);
+    w.Number("yaw_deg", t.yaw_deg, "deg clockwise from north");
+    w.Value("role", t.role == TagRole::kGoi      ? "goi"
+                    : t.role == TagRole::kTarget ? "target"
+                                                 : "clutter");
+    w.Number("black_albedo", t.black_albedo);
+    w.Number("white_albedo", t.white_albedo);
+  }
+  if (!world.tags.empty()) w.Close();
+  if (world.models.empty()) w.Value("models", "[]");
+  if (!world.models.empty()) w.Open("models");
+  for (const ModelSpec& m : world.models) {
+    w.Item();
+    w.Value("gltf", Quoted(m.gltf), "relative to the scenario file");
+    Point(w, m.p_in_nav);
+    w.Number("yaw_deg", m.yaw_deg, "deg clockwise from north");
+    w.Number("scale", m.scale);
+  }
+  if (!world.models.empty()) w.Close();
+  w.Close();
+}
+
+// render: the renderer's settings.
+void PrintRender(Writer& w, const RenderSpec& r) {
+  w.Open("render");
+  w.Integer("spp", r.spp, "samples per pixel");
+  w.Value("seed", std::to_string(r.seed));
+  w.Number("exposure", r.exposure);
+  w.Number("gamma", r.gamma);
+  w.Number("sun_azimuth_deg", r.sun_azimuth_deg, "deg clockwise from north");
+  w.Number("sun_elevation_deg", r.sun_elevation_deg, "deg");
+  w.Number("sun_irradiance", r.sun_irradiance);
+  w.Number("sky_ambient", r.sky_ambient);
+  w.Bool("shadows", r.shadows);
+  w.Open("noise");
+  w.Number("electrons_at_white", r.noise.electrons_at_white, "e-");
+  w.Number("read_noise_e", r.noise.read_noise_e, "e- rms");
+  w.Close();
+  w.Number("exposure_time_s", r.exposure_time_s, "s");
+  w.Bool("motion_blur", r.motion_blur);
+  w.Value("output", r.output == RenderOutput::kGrey ? "grey" : "rgb");
+  w.Bool("depth_exr", r.depth_exr);
+  w.Bool("id_mask", r.id_mask);
+  if (r.region == RenderRegion::kDefault) {
+    w.Comment("region: not set: full for run and render, tags for montecarlo, sweep, budget");
+  } else {
+    w.Value("region", RenderRegionName(r.region));
+  }
+  w.Close();
+}
+
+}  // namespace
+
+std::string PrintResolvedScenario(const Scenario& s) {
+  Writer w;
+  w.Comment("resolved: every key with its value, defaults filled in (docs/scenario-format.md)");
+  w.Value("name", Quoted(s.name));
+  w.Value("maneuver", s.maneuver == Maneuver::kOverflight ? "overflight" : "loiter");
+  w.Open("geodetic_origin");
+  w.Number("latitude_deg", s.geodetic_origin.latitude_deg, "deg, WGS84");
+  w.Number("longitude_deg", s.geodetic_origin.longitude_deg, "deg, WGS84");
+  w.Number("height_m", s.geodetic_origin.height_m, "m, ellipsoidal");
+  w.Close();
+
+  PrintCamera(w, s.camera);
+  PrintFlight(w, s.flight);
+  PrintSensors(w, s);
+  PrintTargets(w, s);
+  PrintEstimator(w, s);
+  PrintDetector(w, s);
   if (s.has_world) {
-    const WorldSpec& world = s.world;
-    w.Open("world");
-    w.Open("ground");
-    const GroundSpec& gr = world.ground;
-    if (gr.kind != GroundKind::kGltf) {
-      w.Value("kind", gr.kind == GroundKind::kPlane         ? "plane"
-                      : gr.kind == GroundKind::kTiltedPlane ? "tilted_plane"
-                                                            : "heightmap");
-      if (gr.kind == GroundKind::kHeightmap) {
-        w.Value("file", Quoted(gr.file), "relative to the scenario file");
-        w.Number("resolution_m", gr.resolution_m, "m between samples (0: the GeoTIFF's)");
-        w.Number("height_scale_m", gr.height_scale_m, "m per count, up");
-      }
-      w.Value("texture", Quoted(gr.texture), "relative to the scenario file");
-      w.Number("texture_size_m", gr.texture_size_m, "m per texture tile");
-      w.Number("down_m", gr.down_m,
-               gr.kind == GroundKind::kHeightmap ? "m, NED, of count 0" : "m, NED");
-      w.Number("albedo", gr.albedo);
-      if (gr.kind != GroundKind::kPlane) {
-        w.Number(
-            "north_m", gr.north_m,
-            gr.kind == GroundKind::kHeightmap ? "m, the map's centre" : "m, where down_m holds");
-        w.Number("east_m", gr.east_m, "m");
-      }
-      if (gr.kind == GroundKind::kTiltedPlane) {
-        w.Number("slope_deg", gr.slope_deg, "deg");
-        w.Number("aspect_deg", gr.aspect_deg, "deg clockwise from north, downhill");
-      }
-    } else {
-      w.Value("kind", "gltf");
-      w.Value("gltf", Quoted(gr.gltf), "relative to the scenario file");
-    }
-    w.Close();
-    if (world.tags.empty()) w.Value("tags", "[]");
-    if (!world.tags.empty()) w.Open("tags");
-    for (const TagSpec& t : world.tags) {
-      w.Item();
-      w.Value("family", t.family);
-      w.Integer("id", t.id);
-      w.Number("size_m", t.size_m, "m, the black border square");
-      Point(w, t.p_in_nav);
-      w.Number("yaw_deg", t.yaw_deg, "deg clockwise from north");
-      w.Value("role", t.role == TagRole::kGoi      ? "goi"
-                      : t.role == TagRole::kTarget ? "target"
-                                                   : "clutter");
-      w.Number("black_albedo", t.black_albedo);
-      w.Number("white_albedo", t.white_albedo);
-    }
-    if (!world.tags.empty()) w.Close();
-    if (world.models.empty()) w.Value("models", "[]");
-    if (!world.models.empty()) w.Open("models");
-    for (const ModelSpec& m : world.models) {
-      w.Item();
-      w.Value("gltf", Quoted(m.gltf), "relative to the scenario file");
-      Point(w, m.p_in_nav);
-      w.Number("yaw_deg", m.yaw_deg, "deg clockwise from north");
-      w.Number("scale", m.scale);
-    }
-    if (!world.models.empty()) w.Close();
-    w.Close();
-
-    const RenderSpec& r = s.render;
-    w.Open("render");
-    w.Integer("spp", r.spp, "samples per pixel");
-    w.Value("seed", std::to_string(r.seed));
-    w.Number("exposure", r.exposure);
-    w.Number("gamma", r.gamma);
-    w.Number("sun_azimuth_deg", r.sun_azimuth_deg, "deg clockwise from north");
-    w.Number("sun_elevation_deg", r.sun_elevation_deg, "deg");
-    w.Number("sun_irradiance", r.sun_irradiance);
-    w.Number("sky_ambient", r.sky_ambient);
-    w.Bool("shadows", r.shadows);
-    w.Open("noise");
-    w.Number("electrons_at_white", r.noise.electrons_at_white, "e-");
-    w.Number("read_noise_e", r.noise.read_noise_e, "e- rms");
-    w.Close();
-    w.Number("exposure_time_s", r.exposure_time_s, "s");
-    w.Bool("motion_blur", r.motion_blur);
-    w.Value("output", r.output == RenderOutput::kGrey ? "grey" : "rgb");
-    w.Bool("depth_exr", r.depth_exr);
-    w.Bool("id_mask", r.id_mask);
-    if (r.region == RenderRegion::kDefault) {
-      w.Comment("region: not set: full for run and render, tags for montecarlo, sweep, budget");
-    } else {
-      w.Value("region", RenderRegionName(r.region));
-    }
-    w.Close();
+    PrintWorld(w, s.world);
+    PrintRender(w, s.render);
   }
   return w.Text();
 }
