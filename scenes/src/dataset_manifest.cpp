@@ -118,6 +118,187 @@ void ReadTags(const Block& top, DatasetManifest* m) {
   }
 }
 
+// geodetic_origin, when given (each coordinate in its range).
+void ReadOrigin(const Block& top, DatasetManifest* m) {
+  if (top.Has("geodetic_origin")) {
+    m->has_geodetic_origin = true;
+    const Block g = top.Child("geodetic_origin", {"latitude_deg", "longitude_deg", "height_m"});
+    for (const char* k : {"latitude_deg", "longitude_deg", "height_m"}) g.Require(k);
+    g.Double("latitude_deg", &m->geodetic_origin.latitude_deg);
+    g.Double("longitude_deg", &m->geodetic_origin.longitude_deg);
+    g.Double("height_m", &m->geodetic_origin.height_m);
+    Range(g, "latitude_deg", m->geodetic_origin.latitude_deg, -90, 90, false, "deg");
+    Range(g, "longitude_deg", m->geodetic_origin.longitude_deg, -180, 180, false, "deg");
+    Range(g, "height_m", m->geodetic_origin.height_m, -1e5, 1e5, false, "m");
+  }
+}
+
+// navigation: the log's file, its largest gap, and the optional record
+// rate and ground speed; where the file is named (the block, or `navigation`).
+void ReadNavigationBlock(const Block& top, DatasetManifest* m) {
+  if (top.Has("navigation")) {
+    const Block n = top.Child("navigation", {"file", "max_gap_s", "rate_hz", "speed_mps"});
+    n.String("file", &m->navigation_file);
+    m->navigation_where = n.WhereIs("file");
+    n.Double("max_gap_s", &m->max_nav_gap_s);
+    Range(n, "max_gap_s", m->max_nav_gap_s, 0, kMaxNavGapS, true, "s");
+    if (n.Has("rate_hz")) {
+      n.Double("rate_hz", &m->nav_rate_hz);
+      Range(n, "rate_hz", m->nav_rate_hz, 0, kMaxRateHz, true, "Hz", "the log's record rate");
+    }
+    if (n.Has("speed_mps")) {
+      n.Double("speed_mps", &m->speed_mps);
+      Range(n, "speed_mps", m->speed_mps, 0, kMaxSpeedMps, true, "m/s", "the UAV's ground speed");
+    }
+  } else {
+    m->navigation_where = top.WhereIs("navigation");
+  }
+}
+
+// camera (required): the calibration file and the mount, with only the
+// keys that mount takes (docs/scenario-format.md, `camera`).
+void ReadCameraBlock(const Block& top, DatasetManifest* m) {
+  top.Require("camera", " (the calibration file and the mount)");
+  const Block c =
+      top.Child("camera", {"calibration", "mount", "depression_deg", "azimuth_deg", "roll_deg"});
+  c.String("calibration", &m->calibration_file);
+  m->calibration_where = c.WhereIs("calibration");
+  c.Require("mount", " (forward, side, fixed or gimbal)");
+  c.Enum<CameraMountKind>("mount",
+                          {{"forward", CameraMountKind::kForward},
+                           {"side", CameraMountKind::kSide},
+                           {"fixed", CameraMountKind::kFixed},
+                           {"gimbal", CameraMountKind::kGimbal}},
+                          &m->mount);
+  // As the scenario's camera (docs/scenario-format.md, `camera`).
+  for (const char* key : {"azimuth_deg", "roll_deg"}) {
+    if (m->mount != CameraMountKind::kFixed && c.Has(key)) {
+      c.Fail(key, c.PathOf(key) +
+                      " is only used with mount: fixed (forward and side are the "
+                      "fixed mount at azimuth 0 and 90 deg); set mount: fixed or "
+                      "remove it");
+    }
+  }
+  c.Double("azimuth_deg", &m->azimuth_deg);
+  c.Double("roll_deg", &m->roll_deg);
+  if (!(std::isfinite(m->azimuth_deg) && std::fabs(m->azimuth_deg) <= 360.0)) {
+    c.Fail("azimuth_deg",
+           "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(m->azimuth_deg) + ")");
+  }
+  if (!(std::isfinite(m->roll_deg) && std::fabs(m->roll_deg) <= 180.0)) {
+    c.Fail("roll_deg",
+           "camera.roll_deg must be in [-180, 180] degrees (got " + Num(m->roll_deg) + ")");
+  }
+  if (m->mount == CameraMountKind::kGimbal) {
+    // The mount of each frame: the log's gimbal_pan_deg, gimbal_tilt_deg.
+    if (c.Has("depression_deg")) {
+      c.Fail("depression_deg",
+             "camera.depression_deg is for a fixed mount; a gimbal's angles "
+             "are the navigation log's gimbal_pan_deg and gimbal_tilt_deg "
+             "columns: remove it");
+    }
+  } else {
+    c.Require("depression_deg", " (the optical axis below the body x-y plane, degrees)");
+  }
+  c.Double("depression_deg", &m->depression_deg);
+  if (!(m->depression_deg >= 0.0 && m->depression_deg < 90.0)) {
+    c.Fail("depression_deg",
+           "camera.depression_deg must be in [0, 90) degrees (got " + Num(m->depression_deg) + ")");
+  }
+}
+
+// sensors, when given: the sensors' noise sigmas; a gimbal's report
+// noise only with camera.mount: gimbal (read first).
+void ReadSensorsBlock(const Block& top, DatasetManifest* m) {
+  if (top.Has("sensors")) {
+    const Block s = top.Child(
+        "sensors", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg", "sigma_pitch_deg",
+                    "sigma_roll_deg", "sigma_px", "sigma_pan_deg", "sigma_tilt_deg"});
+    const std::pair<const char*, double*> sigmas[] = {
+        {"sigma_horizontal_m", &m->sensors.sigma_horizontal_m},
+        {"sigma_baro_m", &m->sensors.sigma_baro_m},
+        {"sigma_yaw_deg", &m->sensors.sigma_yaw_deg},
+        {"sigma_pitch_deg", &m->sensors.sigma_pitch_deg},
+        {"sigma_roll_deg", &m->sensors.sigma_roll_deg},
+        {"sigma_px", &m->sensors.sigma_px}};
+    for (const auto& [key, value] : sigmas) {
+      s.Double(key, value);
+      Range(s, key, *value, 0, 1e6, false, "");
+    }
+    // A gimbal's reported angles' noise (docs/conventions.md, "Gimbal"):
+    // only a gimbal's frames have reported angles.
+    const std::pair<const char*, double*> gimbal_sigmas[] = {
+        {"sigma_pan_deg", &m->gimbal_report.sigma_pan_deg},
+        {"sigma_tilt_deg", &m->gimbal_report.sigma_tilt_deg}};
+    for (const auto& [key, value] : gimbal_sigmas) {
+      if (!s.Has(key)) continue;
+      if (m->mount != CameraMountKind::kGimbal) {
+        s.Fail(key, s.PathOf(key) +
+                        " is the noise of a gimbal's reported angle, but camera.mount is not "
+                        "gimbal; remove it or set camera.mount: gimbal");
+      }
+      s.Double(key, value);
+      Range(s, key, *value, 0, 30, false, "deg");
+    }
+  }
+}
+
+// truth, when given: the GOI and target together, the yaw bias, h.
+void ReadTruthBlock(const Block& top, DatasetManifest* m) {
+  if (top.Has("truth")) {
+    const Block t = top.Child("truth", {"goi", "target", "yaw_bias_deg", "h_m"});
+    if (t.Has("goi") != t.Has("target")) {
+      t.Fail(t.Has("goi") ? "goi" : "target",
+             "truth: give both goi and target (their positions are scored together)");
+    }
+    if (t.Has("goi")) {
+      m->truth.has_points = true;
+      m->truth.goi = ReadPoint(t, "goi");
+      m->truth.target = ReadPoint(t, "target");
+    }
+    if (t.Has("yaw_bias_deg")) {
+      m->truth.has_yaw_bias = true;
+      t.Double("yaw_bias_deg", &m->truth.yaw_bias_deg);
+      Range(t, "yaw_bias_deg", m->truth.yaw_bias_deg, -360, 360, false, "deg");
+    }
+    if (t.Has("h_m")) {
+      m->truth.has_h = true;
+      t.Double("h_m", &m->truth.h_m);
+      Range(t, "h_m", m->truth.h_m, -kMaxAltitudeM, kMaxAltitudeM, false, "m");
+    }
+  }
+}
+
+// estimator and detector, when given; without the target's truth the
+// baselines (usual, terrain) are refused. Reads the truth first.
+void ReadEstimatorAndDetector(const Block& top, DatasetManifest* m) {
+  // Without the target's truth the baselines (which take its altitude) cannot run.
+  if (!m->truth.has_points) m->estimator.methods = {"paper", "joint", "joint_fused"};
+  m->methods_where = top.WhereIs("estimator");
+  if (top.Has("estimator")) {
+    const Block e = top.Child("estimator", EstimatorKeys());
+    ReadEstimatorBlock(e, &m->estimator);
+    if (const std::string bad = m->estimator.Check(); !bad.empty()) {
+      FailAtNamedKey(e, "estimator.", bad);
+    }
+    m->methods_where = e.WhereIs("methods");
+    for (const char* baseline : {"usual", "terrain"}) {
+      if (m->estimator.Runs(baseline) && !m->truth.has_points) {
+        e.Fail("methods", std::string("estimator.methods: ") + baseline +
+                              " takes the target's true altitude, and the dataset has no "
+                              "truth: (goi and target); remove it or add the truth");
+      }
+    }
+  }
+  if (top.Has("detector")) {
+    const Block d = top.Child("detector", DetectorKeys());
+    ReadDetectorBlock(d, &m->detector);
+    if (const std::string bad = m->detector.Check(); !bad.empty()) {
+      FailAtNamedKey(d, "detector.", bad);
+    }
+  }
+}
+
 DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest m) {
   if (!root.IsMap()) {
     ctx.Fail("", root.Mark(), "expected a map of dataset keys at top level, got " + Describe(root));
@@ -140,174 +321,20 @@ DatasetManifest Read(const Context& ctx, const YAML::Node& root, DatasetManifest
                        &m.maneuver);
   }
   m.origin_where = top.WhereIs("geodetic_origin");
-  if (top.Has("geodetic_origin")) {
-    m.has_geodetic_origin = true;
-    const Block g = top.Child("geodetic_origin", {"latitude_deg", "longitude_deg", "height_m"});
-    for (const char* k : {"latitude_deg", "longitude_deg", "height_m"}) g.Require(k);
-    g.Double("latitude_deg", &m.geodetic_origin.latitude_deg);
-    g.Double("longitude_deg", &m.geodetic_origin.longitude_deg);
-    g.Double("height_m", &m.geodetic_origin.height_m);
-    Range(g, "latitude_deg", m.geodetic_origin.latitude_deg, -90, 90, false, "deg");
-    Range(g, "longitude_deg", m.geodetic_origin.longitude_deg, -180, 180, false, "deg");
-    Range(g, "height_m", m.geodetic_origin.height_m, -1e5, 1e5, false, "m");
-  }
-
+  ReadOrigin(top, &m);
   top.String("frames", &m.frames_file);
   m.frames_where = top.WhereIs("frames");
 
-  if (top.Has("navigation")) {
-    const Block n = top.Child("navigation", {"file", "max_gap_s", "rate_hz", "speed_mps"});
-    n.String("file", &m.navigation_file);
-    m.navigation_where = n.WhereIs("file");
-    n.Double("max_gap_s", &m.max_nav_gap_s);
-    Range(n, "max_gap_s", m.max_nav_gap_s, 0, kMaxNavGapS, true, "s");
-    if (n.Has("rate_hz")) {
-      n.Double("rate_hz", &m.nav_rate_hz);
-      Range(n, "rate_hz", m.nav_rate_hz, 0, kMaxRateHz, true, "Hz", "the log's record rate");
-    }
-    if (n.Has("speed_mps")) {
-      n.Double("speed_mps", &m.speed_mps);
-      Range(n, "speed_mps", m.speed_mps, 0, kMaxSpeedMps, true, "m/s", "the UAV's ground speed");
-    }
-  } else {
-    m.navigation_where = top.WhereIs("navigation");
-  }
-
-  top.Require("camera", " (the calibration file and the mount)");
-  {
-    const Block c =
-        top.Child("camera", {"calibration", "mount", "depression_deg", "azimuth_deg", "roll_deg"});
-    c.String("calibration", &m.calibration_file);
-    m.calibration_where = c.WhereIs("calibration");
-    c.Require("mount", " (forward, side, fixed or gimbal)");
-    c.Enum<CameraMountKind>("mount",
-                            {{"forward", CameraMountKind::kForward},
-                             {"side", CameraMountKind::kSide},
-                             {"fixed", CameraMountKind::kFixed},
-                             {"gimbal", CameraMountKind::kGimbal}},
-                            &m.mount);
-    // As the scenario's camera (docs/scenario-format.md, `camera`).
-    for (const char* key : {"azimuth_deg", "roll_deg"}) {
-      if (m.mount != CameraMountKind::kFixed && c.Has(key)) {
-        c.Fail(key, c.PathOf(key) +
-                        " is only used with mount: fixed (forward and side are the "
-                        "fixed mount at azimuth 0 and 90 deg); set mount: fixed or "
-                        "remove it");
-      }
-    }
-    c.Double("azimuth_deg", &m.azimuth_deg);
-    c.Double("roll_deg", &m.roll_deg);
-    if (!(std::isfinite(m.azimuth_deg) && std::fabs(m.azimuth_deg) <= 360.0)) {
-      c.Fail("azimuth_deg",
-             "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(m.azimuth_deg) + ")");
-    }
-    if (!(std::isfinite(m.roll_deg) && std::fabs(m.roll_deg) <= 180.0)) {
-      c.Fail("roll_deg",
-             "camera.roll_deg must be in [-180, 180] degrees (got " + Num(m.roll_deg) + ")");
-    }
-    if (m.mount == CameraMountKind::kGimbal) {
-      // The mount of each frame: the log's gimbal_pan_deg, gimbal_tilt_deg.
-      if (c.Has("depression_deg")) {
-        c.Fail("depression_deg",
-               "camera.depression_deg is for a fixed mount; a gimbal's angles "
-               "are the navigation log's gimbal_pan_deg and gimbal_tilt_deg "
-               "columns: remove it");
-      }
-    } else {
-      c.Require("depression_deg", " (the optical axis below the body x-y plane, degrees)");
-    }
-    c.Double("depression_deg", &m.depression_deg);
-    if (!(m.depression_deg >= 0.0 && m.depression_deg < 90.0)) {
-      c.Fail("depression_deg", "camera.depression_deg must be in [0, 90) degrees (got " +
-                                   Num(m.depression_deg) + ")");
-    }
-  }
-
+  ReadNavigationBlock(top, &m);
+  ReadCameraBlock(top, &m);
   top.Require("shot_time_s", " (the single shot: the frame nearest this frames.csv time)");
   top.Double("shot_time_s", &m.shot_time_s);
   m.shot_where = top.WhereIs("shot_time_s");
   if (!std::isfinite(m.shot_time_s)) top.Fail("shot_time_s", "shot_time_s must be finite");
 
-  if (top.Has("sensors")) {
-    const Block s = top.Child(
-        "sensors", {"sigma_horizontal_m", "sigma_baro_m", "sigma_yaw_deg", "sigma_pitch_deg",
-                    "sigma_roll_deg", "sigma_px", "sigma_pan_deg", "sigma_tilt_deg"});
-    const std::pair<const char*, double*> sigmas[] = {
-        {"sigma_horizontal_m", &m.sensors.sigma_horizontal_m},
-        {"sigma_baro_m", &m.sensors.sigma_baro_m},
-        {"sigma_yaw_deg", &m.sensors.sigma_yaw_deg},
-        {"sigma_pitch_deg", &m.sensors.sigma_pitch_deg},
-        {"sigma_roll_deg", &m.sensors.sigma_roll_deg},
-        {"sigma_px", &m.sensors.sigma_px}};
-    for (const auto& [key, value] : sigmas) {
-      s.Double(key, value);
-      Range(s, key, *value, 0, 1e6, false, "");
-    }
-    // A gimbal's reported angles' noise (docs/conventions.md, "Gimbal"):
-    // only a gimbal's frames have reported angles.
-    const std::pair<const char*, double*> gimbal_sigmas[] = {
-        {"sigma_pan_deg", &m.gimbal_report.sigma_pan_deg},
-        {"sigma_tilt_deg", &m.gimbal_report.sigma_tilt_deg}};
-    for (const auto& [key, value] : gimbal_sigmas) {
-      if (!s.Has(key)) continue;
-      if (m.mount != CameraMountKind::kGimbal) {
-        s.Fail(key, s.PathOf(key) +
-                        " is the noise of a gimbal's reported angle, but camera.mount is not "
-                        "gimbal; remove it or set camera.mount: gimbal");
-      }
-      s.Double(key, value);
-      Range(s, key, *value, 0, 30, false, "deg");
-    }
-  }
-
-  if (top.Has("truth")) {
-    const Block t = top.Child("truth", {"goi", "target", "yaw_bias_deg", "h_m"});
-    if (t.Has("goi") != t.Has("target")) {
-      t.Fail(t.Has("goi") ? "goi" : "target",
-             "truth: give both goi and target (their positions are scored together)");
-    }
-    if (t.Has("goi")) {
-      m.truth.has_points = true;
-      m.truth.goi = ReadPoint(t, "goi");
-      m.truth.target = ReadPoint(t, "target");
-    }
-    if (t.Has("yaw_bias_deg")) {
-      m.truth.has_yaw_bias = true;
-      t.Double("yaw_bias_deg", &m.truth.yaw_bias_deg);
-      Range(t, "yaw_bias_deg", m.truth.yaw_bias_deg, -360, 360, false, "deg");
-    }
-    if (t.Has("h_m")) {
-      m.truth.has_h = true;
-      t.Double("h_m", &m.truth.h_m);
-      Range(t, "h_m", m.truth.h_m, -kMaxAltitudeM, kMaxAltitudeM, false, "m");
-    }
-  }
-
-  // Without the target's truth the baselines (which take its altitude) cannot run.
-  if (!m.truth.has_points) m.estimator.methods = {"paper", "joint", "joint_fused"};
-  m.methods_where = top.WhereIs("estimator");
-  if (top.Has("estimator")) {
-    const Block e = top.Child("estimator", EstimatorKeys());
-    ReadEstimatorBlock(e, &m.estimator);
-    if (const std::string bad = m.estimator.Check(); !bad.empty()) {
-      FailAtNamedKey(e, "estimator.", bad);
-    }
-    m.methods_where = e.WhereIs("methods");
-    for (const char* baseline : {"usual", "terrain"}) {
-      if (m.estimator.Runs(baseline) && !m.truth.has_points) {
-        e.Fail("methods", std::string("estimator.methods: ") + baseline +
-                              " takes the target's true altitude, and the dataset has no "
-                              "truth: (goi and target); remove it or add the truth");
-      }
-    }
-  }
-  if (top.Has("detector")) {
-    const Block d = top.Child("detector", DetectorKeys());
-    ReadDetectorBlock(d, &m.detector);
-    if (const std::string bad = m.detector.Check(); !bad.empty()) {
-      FailAtNamedKey(d, "detector.", bad);
-    }
-  }
+  ReadSensorsBlock(top, &m);
+  ReadTruthBlock(top, &m);
+  ReadEstimatorAndDetector(top, &m);
   ReadTags(top, &m);
   return m;
 }
