@@ -274,6 +274,151 @@ std::string CheckRender(const RenderSpec& r) {
   return "";
 }
 
+// The camera's mount (a gimbal's settings, or a fixed mount's angles), frame
+// rate and intrinsics, the model invertible over the image.
+std::string CheckCamera(const CameraSpec& camera) {
+  std::string p;
+  if (camera.mount == CameraMountKind::kGimbal) {
+    p = camera.gimbal.Check();
+    if (!p.empty()) return p;
+  } else if (!(camera.depression_deg >= 0.0 && camera.depression_deg < 90.0)) {
+    return "camera.depression_deg must be in [0, 90) degrees (got " + Num(camera.depression_deg) +
+           ")";
+  }
+  if (!(std::isfinite(camera.azimuth_deg) && std::fabs(camera.azimuth_deg) <= 360.0)) {
+    return "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(camera.azimuth_deg) +
+           ")";
+  }
+  if (!(std::isfinite(camera.roll_deg) && std::fabs(camera.roll_deg) <= 180.0)) {
+    return "camera.roll_deg must be in [-180, 180] degrees (got " + Num(camera.roll_deg) + ")";
+  }
+  p = PositiveAtMost("camera.frame_rate_hz", camera.frame_rate_hz, kMaxRateHz, "Hz",
+                     "a camera's frame rate");
+  if (!p.empty()) return p;
+  p = camera.intrinsics.Check();
+  if (!p.empty()) return "camera." + p;
+  p = CameraModel(camera.intrinsics).CheckInvertible();
+  if (!p.empty()) return "camera." + p;
+  return "";
+}
+
+// What the flight's duration and altitude profile allow: an overflight
+// must be level (eq (11)); a rate-limited gimbal's servo steps and the
+// camera frames are bounded.
+std::string CheckFlightBounds(const CameraSpec& camera, Maneuver maneuver, double duration_s,
+                              bool climbs) {
+  // Eq (11) triangulates the GOI from the disparity between two views at one
+  // altitude along one straight track (Fig. 2); a change of altitude between
+  // the views is not in it. The loiter's eqs (13)-(14) triangulate in 3-D
+  // from the measured positions, so they take a climbing flight.
+  if (climbs && maneuver == Maneuver::kOverflight) {
+    return "maneuver: overflight needs a level flight: its relative altitude, eq (11), comes "
+           "from the disparity between views at one altitude, but flight.waypoints changes "
+           "altitude; give every waypoint the same altitude_m, or use maneuver: loiter, whose "
+           "eqs (13)-(14) triangulate in 3-D";
+  }
+  // A rate-limited gimbal is followed from t = 0 on a fixed step
+  // (GimbalTrack, camera_pose.h): its steps are bounded as the frames are.
+  if (camera.mount == CameraMountKind::kGimbal && camera.gimbal.max_rate_deg_s > 0.0 &&
+      duration_s / kGimbalServoStepS > kMaxGimbalServoSteps) {
+    return "camera.gimbal.max_rate_deg_s: a rate-limited gimbal is followed from t = 0 in steps "
+           "of " +
+           Num(kGimbalServoStepS) + " s, at most " + Num(kMaxGimbalServoSteps) + " (" +
+           Num(kMaxGimbalServoSteps * kGimbalServoStepS) + " s of flight), but the flight lasts " +
+           Num(duration_s) +
+           " s; shorten the flight or set camera.gimbal.max_rate_deg_s: 0 (no rate limit)";
+  }
+  // The counts the frame and GPS loops allocate, bounded before any int
+  // conversion (the flight and rate bounds above keep them finite).
+  if (duration_s * camera.frame_rate_hz > kMaxFrames) {
+    return "the flight has " + Num(std::floor(duration_s * camera.frame_rate_hz) + 1) +
+           " camera frames, over the limit of " + Num(kMaxFrames) + " (" + Num(duration_s) +
+           " s at camera.frame_rate_hz " + Num(camera.frame_rate_hz) +
+           "); lower the frame rate or shorten the flight";
+  }
+  return "";
+}
+
+// The sensors' rates and sigmas, and the GPS samples the flight gives.
+std::string CheckSensors(const SensorSpec& sensors, double duration_s) {
+  std::string p;
+  p = FirstProblem({
+      PositiveAtMost("sensors.gps_rate_hz", sensors.gps_rate_hz, kMaxRateHz, "Hz",
+                     "a GPS receiver's output rate"),
+      NonNegative("sensors.sigma_horizontal_m", sensors.sigma_horizontal_m),
+      NonNegative("sensors.sigma_baro_m", sensors.sigma_baro_m),
+      Finite("sensors.yaw_bias_deg", sensors.yaw_bias_deg),
+      NonNegative("sensors.sigma_yaw_deg", sensors.sigma_yaw_deg),
+      NonNegative("sensors.sigma_pitch_deg", sensors.sigma_pitch_deg),
+      NonNegative("sensors.sigma_roll_deg", sensors.sigma_roll_deg),
+      NonNegative("sensors.sigma_px", sensors.sigma_px),
+  });
+  if (!p.empty()) return p;
+
+  if (duration_s * sensors.gps_rate_hz > kMaxGpsSamples) {
+    return "the flight has " + Num(std::floor(duration_s * sensors.gps_rate_hz) + 1) +
+           " GPS samples, over the limit of " + Num(kMaxGpsSamples) +
+           "; lower sensors.gps_rate_hz or shorten the flight";
+  }
+  return "";
+}
+
+// The GOI and the primary target finite, the shot within the flight.
+std::string CheckPoints(const PointSpec& goi, const TargetSpec& target, const FlightSpec& flight,
+                        double duration_s) {
+  std::string p;
+  p = FirstProblem({
+      Finite("goi.north_m", goi.p_in_nav.x()),
+      Finite("goi.east_m", goi.p_in_nav.y()),
+      Finite("goi.down_m", goi.p_in_nav.z()),
+      Finite("target.north_m", target.p_in_nav.x()),
+      Finite("target.east_m", target.p_in_nav.y()),
+      Finite("target.down_m", target.p_in_nav.z()),
+  });
+  if (!p.empty()) return p;
+  if (!(target.shot_time_s >= 0.0 && target.shot_time_s <= duration_s)) {
+    const char* lasts = "";
+    switch (flight.path) {
+      case PathKind::kLine:
+        lasts = "flight.line.length_m / flight.speed_mps";
+        break;
+      case PathKind::kArc:
+        lasts = "flight.arc.radius_m * sweep / flight.speed_mps";
+        break;
+      case PathKind::kOrbit:
+        lasts = "flight.orbit.turns or duration_s";
+        break;
+      case PathKind::kWaypoints:
+        lasts = "the legs and turns of flight.waypoints";
+        break;
+    }
+    return "target.shot_time_s must be within the flight, [0, " + Num(duration_s) + "] s (got " +
+           Num(target.shot_time_s) + "); the flight lasts " + lasts;
+  }
+  return "";
+}
+
+// The estimator's settings; a gimbal's report noise only with a gimbal.
+std::string CheckEstimator(const EstimatorSpec& estimator, const CameraSpec& camera) {
+  std::string p;
+  p = estimator.Check();
+  if (!p.empty()) return p;
+  // A gimbal's report noise means nothing for a fixed mount, whose bearings
+  // have no angles; say so rather than ignore it.
+  if (camera.mount != CameraMountKind::kGimbal) {
+    for (const auto& [key, value] :
+         {std::pair{"sigma_pan_deg", estimator.noise_model.sigma_pan_deg},
+          std::pair{"sigma_tilt_deg", estimator.noise_model.sigma_tilt_deg}}) {
+      if (value) {
+        return std::string("estimator.noise_model.") + key +
+               " is the noise of a gimbal's reported angle, but camera.mount is not gimbal (a "
+               "fixed mount reports no angles); remove it or set camera.mount: gimbal";
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string EstimatorSpec::Check() const {
@@ -338,127 +483,23 @@ std::string Scenario::Check() const {
   });
   if (!p.empty()) return p;
 
-  if (camera.mount == CameraMountKind::kGimbal) {
-    p = camera.gimbal.Check();
-    if (!p.empty()) return p;
-  } else if (!(camera.depression_deg >= 0.0 && camera.depression_deg < 90.0)) {
-    return "camera.depression_deg must be in [0, 90) degrees (got " + Num(camera.depression_deg) +
-           ")";
-  }
-  if (!(std::isfinite(camera.azimuth_deg) && std::fabs(camera.azimuth_deg) <= 360.0)) {
-    return "camera.azimuth_deg must be in [-360, 360] degrees (got " + Num(camera.azimuth_deg) +
-           ")";
-  }
-  if (!(std::isfinite(camera.roll_deg) && std::fabs(camera.roll_deg) <= 180.0)) {
-    return "camera.roll_deg must be in [-180, 180] degrees (got " + Num(camera.roll_deg) + ")";
-  }
-  p = PositiveAtMost("camera.frame_rate_hz", camera.frame_rate_hz, kMaxRateHz, "Hz",
-                     "a camera's frame rate");
+  p = CheckCamera(camera);
   if (!p.empty()) return p;
-  p = camera.intrinsics.Check();
-  if (!p.empty()) return "camera." + p;
-  p = CameraModel(camera.intrinsics).CheckInvertible();
-  if (!p.empty()) return "camera." + p;
-
   double duration_s = 0.0;
   bool climbs = false;
   p = CheckFlight(flight, &duration_s, &climbs);
   if (!p.empty()) return p;
-  // Eq (11) triangulates the GOI from the disparity between two views at one
-  // altitude along one straight track (Fig. 2); a change of altitude between
-  // the views is not in it. The loiter's eqs (13)-(14) triangulate in 3-D
-  // from the measured positions, so they take a climbing flight.
-  if (climbs && maneuver == Maneuver::kOverflight) {
-    return "maneuver: overflight needs a level flight: its relative altitude, eq (11), comes "
-           "from the disparity between views at one altitude, but flight.waypoints changes "
-           "altitude; give every waypoint the same altitude_m, or use maneuver: loiter, whose "
-           "eqs (13)-(14) triangulate in 3-D";
-  }
-  // A rate-limited gimbal is followed from t = 0 on a fixed step
-  // (GimbalTrack, camera_pose.h): its steps are bounded as the frames are.
-  if (camera.mount == CameraMountKind::kGimbal && camera.gimbal.max_rate_deg_s > 0.0 &&
-      duration_s / kGimbalServoStepS > kMaxGimbalServoSteps) {
-    return "camera.gimbal.max_rate_deg_s: a rate-limited gimbal is followed from t = 0 in steps "
-           "of " +
-           Num(kGimbalServoStepS) + " s, at most " + Num(kMaxGimbalServoSteps) + " (" +
-           Num(kMaxGimbalServoSteps * kGimbalServoStepS) + " s of flight), but the flight lasts " +
-           Num(duration_s) +
-           " s; shorten the flight or set camera.gimbal.max_rate_deg_s: 0 (no rate limit)";
-  }
-  // The counts the frame and GPS loops allocate, bounded before any int
-  // conversion (the flight and rate bounds above keep them finite).
-  if (duration_s * camera.frame_rate_hz > kMaxFrames) {
-    return "the flight has " + Num(std::floor(duration_s * camera.frame_rate_hz) + 1) +
-           " camera frames, over the limit of " + Num(kMaxFrames) + " (" + Num(duration_s) +
-           " s at camera.frame_rate_hz " + Num(camera.frame_rate_hz) +
-           "); lower the frame rate or shorten the flight";
-  }
-
-  p = FirstProblem({
-      PositiveAtMost("sensors.gps_rate_hz", sensors.gps_rate_hz, kMaxRateHz, "Hz",
-                     "a GPS receiver's output rate"),
-      NonNegative("sensors.sigma_horizontal_m", sensors.sigma_horizontal_m),
-      NonNegative("sensors.sigma_baro_m", sensors.sigma_baro_m),
-      Finite("sensors.yaw_bias_deg", sensors.yaw_bias_deg),
-      NonNegative("sensors.sigma_yaw_deg", sensors.sigma_yaw_deg),
-      NonNegative("sensors.sigma_pitch_deg", sensors.sigma_pitch_deg),
-      NonNegative("sensors.sigma_roll_deg", sensors.sigma_roll_deg),
-      NonNegative("sensors.sigma_px", sensors.sigma_px),
-  });
+  p = CheckFlightBounds(camera, maneuver, duration_s, climbs);
   if (!p.empty()) return p;
-
-  if (duration_s * sensors.gps_rate_hz > kMaxGpsSamples) {
-    return "the flight has " + Num(std::floor(duration_s * sensors.gps_rate_hz) + 1) +
-           " GPS samples, over the limit of " + Num(kMaxGpsSamples) +
-           "; lower sensors.gps_rate_hz or shorten the flight";
-  }
-
-  p = FirstProblem({
-      Finite("goi.north_m", goi.p_in_nav.x()),
-      Finite("goi.east_m", goi.p_in_nav.y()),
-      Finite("goi.down_m", goi.p_in_nav.z()),
-      Finite("target.north_m", target.p_in_nav.x()),
-      Finite("target.east_m", target.p_in_nav.y()),
-      Finite("target.down_m", target.p_in_nav.z()),
-  });
+  p = CheckSensors(sensors, duration_s);
   if (!p.empty()) return p;
-  if (!(target.shot_time_s >= 0.0 && target.shot_time_s <= duration_s)) {
-    const char* lasts = "";
-    switch (flight.path) {
-      case PathKind::kLine:
-        lasts = "flight.line.length_m / flight.speed_mps";
-        break;
-      case PathKind::kArc:
-        lasts = "flight.arc.radius_m * sweep / flight.speed_mps";
-        break;
-      case PathKind::kOrbit:
-        lasts = "flight.orbit.turns or duration_s";
-        break;
-      case PathKind::kWaypoints:
-        lasts = "the legs and turns of flight.waypoints";
-        break;
-    }
-    return "target.shot_time_s must be within the flight, [0, " + Num(duration_s) + "] s (got " +
-           Num(target.shot_time_s) + "); the flight lasts " + lasts;
-  }
+  p = CheckPoints(goi, target, flight, duration_s);
+  if (!p.empty()) return p;
   p = CheckTargets(*this, duration_s);
   if (!p.empty()) return p;
 
-  p = estimator.Check();
+  p = CheckEstimator(estimator, camera);
   if (!p.empty()) return p;
-  // A gimbal's report noise means nothing for a fixed mount, whose bearings
-  // have no angles; say so rather than ignore it.
-  if (camera.mount != CameraMountKind::kGimbal) {
-    for (const auto& [key, value] :
-         {std::pair{"sigma_pan_deg", estimator.noise_model.sigma_pan_deg},
-          std::pair{"sigma_tilt_deg", estimator.noise_model.sigma_tilt_deg}}) {
-      if (value) {
-        return std::string("estimator.noise_model.") + key +
-               " is the noise of a gimbal's reported angle, but camera.mount is not gimbal (a "
-               "fixed mount reports no angles); remove it or set camera.mount: gimbal";
-      }
-    }
-  }
   p = detector.Check();
   if (!p.empty()) return p;
   p = CheckWorld(*this);
