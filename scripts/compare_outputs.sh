@@ -8,8 +8,8 @@
 #
 # `diff` ignores only what names the build (source_revision, the version
 # line, a run's timing lines) and lists every other difference; it exits 1
-# when there is one. Covered: run (rendered and synthetic, with --save-frames
-# and --export-dataset, Embree and OSMesa), estimate (the bundled dataset and
+# when there is one. Covered: run (rendered and synthetic; with --save-frames
+# and --export-dataset, and with neither; Embree and OSMesa), estimate (the bundled dataset and
 # the export), montecarlo (synthetic and rendered), sweep, budget, render,
 # check, scenario check. Small sizes (few runs, frames) keep it to minutes.
 set -euo pipefail
@@ -36,6 +36,7 @@ run_set() {
   }
   step run_rendered "$geoloc" run scenes/tags/overflight_tags.yaml --out "$out/run_rendered" \
     --save-frames --export-dataset "$out/export"
+  step run_windows "$geoloc" run scenes/tags/waypoints_tags.yaml --out "$out/run_windows"
   step run_osmesa "$geoloc" run scenes/tags/gimbal_tags.yaml --out "$out/run_osmesa" \
     --set renderer=osmesa
   step run_synthetic "$geoloc" run scenes/paper/loiter.yaml --out "$out/run_synthetic"
@@ -77,7 +78,7 @@ normalize() {
       -e 's/("source_revision": ?)"[^"]*"/\1"REV"/g' \
       -e 's/(source_revision[^A-Za-z0-9]{1,12})[0-9a-f]{7,40}(-dirty)?/\1REV/g' \
       -e 's/geoloc [0-9]+\.[0-9]+\.[0-9]+ \([^)]*\)/geoloc VERSION (REV)/g' \
-      -e 's/[0-9]+(\.[0-9]+)? frames\/s/N frames\/s/g' \
+      -e 's/[0-9]+(\.[0-9]+)?(e[+-]?[0-9]+)? frames\/s/N frames\/s/g' \
       -e 's/ in [0-9]+(\.[0-9]+)?(e-?[0-9]+)? ?s\b/ in T s/g' \
       -e 's/render [0-9.]+ ms \(overlapped; waited [0-9.]+ ms\), detect [0-9.]+ ms/render T/g' \
       -e 's/"(wall|elapsed|seconds|duration)[a-z_]*": ?[0-9.e+-]+/"\1": T/g' \

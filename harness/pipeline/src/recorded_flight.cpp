@@ -6,14 +6,11 @@
 
 #include "geoloc/harness/imaging/recorded_source.h"
 #include "geoloc/scenes/dataset_manifest.h"
+#include "geoloc/scenes/enum_names.h"
 #include "geoloc/scenes/input_file.h"
 
 namespace geoloc::harness {
 namespace {
-
-const char* ManeuverWord(scenes::Maneuver m) {
-  return m == scenes::Maneuver::kOverflight ? "overflight" : "loiter";
-}
 
 // Why no frame showed the GOI, in the dataset's words.
 std::string NoGoiMessage(const Dataset& d) {
@@ -37,9 +34,9 @@ void PrintEstimateSummary(const RecordedFlightOptions& o, const Dataset& d,
                           const Observations& obs, const RunResult& result, double seconds,
                           OffsetCheck& check) {
   std::cout << "geoloc estimate: " << view.name << " (" << d.maneuver_source << ": "
-            << ManeuverWord(d.maneuver) << "), " << obs.frames_flown << " frames in " << seconds
-            << " s, GOI seen in " << result.goi_bearings << ", target in " << result.target_bearings
-            << "\n"
+            << scenes::ManeuverName(d.maneuver) << "), " << obs.frames_flown << " frames in "
+            << seconds << " s, GOI seen in " << result.goi_bearings << ", target in "
+            << result.target_bearings << "\n"
             << "  navigation: " << d.nav_rate_hz << " Hz (" << d.nav_rate_source << "), "
             << d.speed_mps << " m/s (" << d.speed_source << ")"
             << (o.time_offset_s != 0.0 ? ", --time-offset " + std::to_string(o.time_offset_s) + " s"
@@ -74,7 +71,7 @@ nlohmann::json DatasetBlock(const Dataset& d, const TimeOffsetFit& fit, bool che
   j["navigation_file"] = d.navigation.path;
   j["calibration_file"] = d.calibration_path;
   j["calibration_format"] = scenes::CalibrationFormatName(d.camera.format);
-  j["maneuver"] = ManeuverWord(d.maneuver);
+  j["maneuver"] = scenes::ManeuverName(d.maneuver);
   j["maneuver_source"] = d.maneuver_source;
   j["navigation_rate_hz"] = d.nav_rate_hz;
   j["navigation_rate_source"] = d.nav_rate_source;
