@@ -1,4 +1,4 @@
-# The command line, in two parts (harness/imaging_module.h):
+# The command line, in two parts (harness/sources/imaging_module.h):
 #  * geoloc, the executable: main.cpp and the commands that form no image
 #    (montecarlo, sweep, budget). It links the synthetic core only
 #    (geoloc_harness), so that it starts without loading the image

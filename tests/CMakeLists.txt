@@ -56,6 +56,19 @@ geoloc_module_tests(harness/dataset geoloc_harness_imaging geoloc_harness)
 geoloc_module_tests(harness/imaging geoloc_harness_imaging geoloc_harness)
 geoloc_module_tests(harness/pipeline geoloc_harness_pipeline geoloc_harness)
 
+# The layering of the source tree (docs/conventions.md, "The source tree"):
+# every library includes only the public headers of those before it, and a
+# private header only its own library's files; and the size rule of harness/
+# and app/ (no function over 120 lines, no file over 500).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME geoloc_layering
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layering.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME geoloc_function_length
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long_functions.py
+                 ${PROJECT_SOURCE_DIR}/harness ${PROJECT_SOURCE_DIR}/app --max-lines 120
+                 --max-file-lines 500)
+
 # The command line on bad input: clear messages, non-zero exits, no outputs.
 add_test(NAME geoloc_cli_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.sh $<TARGET_FILE:geoloc>

@@ -2,7 +2,7 @@
 // which keys each path kind has, which go together, and the waypoints and
 // orbit centres given as latitude/longitude, put into the local NED frame
 // with GeographicLib's LocalCartesian about geodetic_origin (the same
-// conversion harness/src/geodetic.cpp makes back to WGS84). Value ranges are
+// conversion scenes/geodetic.h makes back to WGS84). Value ranges are
 // Scenario::Check's; what can be flown is BuildFlightPath's.
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>

@@ -408,8 +408,8 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
   return Load(yaml_text, source_name, overrides);
 }
 
-std::string ResolvedScenarioText(const std::string& yaml_text, const std::string& source_name,
-                                 const std::vector<std::string>& overrides) {
+std::string OverriddenScenarioText(const std::string& yaml_text, const std::string& source_name,
+                                   const std::vector<std::string>& overrides) {
   Context ctx(source_name);
   YAML::Node root = checked_yaml::ParseDocument(yaml_text, source_name);
   for (const std::string& text : overrides) {

@@ -1,6 +1,6 @@
 #pragma once
 // Seeded noisy bearings for estimator Monte Carlo tests, mirroring
-// harness/src/sensor_simulator.cpp: per frame the measured position is the
+// harness/sources/src/sensor_simulator.cpp: per frame the measured position is the
 // truth + N(0, diag(sigma_n, sigma_e, sigma_d)^2), the yaw the truth + bias
 // + N(0, sigma_yaw^2), pitch and roll the truth + N(0, sigma^2); each point
 // in view (decided at the truth pose) gets its exact normalised image

@@ -1,5 +1,5 @@
 // --set on list items (world.tags[1].size_m=2), the scenario text a study
-// records (ResolvedScenarioText), and estimator.noise_model, the noise the
+// records (OverriddenScenarioText), and estimator.noise_model, the noise the
 // estimators assume.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -85,10 +85,10 @@ TEST(ListOverride, ErrorsNameTheOverride) {
               HasSubstr("world.tags[1].size_m must be > 0 (got 0)"));
 }
 
-TEST(ResolvedScenarioText, HoldsEveryOverrideAndLoadsToTheSameScenario) {
+TEST(OverriddenScenarioText, HoldsEveryOverrideAndLoadsToTheSameScenario) {
   const std::vector<std::string> sets = {"sensors.sigma_px=0.25", "world.tags[1].size_m=2",
                                          "estimator.linearization=iterated"};
-  const std::string text = ResolvedScenarioText(WithTags(), "x.yaml", sets);
+  const std::string text = OverriddenScenarioText(WithTags(), "x.yaml", sets);
   EXPECT_THAT(text, HasSubstr("sigma_px: 0.25"));
   EXPECT_THAT(text, HasSubstr("iterated"));
   const Scenario from_text = LoadScenarioFromString(text, "resolved.yaml");
@@ -98,9 +98,9 @@ TEST(ResolvedScenarioText, HoldsEveryOverrideAndLoadsToTheSameScenario) {
   EXPECT_EQ(from_text.estimator.linearization, direct.estimator.linearization);
   EXPECT_EQ(from_text.target.p_in_nav, direct.target.p_in_nav);
   // The same text for the same input, and the override's errors.
-  EXPECT_EQ(text, ResolvedScenarioText(WithTags(), "x.yaml", sets));
+  EXPECT_EQ(text, OverriddenScenarioText(WithTags(), "x.yaml", sets));
   try {
-    ResolvedScenarioText(WithTags(), "x.yaml", {"world.tags[9].size_m=1"});
+    OverriddenScenarioText(WithTags(), "x.yaml", {"world.tags[9].size_m=1"});
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_THAT(e.what(), StartsWith("--set world.tags[9].size_m=1: index 9 is out of range"));

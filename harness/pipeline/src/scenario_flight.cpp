@@ -184,7 +184,7 @@ FlightResult RunScenarioFlight(const ScenarioFlightOptions& o, const ProgramInfo
       {"scenario", scenario.name},        {"source", scenario.source_path},
       {"mode", SourceModeName(job.mode)}, {"seed", std::to_string(o.seed)},
       {"version", program.version},       {"source_revision", program.source_revision}};
-  job.scenario_text = scenes::ResolvedScenarioText(
+  job.scenario_text = scenes::OverriddenScenarioText(
       scenes::ReadInputFile(o.scenario_path, scenes::kMaxScenarioBytes, "scenario file"),
       o.scenario_path, o.overrides);
   job.extra_outputs = o.save_frames ? ",frames/" : "";

@@ -34,7 +34,7 @@ json StudyJson(const StudyResult& r, const StudyProvenance& provenance) {
   j["source_revision"] = provenance.source_revision;
   std::string resolved;
   try {
-    resolved = scenes::ResolvedScenarioText(r.scenario_text, r.scenario_path, r.overrides);
+    resolved = scenes::OverriddenScenarioText(r.scenario_text, r.scenario_path, r.overrides);
   } catch (const scenes::InputError& e) {
     resolved = "";
   }

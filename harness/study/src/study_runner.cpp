@@ -290,8 +290,9 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
       out.interrupted = true;
       break;
     }
-    json record = PointRecord(identity, axes, p, r, scenarios[i], options,
-                              scenes::ResolvedScenarioText(out.scenario_text, scenario_path, sets));
+    json record =
+        PointRecord(identity, axes, p, r, scenarios[i], options,
+                    scenes::OverriddenScenarioText(out.scenario_text, scenario_path, sets));
     if (!dir.empty()) WriteFinishedPoint(dir, i, record);
     pr.record = std::move(record);
     pr.seconds =

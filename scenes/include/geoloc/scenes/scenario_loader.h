@@ -33,7 +33,7 @@ Scenario LoadScenarioFromString(const std::string& yaml_text, const std::string&
 // to the same scenario, so a study can record exactly what it ran. Throws
 // ScenarioError like LoadScenarioFromString for a syntax error or a bad
 // override; it does not check the keys (load it for that).
-std::string ResolvedScenarioText(const std::string& yaml_text, const std::string& source_name,
-                                 const std::vector<std::string>& overrides);
+std::string OverriddenScenarioText(const std::string& yaml_text, const std::string& source_name,
+                                   const std::vector<std::string>& overrides);
 
 }  // namespace geoloc::scenes

@@ -2,7 +2,7 @@
 // report.html of `geoloc run` (html_report.h): the top view (top_view.h),
 // the methods' results, the per-frame detection error, a few rendered
 // frames cropped around the GOI's and the target's tags with the analytic
-// and the detected corners drawn over them, and the resolved scenario.
+// and the detected corners drawn over them, and the scenario as run (the file after --set).
 #include <Eigen/Core>
 #include <array>
 #include <string>
@@ -55,7 +55,7 @@ class FrameSnapshotCollector {
   Kept goi_, target_;
 };
 
-// The page. `scenario_text`: the resolved scenario (shown escaped);
+// The page. `scenario_text`: the scenario as run, the file after --set (shown escaped);
 // `snapshots`: FrameSnapshotCollector::Pick() (rendered mode; empty otherwise).
 std::string RunReportHtml(const scenes::Scenario& scenario, const Observations& observations,
                           const RunResult& result, SourceMode mode, const std::string& failure,

@@ -3,7 +3,7 @@
 // from the study's JSON (StudyJson, with BudgetJson as "budget") so that it
 // shows exactly the published figures: the top view of one representative
 // run, the error-vs-parameter curves (sweep), the budget's bars (budget),
-// the detection statistics of rendered points and the resolved scenario.
+// the detection statistics of rendered points and the scenario as run (the file after --set).
 // Nothing machine-dependent (the JSON's `execution`) goes in: the same
 // study gives the same bytes for any thread count or resume.
 #include <cstdint>
