@@ -18,10 +18,10 @@ int Run(const StudyArgs& a) {
   c.name = "budget";
   c.marker = "budget.json";
   c.keep_run_errors = true;  // for the paired ratio
-  c.points = [&a](const scenes::Scenario& s) { return harness::BudgetPoints(s, a.mode); };
+  c.points = [&a](const scenes::Scenario& s) { return harness::BudgetPoints(s, StudyMode(a)); };
   c.write = [&a](const harness::StudyResult& r, const scenes::Scenario& s, const std::string& dir,
                  std::ostream& out) {
-    const std::vector<std::string> absent = harness::AbsentSources(s, a.mode);
+    const std::vector<std::string> absent = harness::AbsentSources(s, StudyMode(a));
     nlohmann::json j = harness::StudyJson(r, Provenance());
     j["budget"] = harness::BudgetJson(r, absent);
     const std::string table = harness::BudgetTable(r, absent);

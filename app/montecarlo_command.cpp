@@ -25,7 +25,8 @@ namespace {
 struct MonteCarloArgs {
   std::string scenario_path, json_path, csv_path, journal_path;
   ScenarioOverrides overrides;
-  harness::MonteCarloOptions options;
+  harness::MonteCarloOptions options;  // its mode: --mode, set by the runner below
+  std::string mode = "synthetic";      // --mode, as typed (CLI11 checks the name)
   bool resume = false;
   bool no_journal = false;
 };
@@ -43,7 +44,7 @@ nlohmann::json StudyKey(const MonteCarloArgs& a) {
           {"scenario_crc32", crc},
           {"overrides", a.overrides.All()},
           {"seed", a.options.seed},
-          {"mode", a.options.mode}};
+          {"mode", harness::SourceModeName(a.options.mode)}};
 }
 
 // Where the journal goes unless --journal says: beside the first output.
@@ -197,7 +198,7 @@ CommandRunner AddMonteCarloCommand(CLI::App& app) {
   cmd->add_option("--threads", args->options.threads, "Worker threads (0 = all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_option("--mode", args->options.mode,
+  cmd->add_option("--mode", args->mode,
                   "synthetic (analytic projection + pixel noise) or rendered (render + AprilTag)")
       ->check(CLI::IsMember({"synthetic", "rendered"}))
       ->capture_default_str();
@@ -209,7 +210,11 @@ CommandRunner AddMonteCarloCommand(CLI::App& app) {
                 "Continue an interrupted study from its journal: finished runs are reused");
   cmd->add_flag("--no-journal", args->no_journal, "Keep no journal (an interrupt loses the runs)");
   args->overrides.AddTo(cmd);
-  return [cmd, args]() { return cmd->parsed() ? Run(*args) : -1; };
+  return [cmd, args]() {
+    if (!cmd->parsed()) return -1;
+    args->options.mode = *harness::SourceModeFromName(args->mode);
+    return Run(*args);
+  };
 }
 
 }  // namespace geoloc::app

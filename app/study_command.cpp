@@ -59,7 +59,8 @@ std::string StudyReport(const harness::StudyResult& r, const nlohmann::json& stu
     harness::RunWatch watch;
     watch.stop = &InterruptFlag();
     std::unique_ptr<ReportRunProgress> progress;
-    if (point.mode == "rendered") {  // minutes at large frames; a synthetic run is instant
+    if (point.mode ==
+        harness::SourceMode::kRendered) {  // minutes at large frames; a synthetic run is instant
       progress = std::make_unique<ReportRunProgress>("geoloc " + r.command,
                                                      scenes::FrameCount(scenarios.at(0)));
       watch.on_frame = [&progress](const harness::FrameObservation&) { progress->Frame(); };
@@ -97,7 +98,8 @@ int ServeRuns(const StudyArgs& a, const StudyCommand& c, StudySession& session) 
         };
         const auto made = std::make_shared<Points>();
         bool rendered = false;
-        for (const harness::StudyPoint& p : points) rendered = rendered || p.mode == "rendered";
+        for (const harness::StudyPoint& p : points)
+          rendered = rendered || p.mode == harness::SourceMode::kRendered;
         RankPlan plan;
         plan.compute = [made, scenarios, points, options](int task, int run) {
           if (task < 0 || static_cast<size_t>(task) >= points.size()) {
@@ -151,7 +153,7 @@ int RunStudyCommand(const StudyArgs& a, const StudyCommand& c) {
     harness::LoadStudyPoints(a.scenario_path, a.overrides.All(), c.axes, points);
     for (size_t i = 0; i < points.size(); ++i) {
       std::cout << "  point " << i << (points[i].label.empty() ? "" : " " + points[i].label) << " ("
-                << points[i].mode << "):";
+                << harness::SourceModeName(points[i].mode) << "):";
       for (const std::string& o : points[i].overrides) std::cout << " " << o;
       std::cout << "\n";
     }

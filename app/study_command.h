@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "geoloc/harness/sources/source_mode.h"
 #include "geoloc/harness/study/sweep.h"
 #include "geoloc/scenes/scenario.h"
 
@@ -17,14 +18,19 @@ namespace geoloc::app {
 struct StudyArgs {
   std::string scenario_path;
   std::string out_dir;
-  std::string journal_dir;  // "" = beside --out: OUT.journal
-  std::string mode = "synthetic";
+  std::string journal_dir;         // "" = beside --out: OUT.journal
+  std::string mode = "synthetic";  // --mode, as typed (CLI11 checks the name): StudyMode
   ScenarioOverrides overrides;
   harness::StudyOptions options;
   bool resume = false;
   bool no_journal = false;
   bool plan = false;  // --plan: check and list the points, run nothing
 };
+
+// The study's source mode, --mode's enumerator.
+inline harness::SourceMode StudyMode(const StudyArgs& a) {
+  return *harness::SourceModeFromName(a.mode);
+}
 
 // Adds the options both commands take to `cmd`.
 void AddStudyOptions(CLI::App* cmd, StudyArgs* args);

@@ -21,13 +21,13 @@ int Run(const SweepArgs& a) {
   std::vector<harness::SweepAxis> axes;
   for (const std::string& v : a.vary) axes.push_back(harness::ParseVary(v));
   // The grid is checked (keys once, size) before anything is loaded.
-  harness::GridPoints(axes, a.study.mode);
+  harness::GridPoints(axes, StudyMode(a.study));
   StudyCommand c;
   c.name = "sweep";
   c.marker = "sweep.json";
   c.axes = axes;
   c.points = [&axes, &a](const scenes::Scenario&) {
-    return harness::GridPoints(axes, a.study.mode);
+    return harness::GridPoints(axes, StudyMode(a.study));
   };
   c.write = [](const harness::StudyResult& r, const scenes::Scenario&, const std::string& dir,
                std::ostream& out) {

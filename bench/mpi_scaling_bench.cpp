@@ -102,7 +102,7 @@ void BM_RunCost(benchmark::State& state) {
   const bool rendered = state.range(0) == 1;
   harness::MonteCarloOptions o;
   o.threads = 1;
-  o.mode = rendered ? "rendered" : "synthetic";
+  o.mode = rendered ? harness::SourceMode::kRendered : harness::SourceMode::kSynthetic;
   const scenes::Scenario scenario =
       rendered ? scenes::LoadScenario(Tags(), {kLight[0], kLight[1]})
                : scenes::LoadScenario(Paper(), {"estimator.methods=[usual,paper,joint]"});
@@ -118,7 +118,7 @@ BENCHMARK(BM_RunCost)->ArgName("rendered")->Arg(0)->Arg(1)->Unit(benchmark::kMil
 void BM_CoordinatorRecord(benchmark::State& state) {
   harness::MonteCarloOptions o;
   o.threads = 1;
-  o.mode = "rendered";
+  o.mode = harness::SourceMode::kRendered;
   const harness::MonteCarloRun run(scenes::LoadScenario(Tags(), {kLight[0], kLight[1]}), o);
   const std::string text = harness::ToJson(run(0)).dump();
   const std::string path = Scratch("journal");

@@ -88,8 +88,8 @@ void BM_Sweep(benchmark::State& state) {
     o.runs = kRuns;
     o.journal_dir = dir;
     const auto t0 = std::chrono::steady_clock::now();
-    const harness::StudyResult r =
-        harness::RunStudy(Paper(name), kSets, axes, harness::GridPoints(axes, "synthetic"), o);
+    const harness::StudyResult r = harness::RunStudy(
+        Paper(name), kSets, axes, harness::GridPoints(axes, harness::SourceMode::kSynthetic), o);
     benchmark::DoNotOptimize(harness::StudyCsv(r));
     seconds = Since(t0);
     harness::RemoveStudyJournal(dir);

@@ -44,7 +44,7 @@ harness::MonteCarloResult Run(int which, const char* region, int runs, double* s
       scenes::LoadScenario(Tags(which), {std::string("render.region=") + region});
   harness::MonteCarloOptions o;
   o.runs = runs;
-  o.mode = "rendered";
+  o.mode = harness::SourceMode::kRendered;
   const auto t0 = std::chrono::steady_clock::now();
   harness::MonteCarloResult r = harness::RunMonteCarlo(s, o);
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

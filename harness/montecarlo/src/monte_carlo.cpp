@@ -32,8 +32,9 @@ std::string MonteCarloOptions::Check() const {
     return "MonteCarloOptions.threads must be in [0, 1024] (0 = all cores; got " +
            std::to_string(threads) + ")";
   }
-  if (mode != "synthetic" && mode != "rendered") {
-    return "MonteCarloOptions.mode must be synthetic or rendered (got '" + mode + "')";
+  if (mode != SourceMode::kSynthetic && mode != SourceMode::kRendered) {
+    return std::string("MonteCarloOptions.mode must be synthetic or rendered (got '") +
+           SourceModeName(mode) + "')";
   }
   return joint_methods.Check();
 }
@@ -188,7 +189,7 @@ void OpenJournal(const scenes::Scenario& scenario, const MonteCarloOptions& opti
   // changed from full to tags): a journal of the other region is another
   // study's, not one to resume.
   nlohmann::json study = options.study;
-  if (options.mode == "rendered" && study.is_object()) {
+  if (options.mode == SourceMode::kRendered && study.is_object()) {
     study["render_region"] = scenes::RenderRegionName(RenderedStudyRegion(scenario));
   }
   journal.emplace(options.journal_path, study, options.resume);
@@ -408,7 +409,7 @@ MonteCarloResult RunMonteCarlo(const scenes::Scenario& scenario, const MonteCarl
   const auto start = std::chrono::steady_clock::now();
 
   std::vector<std::optional<RunRecord>> records(options.runs);
-  const bool rendered = options.mode == "rendered";
+  const bool rendered = options.mode == SourceMode::kRendered;
   std::optional<RunJournal> journal;
   OpenJournal(scenario, options, records, out, journal);
   const MonteCarloRun compute(scenario, options);

@@ -48,8 +48,8 @@ nlohmann::json ToJson(const MonteCarloResult& r, const scenes::Scenario& scenari
   j["scenario"] = r.scenario_name;
   j["source"] = scenario.source_path;
   j["maneuver"] = scenes::ManeuverName(r.maneuver);
-  j["mode"] = r.options.mode;
-  if (r.options.mode == "rendered") {
+  j["mode"] = SourceModeName(r.options.mode);
+  if (r.options.mode == SourceMode::kRendered) {
     j["render_region"] = scenes::RenderRegionName(r.render_region);
     const DetectionStats& d = r.detection;
     nlohmann::json misses = nlohmann::json::object();

@@ -14,7 +14,7 @@ MonteCarloRun::MonteCarloRun(const scenes::Scenario& scenario, const MonteCarloO
     : scenario_(scenario), rendered_scenario_(scenario), options_(options) {
   options_.on_run = nullptr;
   options_.distributor = nullptr;
-  rendered_ = options.mode == "rendered";
+  rendered_ = options.mode == SourceMode::kRendered;
   if (rendered_ && !scenario.has_world) {
     throw scenes::InputError(
         (scenario.source_path.empty() ? std::string("scenario") : scenario.source_path) +

@@ -134,7 +134,7 @@ void PrintMonteCarloTables(std::ostream& os, const MonteCarloResult& r) {
   }
   for (const MethodStats& m : r.methods) Failures(os, m, n);
   for (const MethodStats& m : r.methods) Capped(os, m, n);
-  if (r.options.mode == "rendered") {
+  if (r.options.mode == SourceMode::kRendered) {
     const DetectionStats& d = r.detection;
     char buf[240];
     std::snprintf(buf, sizeof buf,

@@ -171,7 +171,7 @@ const json* AllPoint(const StudyResult& r) {
 
 }  // namespace
 
-std::vector<NoiseSource> NoiseSources(const std::string& mode) {
+std::vector<NoiseSource> NoiseSources(SourceMode mode) {
   std::vector<NoiseSource> s = {
       {"gps_horizontal", "sensors.sigma_horizontal_m", "GPS north and east noise"},
       {"baro", "sensors.sigma_baro_m", "barometric altitude noise"},
@@ -180,7 +180,7 @@ std::vector<NoiseSource> NoiseSources(const std::string& mode) {
       {"ahrs_roll", "sensors.sigma_roll_deg", "AHRS roll noise"},
       {"yaw_bias", "sensors.yaw_bias_deg", "AHRS yaw bias"},
   };
-  if (mode == "rendered") {
+  if (mode == SourceMode::kRendered) {
     s.push_back({"detection", "", "detection error of the rendered frames"});
   } else {
     s.push_back({"pixel", "sensors.sigma_px", "pixel noise"});
@@ -188,7 +188,7 @@ std::vector<NoiseSource> NoiseSources(const std::string& mode) {
   return s;
 }
 
-std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, const std::string& mode) {
+std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, SourceMode mode) {
   // The estimators assume the scenario's whole noise model at every point.
   const scenes::SensorSpec assumed = scenario.estimator.noise_model.Applied(scenario.sensors);
   std::vector<std::string> pinned;
@@ -203,9 +203,9 @@ std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, const std
     if (ValueOf(scenario.sensors, on.key) == 0.0) continue;
     StudyPoint p;
     p.label = on.name;
-    p.mode = on.key.empty() ? "rendered" : "synthetic";
+    p.mode = on.key.empty() ? SourceMode::kRendered : SourceMode::kSynthetic;
     p.overrides = pinned;
-    for (const NoiseSource& off : NoiseSources("synthetic")) {
+    for (const NoiseSource& off : NoiseSources(SourceMode::kSynthetic)) {
       if (off.key != on.key) p.overrides.push_back(off.key + "=0");
     }
     points.push_back(p);
@@ -218,7 +218,7 @@ std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, const std
   return points;
 }
 
-std::vector<std::string> AbsentSources(const scenes::Scenario& scenario, const std::string& mode) {
+std::vector<std::string> AbsentSources(const scenes::Scenario& scenario, SourceMode mode) {
   std::vector<std::string> absent;
   for (const NoiseSource& s : NoiseSources(mode)) {
     if (ValueOf(scenario.sensors, s.key) == 0.0) absent.push_back(s.name);

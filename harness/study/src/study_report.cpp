@@ -316,7 +316,7 @@ void TopViewSection(HtmlReport& page, const json& study, const json& first,
   const TopViewFigures top = TopViewSpecs(run.scenario, run.observations, run.result);
   const std::string which = "Run " + std::to_string(run.run_index) + " of point " +
                             std::to_string(run.point) + " (" + PointName(study, first) + ", " +
-                            run.mode +
+                            SourceModeName(run.mode) +
                             "), computed again from the study's seed: the same draws "
                             "as the study's run, so the same estimates.";
   page.Paragraph(which);

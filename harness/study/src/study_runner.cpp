@@ -70,11 +70,11 @@ std::vector<scenes::Scenario> LoadPoints(const std::string& text, const std::str
       throw scenes::InputError(name + ": " + e.what());
     }
     scenarios.back().source_path = scenario_path;
-    if (p.mode != "synthetic" && p.mode != "rendered") {
-      throw scenes::InputError(name + ": mode must be synthetic or rendered (got '" + p.mode +
-                               "')");
+    if (p.mode != SourceMode::kSynthetic && p.mode != SourceMode::kRendered) {
+      throw scenes::InputError(name + ": mode must be synthetic or rendered (got '" +
+                               SourceModeName(p.mode) + "')");
     }
-    if (p.mode == "rendered" && !scenarios.back().has_world) {
+    if (p.mode == SourceMode::kRendered && !scenarios.back().has_world) {
       throw scenes::InputError(name + ": " + scenario_path +
                                ": --mode rendered needs a `world:` block with the GOI's and the "
                                "target's tags (docs/scenario-format.md); use --mode synthetic");
@@ -137,7 +137,8 @@ void ClaimStudyJournal(const StudyOptions& options, const std::string& crc,
                        const std::vector<StudyPoint>& points) {
   json point_keys = json::array();
   for (const StudyPoint& p : points) {
-    point_keys.push_back({{"label", p.label}, {"overrides", p.overrides}, {"mode", p.mode}});
+    point_keys.push_back(
+        {{"label", p.label}, {"overrides", p.overrides}, {"mode", SourceModeName(p.mode)}});
   }
   study::ClaimJournalDir(options.journal_dir,
                          {{"geoloc_study", 1},
@@ -167,7 +168,7 @@ MonteCarloOptions PointMonteCarloOptions(const StudyOptions& options, const Stud
                 {"point", i},
                 {"overrides", sets},
                 {"seed", options.seed},
-                {"mode", p.mode}};
+                {"mode", SourceModeName(p.mode)}};
     mc.resume = true;  // the directory's study.json was checked above
   }
   return mc;
@@ -189,7 +190,8 @@ json PointRecord(const json& identity, const std::vector<SweepAxis>& axes, const
   record["methods"] = json::array();
   for (const MethodStats& m : r.methods) record["methods"].push_back(m.name);
   record["figures"] = study::FiguresJson(r);
-  record["detection"] = p.mode == "rendered" ? study::DetectionJson(r.detection) : json();
+  record["detection"] =
+      p.mode == SourceMode::kRendered ? study::DetectionJson(r.detection) : json();
   record["monte_carlo"] = ToJson(r, scenario);
   if (options.keep_run_errors) record["run_errors"] = study::RunErrorsJson(r);
   return record;
@@ -240,8 +242,10 @@ StudyResult RunStudy(const std::string& scenario_path, const std::vector<std::st
 
   for (size_t i = 0; i < points.size(); ++i) {
     const StudyPoint& p = points[i];
-    json identity = {
-        {"index", i}, {"label", p.label}, {"mode", p.mode}, {"overrides", p.overrides}};
+    json identity = {{"index", i},
+                     {"label", p.label},
+                     {"mode", SourceModeName(p.mode)},
+                     {"overrides", p.overrides}};
     PointResult pr;
     if (!dir.empty()) {
       if (std::optional<json> done = study::ReadDone(study::PointFile(dir, i, "done"), identity,

@@ -96,7 +96,7 @@ SweepAxis ParseVary(const std::string& text) {
   return axis;
 }
 
-std::vector<StudyPoint> GridPoints(const std::vector<SweepAxis>& axes, const std::string& mode) {
+std::vector<StudyPoint> GridPoints(const std::vector<SweepAxis>& axes, SourceMode mode) {
   if (axes.empty()) throw scenes::InputError("--vary: give at least one KEY=VALUES to sweep");
   std::vector<std::string> keys;
   double count = 1;

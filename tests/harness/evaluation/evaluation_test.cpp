@@ -232,7 +232,7 @@ TEST(JointMethodOptions, CheckedAtEveryEntryPoint) {
   o.threads = -1;
   expect_message([&] { RunMonteCarlo(s, o); }, "MonteCarloOptions.threads must be in [0, 1024]");
   o.threads = 0;
-  o.mode = "drawn";
+  o.mode = SourceMode::kRecorded;  // a mode a Monte Carlo has no source for
   expect_message([&] { RunMonteCarlo(s, o); }, "MonteCarloOptions.mode must be synthetic");
   for (const std::string& m : {o.Check(), bad.Check()}) {
     EXPECT_EQ(m.find("--"), std::string::npos) << m;  // no CLI flag names

@@ -83,12 +83,12 @@ TEST(TargetAboveTheGoiPlane, RenderedAgreesWithSyntheticOnTheBias) {
   const int runs = 20;
   MonteCarloOptions o;
   o.runs = runs;
-  o.mode = "rendered";
+  o.mode = SourceMode::kRendered;
   const scenes::Scenario rendered_s = scenes::LoadScenario(path, sets);
   const MonteCarloResult rendered = RunMonteCarlo(rendered_s, o);
   ASSERT_GT(rendered.detection.error_px.count, 0);
   sets.push_back("sensors.sigma_px=" + std::to_string(rendered.detection.error_px.rms));
-  o.mode = "synthetic";
+  o.mode = SourceMode::kSynthetic;
   const scenes::Scenario synthetic_s = scenes::LoadScenario(path, sets);
   const MonteCarloResult synthetic = RunMonteCarlo(synthetic_s, o);
   const Eigen::Vector3d predicted = PlaneAssumptionError(synthetic_s);

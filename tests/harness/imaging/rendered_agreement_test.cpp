@@ -38,14 +38,14 @@ TEST_P(RenderedAgreement, TablesIVAndVMatchSyntheticAtTheMeasuredDetectionSigma)
   MonteCarloOptions o;
   o.runs = runs;
   o.seed = 1;
-  o.mode = "rendered";
+  o.mode = SourceMode::kRendered;
   const MonteCarloResult rendered = RunMonteCarlo(scenes::LoadScenario(path, sets), o);
   const double sigma_px = rendered.detection.error_px.rms;
   ASSERT_GT(sigma_px, 0.0);
 
   std::vector<std::string> synthetic_sets = sets;
   synthetic_sets.push_back("sensors.sigma_px=" + std::to_string(sigma_px));
-  o.mode = "synthetic";
+  o.mode = SourceMode::kSynthetic;
   const MonteCarloResult synthetic = RunMonteCarlo(scenes::LoadScenario(path, synthetic_sets), o);
 
   for (const char* method : {"paper", "joint"}) {

@@ -66,7 +66,7 @@ TEST(MonteCarloRun, TheReportsRunScoresTheTargetsAsTheStudy) {
   const scenes::Scenario s = Bundled("scenes/tags/targets_tags.yaml");
   ASSERT_FALSE(s.other_targets.empty());
   MonteCarloOptions o;
-  o.mode = "synthetic";
+  o.mode = SourceMode::kSynthetic;
   const RunRecord study = MonteCarloRun(s, o)(1);
   const RepresentativeRun report = RerunStudyRun(s, o, 0, 1);
   ASSERT_TRUE(report.failure.empty()) << report.failure;

@@ -184,7 +184,7 @@ TEST(MonteCarloResume, RenderedJournalOfAnotherRegionIsRefused) {
   const std::string path = std::string(GEOLOC_SOURCE_DIR) + "/scenes/tags/overflight_tags.yaml";
   MonteCarloOptions o;
   o.runs = 1;
-  o.mode = "rendered";
+  o.mode = SourceMode::kRendered;
   o.study = {{"test", "region"}};
   o.journal_path = TempPath("mc_region_journal");
   fs::remove(o.journal_path);
@@ -230,7 +230,7 @@ TEST(MonteCarloFailures, RenderedWithoutAWorldFailsBeforeAnyRun) {
       scenes::LoadScenario(std::string(GEOLOC_SOURCE_DIR) + "/scenes/paper/overflight.yaml");
   MonteCarloOptions o;
   o.runs = 3;
-  o.mode = "rendered";
+  o.mode = SourceMode::kRendered;
   try {
     RunMonteCarlo(s, o);
     FAIL() << "expected InputError";

@@ -39,7 +39,8 @@ TEST(RenderedStudy, SensorNoiseSweepMatchesSyntheticAtTheMeasuredDetectionSigma)
   ProvideImagingModule(&LinkedImagingModule());  // the test links the image pipeline
   StudyOptions o;
   o.runs = runs;
-  const StudyResult rendered = RunStudy(path, sets, axes, GridPoints(axes, "rendered"), o);
+  const StudyResult rendered =
+      RunStudy(path, sets, axes, GridPoints(axes, SourceMode::kRendered), o);
   ASSERT_EQ(rendered.results.size(), 4u);
 
   for (size_t k = 0; k < rendered.results.size(); ++k) {

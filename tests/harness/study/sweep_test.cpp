@@ -53,7 +53,7 @@ StudyResult Sweep(const std::string& scenario, const std::vector<std::string>& s
   StudyOptions o;
   o.runs = runs;
   o.threads = threads;
-  return RunStudy(scenario, sets, axes, GridPoints(axes, "synthetic"), o);
+  return RunStudy(scenario, sets, axes, GridPoints(axes, SourceMode::kSynthetic), o);
 }
 
 TEST(ParseVary, ListsRangesAndLinkedKeys) {
@@ -103,15 +103,16 @@ TEST(ParseVary, ErrorsNameTheVaryAndSayWhatWouldFixIt) {
 
 TEST(GridPoints, FirstAxisSlowestEveryKeySetOnce) {
   const std::vector<SweepAxis> axes = {ParseVary("a=1,2"), ParseVary("b+c=x,y,z")};
-  const std::vector<StudyPoint> p = GridPoints(axes, "synthetic");
+  const std::vector<StudyPoint> p = GridPoints(axes, SourceMode::kSynthetic);
   ASSERT_EQ(p.size(), 6u);
   EXPECT_EQ(p[0].overrides, (std::vector<std::string>{"a=1", "b=x", "c=x"}));
   EXPECT_EQ(p[1].values, (std::vector<std::string>{"1", "y"}));
   EXPECT_EQ(p[3].values, (std::vector<std::string>{"2", "x"}));
-  EXPECT_THROW(GridPoints({ParseVary("a=1"), ParseVary("b+a=2")}, "synthetic"), scenes::InputError);
-  EXPECT_THROW(GridPoints({ParseVary("a=0:999:1"), ParseVary("b=0:10:1")}, "synthetic"),
+  EXPECT_THROW(GridPoints({ParseVary("a=1"), ParseVary("b+a=2")}, SourceMode::kSynthetic),
                scenes::InputError);
-  EXPECT_THROW(GridPoints({}, "synthetic"), scenes::InputError);
+  EXPECT_THROW(GridPoints({ParseVary("a=0:999:1"), ParseVary("b=0:10:1")}, SourceMode::kSynthetic),
+               scenes::InputError);
+  EXPECT_THROW(GridPoints({}, SourceMode::kSynthetic), scenes::InputError);
 }
 
 // Acceptance: a synthetic pixel-noise sweep at flight-test noise. Every point
@@ -186,7 +187,7 @@ TEST(Sweep, NoiseFreePointMatchesTheEstimatorsNoiseFreeTests) {
 TEST(Sweep, SameBytesForAnyThreadCountAndAfterAnInterruptAndResume) {
   const std::vector<std::string> sets = {"estimator.methods=[usual,paper,joint]"};
   const std::vector<SweepAxis> axes = {ParseVary("sensors.sigma_px=0.5,1,2")};
-  const std::vector<StudyPoint> points = GridPoints(axes, "synthetic");
+  const std::vector<StudyPoint> points = GridPoints(axes, SourceMode::kSynthetic);
   StudyOptions o;
   o.runs = 12;
   o.threads = 1;
@@ -217,7 +218,7 @@ TEST(Sweep, SameBytesForAnyThreadCountAndAfterAnInterruptAndResume) {
   o.resume = true;
   const std::vector<SweepAxis> other = {ParseVary("sensors.sigma_px=0.5,1,3")};
   try {
-    RunStudy(Paper("overflight"), sets, other, GridPoints(other, "synthetic"), o);
+    RunStudy(Paper("overflight"), sets, other, GridPoints(other, SourceMode::kSynthetic), o);
     ADD_FAILURE() << "resumed into another study";
   } catch (const OutputPathError& e) {
     EXPECT_THAT(e.what(), HasSubstr("belongs to another study"));
@@ -270,12 +271,12 @@ TEST(Sweep, SweepsAListItemAndRecordsWhatItRan) {
 
 TEST(Budget, PointsTurnOneSourceOnWithTheNoiseModelPinned) {
   const scenes::Scenario s = scenes::LoadScenario(Paper("loiter"), {"sensors.sigma_roll_deg=0"});
-  const std::vector<StudyPoint> points = BudgetPoints(s, "synthetic");
+  const std::vector<StudyPoint> points = BudgetPoints(s, SourceMode::kSynthetic);
   std::vector<std::string> labels;
   for (const StudyPoint& p : points) labels.push_back(p.label);
   EXPECT_EQ(labels, (std::vector<std::string>{"gps_horizontal", "baro", "ahrs_yaw", "ahrs_pitch",
                                               "yaw_bias", "pixel", "all"}));
-  EXPECT_EQ(AbsentSources(s, "synthetic"), std::vector<std::string>{"ahrs_roll"});
+  EXPECT_EQ(AbsentSources(s, SourceMode::kSynthetic), std::vector<std::string>{"ahrs_roll"});
   for (const StudyPoint& p : points) {
     std::vector<std::string> sets = {"sensors.sigma_roll_deg=0"};
     sets.insert(sets.end(), p.overrides.begin(), p.overrides.end());
@@ -290,11 +291,11 @@ TEST(Budget, PointsTurnOneSourceOnWithTheNoiseModelPinned) {
     EXPECT_EQ(x.sensors.sigma_px, all || p.label == "pixel" ? 1.0 : 0.0) << p.label;
   }
   // Rendered: the detection source and all are rendered, the others not.
-  const std::vector<StudyPoint> rendered = BudgetPoints(s, "rendered");
+  const std::vector<StudyPoint> rendered = BudgetPoints(s, SourceMode::kRendered);
   EXPECT_EQ(rendered[rendered.size() - 2].label, "detection");
-  EXPECT_EQ(rendered[rendered.size() - 2].mode, "rendered");
-  EXPECT_EQ(rendered.back().mode, "rendered");
-  EXPECT_EQ(rendered.front().mode, "synthetic");
+  EXPECT_EQ(rendered[rendered.size() - 2].mode, SourceMode::kRendered);
+  EXPECT_EQ(rendered.back().mode, SourceMode::kRendered);
+  EXPECT_EQ(rendered.front().mode, SourceMode::kSynthetic);
 }
 
 // The budget's variance ratios on the loiter at flight-test noise (or with
@@ -309,11 +310,12 @@ std::map<std::string, std::map<std::string, std::pair<double, double>>> LoiterBu
   o.keep_run_errors = true;
   o.runs = runs;
   o.joint_methods = joint;
-  const StudyResult r = RunStudy(Paper("loiter"), sets, {}, BudgetPoints(s, "synthetic"), o);
+  const StudyResult r =
+      RunStudy(Paper("loiter"), sets, {}, BudgetPoints(s, SourceMode::kSynthetic), o);
   EXPECT_EQ(r.results.size(), 8u);
   EXPECT_THAT(BudgetCsv(r), HasSubstr("\nsum_of_sources,,"));
   EXPECT_THAT(BudgetTable(r, {}), HasSubstr("all together"));
-  const nlohmann::json b = BudgetJson(r, AbsentSources(s, "synthetic"));
+  const nlohmann::json b = BudgetJson(r, AbsentSources(s, SourceMode::kSynthetic));
   std::map<std::string, std::map<std::string, std::pair<double, double>>> out;
   for (const auto& [method, qs] : b["methods"].items()) {
     for (const auto& [q, f] : qs.items()) {

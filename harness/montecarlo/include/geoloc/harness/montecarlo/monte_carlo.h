@@ -14,6 +14,7 @@
 #include "geoloc/harness/evaluation/detection_stats.h"
 #include "geoloc/harness/evaluation/evaluation.h"
 #include "geoloc/harness/evaluation/statistics.h"
+#include "geoloc/harness/sources/source_mode.h"
 #include "geoloc/scenes/scenario.h"
 
 namespace geoloc::harness {
@@ -24,10 +25,10 @@ struct MonteCarloOptions {
   int runs = 100;          // Monte Carlo runs (the paper: 100)
   std::uint64_t seed = 1;  // base seed; run i draws from (seed, i)
   int threads = 0;         // worker threads; 0 = all cores
-  // "synthetic": analytic projection, runs in parallel; "rendered": every
+  // kSynthetic: analytic projection, runs in parallel; kRendered: every
   // frame rendered and detected, runs one after another with the renderer
-  // on `threads` cores (frames are parallel inside a run).
-  std::string mode = "synthetic";
+  // on `threads` cores (frames are parallel inside a run). No other mode.
+  SourceMode mode = SourceMode::kSynthetic;
   // If set, called with the number of runs finished after each run (from
   // the worker threads in synthetic mode; the callee serialises). Runs read
   // back from the journal count as finished.

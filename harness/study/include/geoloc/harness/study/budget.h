@@ -25,17 +25,17 @@ struct NoiseSource {
 // Every source, in table order: GPS horizontal, baro, AHRS yaw, pitch and
 // roll noise, the yaw bias, and the pixel noise (synthetic) or the detection
 // noise of the rendered frames (rendered).
-std::vector<NoiseSource> NoiseSources(const std::string& mode);
+std::vector<NoiseSource> NoiseSources(SourceMode mode);
 
 // The study's points: each source the scenario has (its value is not 0)
 // alone, then "all". Synthetic mode: every point synthetic. Rendered mode:
 // "detection" (navigation noise and yaw bias off) and "all" are rendered,
 // the navigation sources synthetic with no pixel noise (the images would
 // add the detection noise to them). `scenario` is the one --set made.
-std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, const std::string& mode);
+std::vector<StudyPoint> BudgetPoints(const scenes::Scenario& scenario, SourceMode mode);
 
 // The sources the scenario lacks (value 0), which have no point.
-std::vector<std::string> AbsentSources(const scenes::Scenario& scenario, const std::string& mode);
+std::vector<std::string> AbsentSources(const scenes::Scenario& scenario, SourceMode mode);
 
 // The budget: per method and quantity (horizontal_m, up_m, h_m,
 // yaw_bias_deg) each source's mean square error, their sum, all together's

@@ -24,7 +24,7 @@ namespace geoloc::harness {
 struct RepresentativeRun {
   int point = 0;
   std::uint64_t run_index = 0;
-  std::string mode;  // "synthetic" or "rendered"
+  SourceMode mode = SourceMode::kSynthetic;  // kSynthetic or kRendered
   scenes::Scenario scenario;
   Observations observations;
   RunResult result;

@@ -39,16 +39,16 @@ inline constexpr int kMaxStudyPoints = 10000;
 SweepAxis ParseVary(const std::string& text);
 
 struct StudyPoint {
-  std::string label;                   // budget: the noise source ("baro"); sweep: ""
-  std::vector<std::string> values;     // sweep: the value of each axis
-  std::vector<std::string> overrides;  // "key=value", applied after the study's --set
-  std::string mode = "synthetic";      // "synthetic" or "rendered"
+  std::string label;                         // budget: the noise source ("baro"); sweep: ""
+  std::vector<std::string> values;           // sweep: the value of each axis
+  std::vector<std::string> overrides;        // "key=value", applied after the study's --set
+  SourceMode mode = SourceMode::kSynthetic;  // kSynthetic or kRendered
 };
 
 // The grid of `axes` (the first axis slowest, the last fastest), every point
 // in `mode`. Throws scenes::InputError for no axis, a key in two axes or
 // more than kMaxStudyPoints points.
-std::vector<StudyPoint> GridPoints(const std::vector<SweepAxis>& axes, const std::string& mode);
+std::vector<StudyPoint> GridPoints(const std::vector<SweepAxis>& axes, SourceMode mode);
 
 struct StudyProgress {
   int points = 0;
